@@ -1,0 +1,87 @@
+cmake_minimum_required(VERSION 3.22)
+project(lindelta VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+option(LINDELTA_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
+option(LINDELTA_BUILD_BENCH "Build the Google Benchmark suite" ${PROJECT_IS_TOP_LEVEL})
+option(LINDELTA_BUILD_APPS "Build lindelta_ctrl and helper programs" ${PROJECT_IS_TOP_LEVEL})
+option(LINDELTA_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(LINDELTA_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# Warnings apply to our own targets only (not to consumers of the exported package).
+add_library(lindelta_warnings INTERFACE)
+target_compile_options(lindelta_warnings INTERFACE
+  $<BUILD_INTERFACE:-Wall -Wextra -Wpedantic>)
+if(LINDELTA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+set(LINDELTA_EXPORTED_TARGETS "" CACHE INTERNAL "")
+# lindelta_add_layer(NAME SOURCES... [DEPS ...]): one static library per layer
+# (model, trajectory, control, config, can, canopen, sim, rt), all under lindelta::.
+function(lindelta_add_layer name)
+  cmake_parse_arguments(L "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(lindelta_${name} STATIC ${L_SOURCES})
+  add_library(lindelta::${name} ALIAS lindelta_${name})
+  target_include_directories(lindelta_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(lindelta_${name} PUBLIC ${L_DEPS} PRIVATE ${L_PRIVATE_DEPS} $<BUILD_INTERFACE:lindelta_warnings>)
+  set_target_properties(lindelta_${name} PROPERTIES EXPORT_NAME ${name})
+  set(LINDELTA_EXPORTED_TARGETS ${LINDELTA_EXPORTED_TARGETS} lindelta_${name} CACHE INTERNAL "")
+endfunction()
+
+# Layers, in dependency order; a layer's folder holds its own CMakeLists.txt.
+foreach(layer model trajectory control config can canopen sim rt)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/src/${layer}/CMakeLists.txt)
+    add_subdirectory(src/${layer})
+  endif()
+endforeach()
+
+# The umbrella target users link.
+add_library(lindelta INTERFACE)
+add_library(lindelta::lindelta ALIAS lindelta)
+target_link_libraries(lindelta INTERFACE ${LINDELTA_EXPORTED_TARGETS})
+
+if(LINDELTA_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(LINDELTA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(LINDELTA_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)
+endif()
+if(LINDELTA_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+# Install + export so another project can find_package(lindelta).
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/lindelta DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS lindelta lindelta_warnings ${LINDELTA_EXPORTED_TARGETS} EXPORT lindeltaTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT lindeltaTargets NAMESPACE lindelta:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lindelta)
+configure_package_config_file(cmake/lindeltaConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/lindeltaConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lindelta)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/lindeltaConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/lindeltaConfig.cmake ${PROJECT_BINARY_DIR}/lindeltaConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lindelta)

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# The whole test suite: set-up, build, unit + integration tests, the vcan tests
+# on a real kernel CAN bus (natively or in a qemu guest), an ASan+UBSan run and
+# the fuzz targets. Exit status is non-zero if any stage fails.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+"$root/tools/setup.sh"
+jobs=$(nproc)
+status=0
+
+stage() { echo; echo "=== $* ==="; }
+
+stage "build (Release)"
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j"$jobs"
+
+stage "tests (Release, host)"
+ctest --test-dir build -LE 'vcan|fuzz' --output-on-failure -j"$jobs" || status=1
+
+if [ -x tools/vcan/run-tests.sh ]; then
+  stage "tests on a kernel vcan bus"
+  tools/vcan/run-tests.sh build || status=1
+fi
+
+stage "build (AddressSanitizer + UndefinedBehaviorSanitizer)"
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DLINDELTA_SANITIZE=ON \
+  -DLINDELTA_BUILD_BENCH=OFF >/dev/null
+cmake --build build-asan -j"$jobs"
+stage "tests (ASan + UBSan)"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build-asan -LE 'vcan|fuzz|nosan' --output-on-failure -j"$jobs" || status=1
+
+stage "fuzz targets (libFuzzer, clang)"
+CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DLINDELTA_FUZZ=ON -DLINDELTA_BUILD_TESTS=OFF -DLINDELTA_BUILD_BENCH=OFF -DLINDELTA_BUILD_APPS=OFF >/dev/null
+cmake --build build-fuzz -j"$jobs"
+ctest --test-dir build-fuzz -L fuzz --output-on-failure || status=1
+
+echo
+if [ "$status" -eq 0 ]; then echo "tools/test.sh: all stages passed"; else echo "tools/test.sh: FAILED"; fi
+exit "$status"
