@@ -1,0 +1,3 @@
+lindelta_add_layer(model
+  SOURCES robot.cpp kinematics.cpp dynamics.cpp
+  DEPS Eigen3::Eigen)

@@ -1,0 +1,148 @@
+#include "lindelta/dynamics.hpp"
+
+#include <cmath>
+
+#include "lindelta/kinematics.hpp"
+
+namespace lindelta {
+namespace {
+
+// Slender-rod inertia about the link's centre of mass, base frame:
+// I_i = (m_l l_i²/12)(E3 − e_i e_iᵀ).
+Mat3 link_inertia(const Chain& ch, const Vec3& e) noexcept {
+  return (ch.m_l * ch.l * ch.l / 12.0) * (Mat3::Identity() - e * e.transpose());
+}
+
+double platform_mass(const Robot& robot) noexcept { return robot.m_p + robot.m_load; }
+
+}  // namespace
+
+Vec3 friction_torque(const Robot& robot, const Vec3& dd) noexcept {
+  Vec3 tau;
+  for (int i = 0; i < 3; ++i) {
+    const Drive& dr = robot.drive[i];
+    const double theta_dot = dd[i] / dr.r;
+    // τ_f = F_c sign(θ̇) + F_v θ̇, sign smoothed over |θ̇| ≲ w_c.
+    tau[i] = (dr.F_c != 0.0 ? dr.F_c * std::tanh(theta_dot / dr.w_c) : 0.0) + dr.F_v * theta_dot;
+  }
+  return tau;
+}
+
+Status inverse_dynamics(const Robot& robot, Data& data, const Vec3& f_ext) noexcept {
+  data.chain = -1;
+  if (!f_ext.allFinite()) return Status::NonFinite;
+  const Vec3& g = robot.g;
+  // Generalized force in platform coordinates (MODEL.md §3, Q).
+  Vec3 Q = platform_mass(robot) * (data.xdd - g) - f_ext;
+  for (int i = 0; i < 3; ++i) {
+    const Chain& ch = robot.chain[i];
+    const Mat3 Jv = link_velocity_jacobian(robot, data, i);
+    const Mat3 Jw = link_angular_jacobian(robot, data, i);
+    const Mat3 I = link_inertia(ch, data.e[i]);
+    const Vec3 a_c = 0.5 * (data.xdd + data.ddd[i] * ch.s);  // a_ci = (ẍ + d̈_i s_i)/2
+    Q += ch.m_l * Jv.transpose() * (a_c - g) +
+         Jw.transpose() * (I * data.wd[i] + data.w[i].cross(I * data.w[i]));
+  }
+  // Belt force f = J⁻ᵀ Q + m_s(d̈ − g·s); motor torque τ = r f + J_m d̈ / r.
+  const Vec3 fQ = data.Jinv.transpose() * Q;
+  const Vec3 fe = data.Jinv.transpose() * f_ext;
+  data.tau_friction = friction_torque(robot, data.dd);
+  for (int i = 0; i < 3; ++i) {
+    const Chain& ch = robot.chain[i];
+    const Drive& dr = robot.drive[i];
+    const double f = fQ[i] + ch.m_s * (data.ddd[i] - g.dot(ch.s));
+    data.tau[i] = dr.r * f + dr.J_m * data.ddd[i] / dr.r + data.tau_friction[i];
+    data.tau_external[i] = -dr.r * fe[i];
+  }
+  if (!data.tau.allFinite()) return Status::Singular;
+  return Status::Ok;
+}
+
+Status inverse_dynamics(const Robot& robot, Data& data, const Vec3& P, const Vec3& xd,
+                        const Vec3& xdd, const Vec3& f_ext) noexcept {
+  const Status st = kinematics(robot, data, P, xd, xdd);
+  if (st != Status::Ok) return st;
+  return inverse_dynamics(robot, data, f_ext);
+}
+
+void mass_matrix(const Robot& robot, Data& data) noexcept {
+  // Λ = (m_p + m_load) E3 + Σ [m_l J_viᵀ J_vi + J_ωiᵀ I_i J_ωi]
+  data.Lambda = platform_mass(robot) * Mat3::Identity();
+  for (int i = 0; i < 3; ++i) {
+    const Chain& ch = robot.chain[i];
+    const Mat3 Jv = link_velocity_jacobian(robot, data, i);
+    const Mat3 Jw = link_angular_jacobian(robot, data, i);
+    data.Lambda += ch.m_l * Jv.transpose() * Jv + Jw.transpose() * link_inertia(ch, data.e[i]) * Jw;
+  }
+  // M = R (J⁻ᵀ Λ J⁻¹ + diag m_s) + diag(J_m / r)
+  data.M = data.Jinv.transpose() * data.Lambda * data.Jinv;
+  for (int i = 0; i < 3; ++i) {
+    const Drive& dr = robot.drive[i];
+    data.M.row(i) *= dr.r;
+    data.M(i, i) += dr.r * robot.chain[i].m_s + dr.J_m / dr.r;
+  }
+}
+
+void velocity_term(const Robot& robot, Data& data) noexcept {
+  // With ẍ = J⁻¹(d̈ − u): a_ci = J_vi ẍ + s_i u_i/2 and ω̇_i = J_ωi ẍ − (e_i × s_i) u_i / l_i,
+  // so the d̈-free part of Q is h = −Λ J⁻¹ u + Σ[m_l J_viᵀ s_i u_i/2 − J_ωiᵀ I_i (e_i × s_i) u_i/l_i
+  // + J_ωiᵀ (ω_i × I_i ω_i)], and c = R J⁻ᵀ h.
+  Vec3 h = -data.Lambda * (data.Jinv * data.u);
+  for (int i = 0; i < 3; ++i) {
+    const Chain& ch = robot.chain[i];
+    const Mat3 Jv = link_velocity_jacobian(robot, data, i);
+    const Mat3 Jw = link_angular_jacobian(robot, data, i);
+    const Mat3 I = link_inertia(ch, data.e[i]);
+    const double ui = data.u[i];
+    h += ch.m_l * Jv.transpose() * (0.5 * ui * ch.s) +
+         Jw.transpose() * (-(I * data.e[i].cross(ch.s)) * (ui / ch.l) + data.w[i].cross(I * data.w[i]));
+  }
+  data.c = data.Jinv.transpose() * h;
+  for (int i = 0; i < 3; ++i) data.c[i] *= robot.drive[i].r;
+}
+
+void gravity_term(const Robot& robot, Data& data) noexcept {
+  // τ at ẋ = ẍ = 0: Q_g = −(m_p + m_load) g − Σ m_l J_viᵀ g, G = R (J⁻ᵀ Q_g − m_s g·s).
+  const Vec3& g = robot.g;
+  Vec3 Qg = -platform_mass(robot) * g;
+  for (int i = 0; i < 3; ++i)
+    Qg -= robot.chain[i].m_l * link_velocity_jacobian(robot, data, i).transpose() * g;
+  const Vec3 f = data.Jinv.transpose() * Qg;
+  for (int i = 0; i < 3; ++i) {
+    const Chain& ch = robot.chain[i];
+    data.G[i] = robot.drive[i].r * (f[i] - ch.m_s * g.dot(ch.s));
+  }
+}
+
+void joint_terms(const Robot& robot, Data& data) noexcept {
+  mass_matrix(robot, data);
+  velocity_term(robot, data);
+  gravity_term(robot, data);
+}
+
+double kinetic_energy(const Robot& robot, const Data& data) noexcept {
+  double T = 0.5 * platform_mass(robot) * data.xd.squaredNorm();
+  for (int i = 0; i < 3; ++i) {
+    const Chain& ch = robot.chain[i];
+    const Drive& dr = robot.drive[i];
+    const Vec3 v_c = 0.5 * (data.xd + data.dd[i] * ch.s);
+    const double theta_dot = data.dd[i] / dr.r;
+    T += 0.5 * ch.m_s * data.dd[i] * data.dd[i] + 0.5 * ch.m_l * v_c.squaredNorm() +
+         0.5 * data.w[i].dot(link_inertia(ch, data.e[i]) * data.w[i]) +
+         0.5 * dr.J_m * theta_dot * theta_dot;
+  }
+  return T;
+}
+
+double potential_energy(const Robot& robot, const Data& data) noexcept {
+  Vec3 moment = platform_mass(robot) * data.P;  // Σ m_k x_k
+  for (int i = 0; i < 3; ++i) {
+    const Chain& ch = robot.chain[i];
+    const Vec3 F = ch.f0 + data.d[i] * ch.s;
+    const Vec3 B = data.P + ch.b;
+    moment += ch.m_s * F + ch.m_l * 0.5 * (F + B);
+  }
+  return -robot.g.dot(moment);
+}
+
+}  // namespace lindelta

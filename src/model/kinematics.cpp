@@ -1,0 +1,186 @@
+#include "lindelta/kinematics.hpp"
+
+#include <cmath>
+
+namespace lindelta {
+namespace {
+
+bool finite(const Vec3& v) noexcept { return v.allFinite(); }
+
+Mat3 skew(const Vec3& v) noexcept {
+  Mat3 m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+// Link unit vectors and transmission e_i·s_i for P and d already in data.
+void link_directions(const Robot& robot, Data& data) noexcept {
+  for (int i = 0; i < 3; ++i) {
+    const Chain& ch = robot.chain[i];
+    data.e[i] = (data.P + ch.b - ch.f0 - data.d[i] * ch.s) / ch.l;
+    data.es[i] = data.e[i].dot(ch.s);
+  }
+}
+
+Status check_travel(const Robot& robot, Data& data) noexcept {
+  for (int i = 0; i < 3; ++i) {
+    const Chain& ch = robot.chain[i];
+    if (data.d[i] < ch.d_min || data.d[i] > ch.d_max) {
+      data.chain = i;
+      return Status::OutOfTravel;
+    }
+  }
+  return Status::Ok;
+}
+
+}  // namespace
+
+Status inverse_kinematics(const Robot& robot, Data& data, const Vec3& P) noexcept {
+  data.chain = -1;
+  if (!finite(P)) return Status::NonFinite;
+  data.P = P;
+  for (int i = 0; i < 3; ++i) {
+    const Chain& ch = robot.chain[i];
+    const Vec3 K = P + ch.b - ch.f0;                        // K_i = P + b_i − f0_i
+    const double sigma = ch.s.dot(K);                       // σ_i = s_i·K_i
+    const double delta = sigma * sigma - K.squaredNorm() + ch.l * ch.l;  // Δ_i
+    if (!(delta >= 0.0)) {
+      data.chain = i;
+      data.d[i] = std::numeric_limits<double>::quiet_NaN();
+      return Status::Unreachable;
+    }
+    data.d[i] = sigma - std::sqrt(delta);                   // upper assembly mode
+  }
+  link_directions(robot, data);
+  return check_travel(robot, data);
+}
+
+Status forward_kinematics(const Robot& robot, Data& data, const Vec3& d) noexcept {
+  data.chain = -1;
+  if (!finite(d)) return Status::NonFinite;
+  data.d = d;
+  // Sphere centres C_i = F_i − b_i, radii l_i: |P − C_i| = l_i.
+  Vec3 C[3];
+  for (int i = 0; i < 3; ++i) {
+    const Chain& ch = robot.chain[i];
+    C[i] = ch.f0 + d[i] * ch.s - ch.b;
+  }
+  const double l1 = robot.chain[0].l, l2 = robot.chain[1].l, l3 = robot.chain[2].l;
+  // Trilateration in the frame (ex, ey, ez) spanned by the centres.
+  const Vec3 c21 = C[1] - C[0], c31 = C[2] - C[0];
+  const double d12 = c21.norm();
+  if (!(d12 > 1e-12)) return Status::Inconsistent;
+  const Vec3 ex = c21 / d12;
+  const double ix = ex.dot(c31);
+  Vec3 ey = c31 - ix * ex;
+  const double jy = ey.norm();
+  if (!(jy > 1e-12)) return Status::Inconsistent;  // centres collinear
+  ey /= jy;
+  Vec3 ez = ex.cross(ey);
+  const double x = (l1 * l1 - l2 * l2 + d12 * d12) / (2.0 * d12);
+  const double y = (l1 * l1 - l3 * l3 + ix * ix + jy * jy) / (2.0 * jy) - ix * x / jy;
+  const double z2 = l1 * l1 - x * x - y * y;
+  if (!(z2 >= 0.0)) return Status::Inconsistent;  // the spheres do not meet
+  if (ez.z() > 0.0) ez = -ez;                       // the solution below the centres' plane
+  data.P = C[0] + x * ex + y * ey + std::sqrt(z2) * ez;
+  link_directions(robot, data);
+  for (int i = 0; i < 3; ++i) {
+    if (!(data.es[i] > 0.0)) {  // lower assembly mode: not the robot IK describes
+      data.chain = i;
+      return Status::Inconsistent;
+    }
+  }
+  return check_travel(robot, data);
+}
+
+Status jacobian(const Robot& robot, Data& data) noexcept {
+  data.chain = -1;
+  for (int i = 0; i < 3; ++i) data.Jx.row(i) = data.e[i].transpose();
+  // J = J_d⁻¹ J_x, J_d = diag(e_i·s_i): row J_i = e_iᵀ / (e_i·s_i).
+  int worst = 0;
+  for (int i = 0; i < 3; ++i) {
+    if (data.es[i] < data.es[worst]) worst = i;
+    data.J.row(i) = data.Jx.row(i) / data.es[i];
+  }
+  data.margins.min_transmission = data.es[worst];
+  data.margins.min_transmission_chain = worst;
+  const double det_Jx = data.Jx.determinant();
+  data.margins.det_Jx = std::abs(det_Jx);
+  if (data.margins.det_Jx > 0.0 && data.es.minCoeff() > 0.0) {
+    // J⁻¹ = J_x⁻¹ J_d (J_x's closed-form 3×3 inverse).
+    data.Jinv = data.Jx.inverse() * data.es.asDiagonal();
+  } else {
+    data.Jinv.setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
+  if (!(data.margins.min_transmission >= robot.singular.min_transmission)) {
+    data.chain = worst;
+    return Status::Singular;
+  }
+  if (!(data.margins.det_Jx >= robot.singular.min_det_Jx)) return Status::Singular;
+  return Status::Ok;
+}
+
+Status velocity(const Robot& robot, Data& data, const Vec3& xd) noexcept {
+  data.chain = -1;
+  if (!finite(xd)) return Status::NonFinite;
+  data.xd = xd;
+  data.dd = data.J * xd;  // ḋ = J ẋ
+  for (int i = 0; i < 3; ++i) {
+    const Chain& ch = robot.chain[i];
+    const Vec3 rel = xd - data.dd[i] * ch.s;           // l_i ė_i
+    data.w[i] = data.e[i].cross(rel) / ch.l;           // ω_i = e_i × (ẋ − ḋ_i s_i)/l_i
+    data.u[i] = rel.squaredNorm() / (ch.l * data.es[i]);  // u_i = |ẋ − ḋ_i s_i|²/(l_i e_i·s_i)
+  }
+  return Status::Ok;
+}
+
+Status acceleration(const Robot& robot, Data& data, const Vec3& xdd) noexcept {
+  data.chain = -1;
+  if (!finite(xdd)) return Status::NonFinite;
+  data.xdd = xdd;
+  data.ddd = data.J * xdd + data.u;  // d̈ = J ẍ + u
+  for (int i = 0; i < 3; ++i) {
+    const Chain& ch = robot.chain[i];
+    data.wd[i] = data.e[i].cross(xdd - data.ddd[i] * ch.s) / ch.l;  // ω̇_i
+  }
+  return Status::Ok;
+}
+
+Status kinematics(const Robot& robot, Data& data, const Vec3& P, const Vec3& xd,
+                  const Vec3& xdd) noexcept {
+  if (!finite(xd) || !finite(xdd)) {
+    data.chain = -1;
+    return Status::NonFinite;
+  }
+  Status st = inverse_kinematics(robot, data, P);
+  if (st != Status::Ok) return st;
+  if ((st = jacobian(robot, data)) != Status::Ok) return st;
+  velocity(robot, data, xd);
+  return acceleration(robot, data, xdd);
+}
+
+Status joint_state(const Robot& robot, Data& data, const Vec3& d, const Vec3& dd) noexcept {
+  if (!finite(dd)) {
+    data.chain = -1;
+    return Status::NonFinite;
+  }
+  Status st = forward_kinematics(robot, data, d);
+  if (st != Status::Ok) return st;
+  if ((st = jacobian(robot, data)) != Status::Ok) return st;
+  velocity(robot, data, data.Jinv * dd);  // ẋ = J⁻¹ ḋ
+  data.dd = dd;                           // exact, not re-multiplied
+  return Status::Ok;
+}
+
+Mat3 link_velocity_jacobian(const Robot& robot, const Data& data, int i) noexcept {
+  // J_vi = (E3 + s_i J_i)/2
+  return 0.5 * (Mat3::Identity() + robot.chain[i].s * data.J.row(i));
+}
+
+Mat3 link_angular_jacobian(const Robot& robot, const Data& data, int i) noexcept {
+  // J_ωi = skew(e_i)(E3 − s_i J_i)/l_i
+  const Chain& ch = robot.chain[i];
+  return skew(data.e[i]) * (Mat3::Identity() - ch.s * data.J.row(i)) / ch.l;
+}
+
+}  // namespace lindelta

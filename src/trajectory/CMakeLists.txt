@@ -1,0 +1,3 @@
+lindelta_add_layer(trajectory
+  SOURCES paper_trajectory.cpp
+  DEPS lindelta::model)
