@@ -1,6 +1,6 @@
 // Fixed-size types and the status every per-cycle function returns.
 #pragma once
-#include <Eigen/Core>
+#include <Eigen/Dense>
 #include <cstdint>
 #include <string_view>
 

@@ -1,0 +1,22 @@
+#include "lindelta/torque_sample.hpp"
+
+#include "lindelta/dynamics.hpp"
+
+namespace lindelta {
+
+Status evaluate(const Robot& robot, Data& data, const TrajectoryPoint& pt, TorqueSample& out) noexcept {
+  out.ref = pt;
+  const Status st = inverse_dynamics(robot, data, pt.p, pt.v, pt.a);
+  if (st != Status::Ok) return st;
+  joint_terms(robot, data);
+  out.d = data.d;
+  out.dd = data.dd;
+  out.ddd = data.ddd;
+  out.tau = data.tau;
+  out.tau_inertia = data.M * data.ddd;
+  out.tau_velocity = data.c;
+  out.tau_gravity = data.G;
+  return Status::Ok;
+}
+
+}  // namespace lindelta

@@ -1,0 +1,233 @@
+// Inverse dynamics against energy balance, the joint-space split and symmetry.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "lindelta/dynamics.hpp"
+#include "lindelta/kinematics.hpp"
+#include "lindelta/torque_sample.hpp"
+#include "paths.hpp"
+
+using namespace lindelta;
+
+namespace {
+
+struct State {
+  Vec3 P, v, a;
+};
+
+// Random reachable states away from singularities.
+std::vector<State> random_states(const Robot& robot, int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> pos(-0.15, 0.15), depth(-1.05, -0.80), vel(-0.5, 0.5),
+      acc(-10.0, 10.0);
+  std::vector<State> out;
+  Data data;
+  while (static_cast<int>(out.size()) < n) {
+    State s{Vec3(pos(rng), pos(rng), depth(rng)), Vec3(vel(rng), vel(rng), vel(rng)),
+            Vec3(acc(rng), acc(rng), acc(rng))};
+    if (kinematics(robot, data, s.P, s.v, s.a) == Status::Ok) out.push_back(s);
+  }
+  return out;
+}
+
+// A calibrated, non-symmetric machine: every per-chain value perturbed.
+Robot perturbed_robot() {
+  Robot robot = reference_robot();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> n(-1.0, 1.0);
+  for (int i = 0; i < 3; ++i) {
+    Chain& ch = robot.chain[i];
+    ch.f0 += 0.01 * Vec3(n(rng), n(rng), n(rng));
+    ch.s = (ch.s + 0.05 * Vec3(n(rng), n(rng), n(rng))).normalized();
+    ch.b += 0.005 * Vec3(n(rng), n(rng), n(rng));
+    ch.l *= 1.0 + 0.01 * n(rng);
+    ch.m_s *= 1.0 + 0.2 * n(rng);
+    ch.m_l *= 1.0 + 0.2 * n(rng);
+    robot.drive[i].J_m *= 1.0 + 0.2 * n(rng);
+  }
+  robot.m_load = 0.1;
+  return robot;
+}
+
+TEST(Dynamics, MassMatrixIsSymmetricPositiveDefinite) {
+  const Robot robot = reference_robot();
+  Data data;
+  for (const State& s : random_states(robot, 200, 1)) {
+    ASSERT_EQ(kinematics(robot, data, s.P, s.v, s.a), Status::Ok);
+    mass_matrix(robot, data);
+    EXPECT_LT((data.M - data.M.transpose()).norm(), 1e-14 * data.M.norm());
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(data.M);
+    EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);
+    // No smaller than the drive-side inertia r m_s + J_m / r alone.
+    EXPECT_GT(eig.eigenvalues().minCoeff(),
+              robot.drive[0].r * robot.chain[0].m_s + robot.drive[0].J_m / robot.drive[0].r - 1e-12);
+  }
+}
+
+// Two independent routes to τ: the Cartesian virtual-work sum and M d̈ + c + G.
+TEST(Dynamics, JointSpaceSplitReproducesTheCartesianTorque) {
+  for (const Robot& robot : {reference_robot(), perturbed_robot()}) {
+    Data data;
+    for (const State& s : random_states(robot, 200, 2)) {
+      ASSERT_EQ(inverse_dynamics(robot, data, s.P, s.v, s.a), Status::Ok);
+      joint_terms(robot, data);
+      const Vec3 split = data.M * data.ddd + data.c + data.G;
+      EXPECT_LT((split - data.tau).norm(), 1e-12 * (1.0 + data.tau.norm()));
+    }
+  }
+}
+
+// τ(d̈ + δ) − τ(d̈) = M δ at fixed (d, ḋ): drive the Cartesian route with ẍ = J⁻¹(d̈ − u).
+TEST(Dynamics, TorqueIsAffineInSliderAccelerationWithSlopeM) {
+  const Robot robot = reference_robot();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> n(-5.0, 5.0);
+  Data data;
+  for (const State& s : random_states(robot, 100, 4)) {
+    ASSERT_EQ(kinematics(robot, data, s.P, s.v, Vec3::Zero()), Status::Ok);
+    mass_matrix(robot, data);
+    const Mat3 M = data.M, Jinv = data.Jinv;
+    const Vec3 u = data.u, ddd = Vec3(n(rng), n(rng), n(rng)), delta = Vec3(n(rng), n(rng), n(rng));
+    ASSERT_EQ(inverse_dynamics(robot, data, s.P, s.v, Jinv * (ddd - u)), Status::Ok);
+    ASSERT_LT((data.ddd - ddd).norm(), 1e-10);
+    const Vec3 tau0 = data.tau;
+    ASSERT_EQ(inverse_dynamics(robot, data, s.P, s.v, Jinv * (ddd + delta - u)), Status::Ok);
+    EXPECT_LT((data.tau - tau0 - M * delta).norm(), 1e-12 * (M * delta).norm());
+  }
+}
+
+TEST(Dynamics, GravityIsTheTorqueAtRestAndVelocityTermIsQuadratic) {
+  const Robot robot = reference_robot();
+  Data data;
+  for (const State& s : random_states(robot, 50, 5)) {
+    ASSERT_EQ(inverse_dynamics(robot, data, s.P, Vec3::Zero(), Vec3::Zero()), Status::Ok);
+    gravity_term(robot, data);
+    EXPECT_LT((data.tau - data.G).norm(), 1e-14);
+    ASSERT_EQ(kinematics(robot, data, s.P, s.v, s.a), Status::Ok);
+    joint_terms(robot, data);
+    const Vec3 c1 = data.c;
+    ASSERT_EQ(kinematics(robot, data, s.P, 2.0 * s.v, s.a), Status::Ok);
+    joint_terms(robot, data);
+    EXPECT_LT((data.c - 4.0 * c1).norm(), 1e-12 * (1.0 + c1.norm()));
+    ASSERT_EQ(kinematics(robot, data, s.P, Vec3::Zero(), s.a), Status::Ok);
+    velocity_term(robot, data);  // Lambda is still valid from the same pose
+    EXPECT_LT(data.c.norm(), 1e-15);
+  }
+}
+
+// Σ τ_i θ̇_i = d/dt (T + V): the power the motors put in is the energy the bodies gain.
+void expect_power_balance(const Robot& robot, const SpiralPath& path) {
+  Data data, ahead, behind;
+  auto energy = [&](Data& d, double t) {
+    const TrajectoryPoint pt = sample(path, t);
+    EXPECT_EQ(kinematics(robot, d, pt.p, pt.v, pt.a), Status::Ok);
+    return kinetic_energy(robot, d) + potential_energy(robot, d);
+  };
+  const double h = 1e-5;
+  double worst = 0, peak_power = 0;
+  for (double t = 0.02; t < path.duration - 0.02; t += 0.02) {
+    const TrajectoryPoint pt = sample(path, t);
+    ASSERT_EQ(inverse_dynamics(robot, data, pt.p, pt.v, pt.a), Status::Ok);
+    double power = 0;
+    for (int i = 0; i < 3; ++i) power += data.tau[i] * data.dd[i] / robot.drive[i].r;
+    const double dEdt = (energy(ahead, t + h) - energy(behind, t - h)) / (2 * h);
+    worst = std::max(worst, std::abs(power - dEdt));
+    peak_power = std::max(peak_power, std::abs(power));
+  }
+  EXPECT_GT(peak_power, 1.0);            // W: the check is not vacuous
+  EXPECT_LT(worst, 1e-6 * peak_power);   // difference truncation ~1e-9 W
+}
+
+TEST(Dynamics, PowerBalanceAlongTheSpiral) {
+  const SpiralPath path = *paper_trajectory("spiral");
+  expect_power_balance(test::robot_for(path), path);
+}
+
+TEST(Dynamics, PowerBalanceOnAnAsymmetricRobotAlongEveryPath) {
+  for (std::string_view name : test::kPaths) expect_power_balance(perturbed_robot(), *paper_trajectory(name));
+}
+
+TEST(Dynamics, LoadXMotorsTwoAndThreeMirrorEachOther) {
+  const SpiralPath path = *paper_trajectory("load-x");
+  const Robot robot = test::robot_for(path);
+  Data data;
+  double worst = 0, spread = 0;
+  for (double t = 0; t <= path.duration; t += 0.001) {
+    const TrajectoryPoint pt = sample(path, t);
+    ASSERT_EQ(inverse_dynamics(robot, data, pt.p, pt.v, pt.a), Status::Ok);
+    worst = std::max(worst, std::abs(data.tau[1] - data.tau[2]));
+    spread = std::max(spread, std::abs(data.tau[0] - data.tau[1]));
+  }
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_GT(spread, 0.1);  // motor 1 differs: the test could tell a wrong symmetry
+}
+
+// The paper's Fig. 5 along the spiral: the inertia term M d̈ dominates the
+// variation of τ, the velocity term is small, the gravity term nearly constant.
+TEST(Dynamics, SpiralTorqueSplitMatchesThePapersFindings) {
+  const SpiralPath path = *paper_trajectory("spiral");
+  const Robot robot = test::robot_for(path);
+  Data data;
+  TorqueSample s;
+  const int n = 2001;
+  Eigen::Matrix<double, Eigen::Dynamic, 3> tau(n, 3), in(n, 3), vel(n, 3), grav(n, 3);
+  for (int k = 0; k < n; ++k) {
+    ASSERT_EQ(evaluate(robot, data, sample(path, k * path.duration / (n - 1)), s), Status::Ok);
+    tau.row(k) = s.tau.transpose();
+    in.row(k) = s.tau_inertia.transpose();
+    vel.row(k) = s.tau_velocity.transpose();
+    grav.row(k) = s.tau_gravity.transpose();
+  }
+  for (int i = 0; i < 3; ++i) {
+    const auto centred = [&](const auto& m) { return (m.col(i).array() - m.col(i).mean()).matrix(); };
+    const double peak_in = in.col(i).cwiseAbs().maxCoeff();
+    const double peak_vel = vel.col(i).cwiseAbs().maxCoeff();
+    const double range_g = grav.col(i).maxCoeff() - grav.col(i).minCoeff();
+    const double range_in = in.col(i).maxCoeff() - in.col(i).minCoeff();
+    const double corr = centred(tau).dot(centred(in)) / (centred(tau).norm() * centred(in).norm());
+    EXPECT_LT(peak_vel, 0.1 * peak_in) << "motor " << i + 1;      // measured ≈ 0.06–0.07
+    EXPECT_LT(range_g, 0.15 * range_in) << "motor " << i + 1;     // measured ≈ 0.11–0.13
+    EXPECT_LT(range_g, 0.3 * std::abs(grav.col(i).mean())) << "motor " << i + 1;
+    EXPECT_GT(corr, 0.95) << "motor " << i + 1;                   // τ's swing is the inertia term's
+  }
+}
+
+TEST(Dynamics, ExternalForceDoesVirtualWork) {
+  const Robot robot = reference_robot();
+  Data data;
+  const Vec3 f(3.0, -2.0, 5.0);
+  for (const State& s : random_states(robot, 50, 6)) {
+    ASSERT_EQ(inverse_dynamics(robot, data, s.P, s.v, s.a), Status::Ok);
+    const Vec3 tau0 = data.tau;
+    ASSERT_EQ(inverse_dynamics(robot, data, s.P, s.v, s.a, f), Status::Ok);
+    const Vec3 dtau = data.tau - tau0;
+    EXPECT_LT((dtau - data.tau_external).norm(), 1e-14);
+    // δW = Σ Δτ_i δd_i / r_i = −f·δP for any δP, with δd = J δP.
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 dP = Vec3::Unit(k), dd = data.J * dP;
+      double work = 0;
+      for (int i = 0; i < 3; ++i) work += dtau[i] * dd[i] / robot.drive[i].r;
+      EXPECT_NEAR(work, -f.dot(dP), 1e-12);
+    }
+  }
+}
+
+TEST(Dynamics, FrictionOpposesMotionAndIsOffByDefault) {
+  Robot robot = reference_robot();
+  EXPECT_EQ(friction_torque(robot, Vec3(0.3, -0.2, 0.0)), Vec3::Zero());
+  for (auto& dr : robot.drive) {
+    dr.F_c = 0.05;
+    dr.F_v = 0.001;
+  }
+  const Vec3 tf = friction_torque(robot, Vec3(0.3, -0.3, 0.0));
+  EXPECT_NEAR(tf[0], 0.05 + 0.001 * 0.3 / 0.031, 1e-6);  // tanh saturated at θ̇ ≈ 9.7 rad/s
+  EXPECT_NEAR(tf[1], -tf[0], 1e-15);
+  EXPECT_EQ(tf[2], 0.0);
+  Data data;
+  ASSERT_EQ(inverse_dynamics(robot, data, Vec3(0, 0, -0.9), Vec3(0, 0, -0.2), Vec3::Zero()), Status::Ok);
+  EXPECT_LT((data.tau_friction - friction_torque(robot, data.dd)).norm(), 1e-15);
+}
+
+}  // namespace

@@ -1,0 +1,21 @@
+// Counts every heap allocation in the process (operator new and malloc are
+// replaced in count_allocations.cpp). Link that file into one test binary only.
+#pragma once
+#include <cstddef>
+
+namespace lindelta::test {
+
+// Allocations made since the process started (all threads).
+std::size_t allocation_count() noexcept;
+
+// Allocations made while the object was alive.
+class AllocationScope {
+ public:
+  AllocationScope() noexcept : start_(allocation_count()) {}
+  std::size_t count() const noexcept { return allocation_count() - start_; }
+
+ private:
+  std::size_t start_;
+};
+
+}  // namespace lindelta::test
