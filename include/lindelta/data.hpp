@@ -23,6 +23,8 @@ struct Data {
   Mat3 Jx = Mat3::Zero();   // rows e_iᵀ
   Mat3 J = Mat3::Zero();    // ḋ = J ẋ
   Mat3 Jinv = Mat3::Zero();
+  std::array<Mat3, 3> Jv{};  // link COM velocity Jacobians: v_ci = J_vi ẋ
+  std::array<Mat3, 3> Jw{};  // link angular velocity Jacobians: ω_i = J_ωi ẋ
   Margins margins;
 
   // Velocity (velocity).

@@ -15,7 +15,7 @@ Status inverse_kinematics(const Robot& robot, Data& data, const Vec3& P) noexcep
 // the solution is not in the upper assembly mode.
 Status forward_kinematics(const Robot& robot, Data& data, const Vec3& d) noexcept;
 
-// J_x, J = J_d⁻¹ J_x, J⁻¹ and the margins; Singular below the robot's limits
+// J_x, J = J_d⁻¹ J_x, J⁻¹, the link Jacobians and the margins; Singular below the robot's limits
 // (J and J⁻¹ are still filled unless det J_x is exactly zero).
 Status jacobian(const Robot& robot, Data& data) noexcept;
 
@@ -32,8 +32,5 @@ Status kinematics(const Robot& robot, Data& data, const Vec3& P, const Vec3& xd,
 // Joint-space state (d, ḋ), e.g. measured: FK + jacobian + ẋ = J⁻¹ ḋ + velocity.
 Status joint_state(const Robot& robot, Data& data, const Vec3& d, const Vec3& dd) noexcept;
 
-// Link Jacobians (MODEL.md §2): v_ci = J_vi ẋ, ω_i = J_ωi ẋ (needs jacobian).
-Mat3 link_velocity_jacobian(const Robot& robot, const Data& data, int i) noexcept;
-Mat3 link_angular_jacobian(const Robot& robot, const Data& data, int i) noexcept;
 
 }  // namespace lindelta

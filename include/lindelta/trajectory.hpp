@@ -8,6 +8,7 @@
 namespace lindelta {
 
 struct TrajectoryPoint {
+  double t = 0;
   Vec3 p = Vec3::Zero(), v = Vec3::Zero(), a = Vec3::Zero();
 };
 

@@ -8,10 +8,14 @@ namespace lindelta {
 namespace {
 
 // Slender-rod inertia about the link's centre of mass, base frame:
-// I_i = (m_l l_i²/12)(E3 − e_i e_iᵀ).
-Mat3 link_inertia(const Chain& ch, const Vec3& e) noexcept {
-  return (ch.m_l * ch.l * ch.l / 12.0) * (Mat3::Identity() - e * e.transpose());
-}
+// I_i = (m_l l_i²/12)(E3 − e_i e_iᵀ), applied without forming the matrix.
+struct RodInertia {
+  double k;  // m_l l²/12
+  const Vec3& e;
+  RodInertia(const Chain& ch, const Vec3& e_i) noexcept : k(ch.m_l * ch.l * ch.l / 12.0), e(e_i) {}
+  Vec3 operator*(const Vec3& x) const noexcept { return k * (x - e * e.dot(x)); }
+  Mat3 operator*(const Mat3& X) const noexcept { return k * (X - e * (e.transpose() * X)); }
+};
 
 double platform_mass(const Robot& robot) noexcept { return robot.m_p + robot.m_load; }
 
@@ -36,12 +40,10 @@ Status inverse_dynamics(const Robot& robot, Data& data, const Vec3& f_ext) noexc
   Vec3 Q = platform_mass(robot) * (data.xdd - g) - f_ext;
   for (int i = 0; i < 3; ++i) {
     const Chain& ch = robot.chain[i];
-    const Mat3 Jv = link_velocity_jacobian(robot, data, i);
-    const Mat3 Jw = link_angular_jacobian(robot, data, i);
-    const Mat3 I = link_inertia(ch, data.e[i]);
+    const RodInertia I(ch, data.e[i]);
     const Vec3 a_c = 0.5 * (data.xdd + data.ddd[i] * ch.s);  // a_ci = (ẍ + d̈_i s_i)/2
-    Q += ch.m_l * Jv.transpose() * (a_c - g) +
-         Jw.transpose() * (I * data.wd[i] + data.w[i].cross(I * data.w[i]));
+    Q.noalias() += data.Jv[i].transpose() * (ch.m_l * (a_c - g));
+    Q.noalias() += data.Jw[i].transpose() * (I * data.wd[i] + data.w[i].cross(I * data.w[i]));
   }
   // Belt force f = J⁻ᵀ Q + m_s(d̈ − g·s); motor torque τ = r f + J_m d̈ / r.
   const Vec3 fQ = data.Jinv.transpose() * Q;
@@ -70,12 +72,12 @@ void mass_matrix(const Robot& robot, Data& data) noexcept {
   data.Lambda = platform_mass(robot) * Mat3::Identity();
   for (int i = 0; i < 3; ++i) {
     const Chain& ch = robot.chain[i];
-    const Mat3 Jv = link_velocity_jacobian(robot, data, i);
-    const Mat3 Jw = link_angular_jacobian(robot, data, i);
-    data.Lambda += ch.m_l * Jv.transpose() * Jv + Jw.transpose() * link_inertia(ch, data.e[i]) * Jw;
+    const RodInertia I(ch, data.e[i]);
+    data.Lambda.noalias() += ch.m_l * (data.Jv[i].transpose() * data.Jv[i]);
+    data.Lambda.noalias() += data.Jw[i].transpose() * (I * data.Jw[i]);
   }
   // M = R (J⁻ᵀ Λ J⁻¹ + diag m_s) + diag(J_m / r)
-  data.M = data.Jinv.transpose() * data.Lambda * data.Jinv;
+  data.M.noalias() = data.Jinv.transpose() * data.Lambda * data.Jinv;
   for (int i = 0; i < 3; ++i) {
     const Drive& dr = robot.drive[i];
     data.M.row(i) *= dr.r;
@@ -90,14 +92,13 @@ void velocity_term(const Robot& robot, Data& data) noexcept {
   Vec3 h = -data.Lambda * (data.Jinv * data.u);
   for (int i = 0; i < 3; ++i) {
     const Chain& ch = robot.chain[i];
-    const Mat3 Jv = link_velocity_jacobian(robot, data, i);
-    const Mat3 Jw = link_angular_jacobian(robot, data, i);
-    const Mat3 I = link_inertia(ch, data.e[i]);
+    const RodInertia I(ch, data.e[i]);
     const double ui = data.u[i];
-    h += ch.m_l * Jv.transpose() * (0.5 * ui * ch.s) +
-         Jw.transpose() * (-(I * data.e[i].cross(ch.s)) * (ui / ch.l) + data.w[i].cross(I * data.w[i]));
+    h.noalias() += data.Jv[i].transpose() * (0.5 * ch.m_l * ui * ch.s);
+    h.noalias() += data.Jw[i].transpose() *
+                   (I * data.e[i].cross(ch.s) * (-ui / ch.l) + data.w[i].cross(I * data.w[i]));
   }
-  data.c = data.Jinv.transpose() * h;
+  data.c.noalias() = data.Jinv.transpose() * h;
   for (int i = 0; i < 3; ++i) data.c[i] *= robot.drive[i].r;
 }
 
@@ -105,8 +106,7 @@ void gravity_term(const Robot& robot, Data& data) noexcept {
   // τ at ẋ = ẍ = 0: Q_g = −(m_p + m_load) g − Σ m_l J_viᵀ g, G = R (J⁻ᵀ Q_g − m_s g·s).
   const Vec3& g = robot.g;
   Vec3 Qg = -platform_mass(robot) * g;
-  for (int i = 0; i < 3; ++i)
-    Qg -= robot.chain[i].m_l * link_velocity_jacobian(robot, data, i).transpose() * g;
+  for (int i = 0; i < 3; ++i) Qg.noalias() -= data.Jv[i].transpose() * (robot.chain[i].m_l * g);
   const Vec3 f = data.Jinv.transpose() * Qg;
   for (int i = 0; i < 3; ++i) {
     const Chain& ch = robot.chain[i];
@@ -128,8 +128,7 @@ double kinetic_energy(const Robot& robot, const Data& data) noexcept {
     const Vec3 v_c = 0.5 * (data.xd + data.dd[i] * ch.s);
     const double theta_dot = data.dd[i] / dr.r;
     T += 0.5 * ch.m_s * data.dd[i] * data.dd[i] + 0.5 * ch.m_l * v_c.squaredNorm() +
-         0.5 * data.w[i].dot(link_inertia(ch, data.e[i]) * data.w[i]) +
-         0.5 * dr.J_m * theta_dot * theta_dot;
+         0.5 * data.w[i].dot(RodInertia(ch, data.e[i]) * data.w[i]) + 0.5 * dr.J_m * theta_dot * theta_dot;
   }
   return T;
 }

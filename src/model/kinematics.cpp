@@ -102,6 +102,12 @@ Status jacobian(const Robot& robot, Data& data) noexcept {
     if (data.es[i] < data.es[worst]) worst = i;
     data.J.row(i) = data.Jx.row(i) / data.es[i];
   }
+  for (int i = 0; i < 3; ++i) {
+    const Chain& ch = robot.chain[i];
+    const Mat3 sJ = ch.s * data.J.row(i);
+    data.Jv[i] = 0.5 * (Mat3::Identity() + sJ);                           // J_vi = (E3 + s_i J_i)/2
+    data.Jw[i] = skew(data.e[i]) * (Mat3::Identity() - sJ) / ch.l;        // J_ωi = skew(e_i)(E3 − s_i J_i)/l_i
+  }
   data.margins.min_transmission = data.es[worst];
   data.margins.min_transmission_chain = worst;
   const double det_Jx = data.Jx.determinant();
@@ -170,17 +176,6 @@ Status joint_state(const Robot& robot, Data& data, const Vec3& d, const Vec3& dd
   velocity(robot, data, data.Jinv * dd);  // ẋ = J⁻¹ ḋ
   data.dd = dd;                           // exact, not re-multiplied
   return Status::Ok;
-}
-
-Mat3 link_velocity_jacobian(const Robot& robot, const Data& data, int i) noexcept {
-  // J_vi = (E3 + s_i J_i)/2
-  return 0.5 * (Mat3::Identity() + robot.chain[i].s * data.J.row(i));
-}
-
-Mat3 link_angular_jacobian(const Robot& robot, const Data& data, int i) noexcept {
-  // J_ωi = skew(e_i)(E3 − s_i J_i)/l_i
-  const Chain& ch = robot.chain[i];
-  return skew(data.e[i]) * (Mat3::Identity() - ch.s * data.J.row(i)) / ch.l;
 }
 
 }  // namespace lindelta

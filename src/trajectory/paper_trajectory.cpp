@@ -7,6 +7,7 @@ namespace lindelta {
 TrajectoryPoint sample(const SpiralPath& path, double t) noexcept {
   const double w = path.omega, c = std::cos(w * t), s = std::sin(w * t);
   TrajectoryPoint pt;
+  pt.t = t;
   // x = ρx t cos ωt, y = ρy t sin ωt, z = z0 + v_z t
   pt.p = path.centre + Vec3(path.rho_x * t * c, path.rho_y * t * s, path.v_z * t);
   pt.v = Vec3(path.rho_x * (c - w * t * s), path.rho_y * (s + w * t * c), path.v_z);

@@ -72,8 +72,8 @@ TEST_P(AlongPath, LinkJacobiansMapPlatformVelocity) {
     ASSERT_EQ(kinematics(robot, data, pt.p, pt.v, pt.a), Status::Ok);
     for (int i = 0; i < 3; ++i) {
       const Vec3 v_c = 0.5 * (pt.v + data.dd[i] * robot.chain[i].s);
-      EXPECT_LT((link_velocity_jacobian(robot, data, i) * pt.v - v_c).norm(), 1e-14);
-      EXPECT_LT((link_angular_jacobian(robot, data, i) * pt.v - data.w[i]).norm(), 1e-13);
+      EXPECT_LT((data.Jv[i] * pt.v - v_c).norm(), 1e-14);
+      EXPECT_LT((data.Jw[i] * pt.v - data.w[i]).norm(), 1e-13);
     }
     EXPECT_LT((data.J * data.Jinv - Mat3::Identity()).norm(), 1e-12);
   }

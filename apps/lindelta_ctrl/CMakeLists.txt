@@ -1,0 +1,5 @@
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+add_executable(lindelta_ctrl main.cpp)
+target_link_libraries(lindelta_ctrl PRIVATE lindelta::lindelta CLI11::CLI11 fmt::fmt lindelta_warnings)
+install(TARGETS lindelta_ctrl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
