@@ -1,0 +1,58 @@
+// The CiA 402 power state machine seen from the master: decode the state from
+// the statusword (mask -> value table of CANOPEN.md), and compute, every
+// cycle and without waiting, the controlword that walks the drive one step
+// toward the wanted state (ICube's shape: decode, decide, never block).
+#pragma once
+#include <cstdint>
+
+namespace lindelta::canopen {
+
+enum class Cia402State : std::uint8_t {
+  NotReadyToSwitchOn,
+  SwitchOnDisabled,
+  ReadyToSwitchOn,
+  SwitchedOn,
+  OperationEnabled,
+  QuickStopActive,
+  FaultReactionActive,
+  Fault,
+  Unknown,  // no statusword yet, or a bit pattern CiA 402 does not define
+};
+const char* to_string(Cia402State s) noexcept;
+
+Cia402State decode_state(std::uint16_t statusword) noexcept;
+
+namespace sw {  // statusword bits
+constexpr std::uint16_t voltage_enabled = 1u << 4;
+constexpr std::uint16_t quick_stop = 1u << 5;  // 0 = quick stop active
+constexpr std::uint16_t warning = 1u << 7;
+constexpr std::uint16_t remote = 1u << 9;
+constexpr std::uint16_t target_reached = 1u << 10;
+constexpr std::uint16_t internal_limit = 1u << 11;
+constexpr std::uint16_t following = 1u << 12;        // CSP/CST: drive follows the command value
+constexpr std::uint16_t following_error = 1u << 13;  // CSP
+}  // namespace sw
+
+namespace cw {  // controlword commands
+constexpr std::uint16_t disable_voltage = 0x0000;
+constexpr std::uint16_t quick_stop = 0x0002;
+constexpr std::uint16_t shutdown = 0x0006;
+constexpr std::uint16_t switch_on = 0x0007;
+constexpr std::uint16_t disable_operation = 0x0007;
+constexpr std::uint16_t enable_operation = 0x000F;
+constexpr std::uint16_t fault_reset = 0x0080;
+constexpr std::uint16_t halt = 0x0100;
+}  // namespace cw
+
+// What the master wants the drive to be in.
+enum class Cia402Goal : std::uint8_t {
+  Disabled,   // ready to switch on (power stage off, quickly re-enabled)
+  Enabled,    // operation enabled
+  QuickStop,  // brake now (quick stop active, then the drive's option code decides)
+};
+
+// The controlword that moves a drive in `state` one step toward `goal`.
+// Fault handling (the reset edge) is the caller's: in Fault this returns 0x0000.
+std::uint16_t next_controlword(Cia402State state, Cia402Goal goal) noexcept;
+
+}  // namespace lindelta::canopen

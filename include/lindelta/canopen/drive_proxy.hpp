@@ -1,0 +1,125 @@
+// The master's view of one CiA 402 drive, used every cycle: decoded feedback
+// in SI units (slider metres, N·m), the power state, non-blocking requests
+// (enable, disable, quick stop, fault reset) that advance one controlword step
+// per cycle, setpoints for CSP (target position + torque offset) or CST
+// (target torque), and health flags with a readable reason. Everything here is
+// noexcept and allocation-free; the Master owns the proxies and feeds them.
+#pragma once
+#include <cstdint>
+
+#include "lindelta/can/frame.hpp"
+#include "lindelta/canopen/cia402.hpp"
+#include "lindelta/canopen/emcy.hpp"
+#include "lindelta/canopen/objects.hpp"
+#include "lindelta/canopen/units.hpp"
+#include "lindelta/controller_config.hpp"
+
+namespace lindelta::canopen {
+
+struct Feedback {
+  std::uint16_t statusword = 0;
+  Cia402State state = Cia402State::Unknown;
+  double position = 0;  // slider [m]
+  double velocity = 0;  // slider [m/s]: 0x606C if mapped, else from successive positions
+  double torque = 0;    // motor [N·m], sign of +d
+  std::int32_t position_counts = 0;
+  std::int16_t torque_permille = 0;
+  bool fresh = false;   // a TPDO arrived during the last read()
+  std::uint32_t tpdos = 0;  // TPDOs received since start
+};
+
+// Live conditions and latched events (the latter clear with clear_events() or a
+// successful fault reset).
+struct Health {
+  bool fault = false;            // live: Fault or Fault reaction active
+  bool heartbeat_lost = false;   // live: no heartbeat within the consumer time
+  bool following_error = false;  // live: statusword bit 13 while enabled in CSP
+  bool not_following = false;    // live: bit 12 clear for several cycles while enabled
+  bool pdo_timeout = false;      // live: no TPDO for several cycles
+  bool emcy = false;             // latched: an EMCY with a nonzero error code
+  bool rebooted = false;         // latched: boot-up or a non-operational heartbeat while running
+  bool malformed = false;        // latched: a frame from this node with the wrong length
+  bool reset_failed = false;     // latched: fault reset did not clear the fault
+  bool ok() const noexcept {
+    return !(fault || heartbeat_lost || following_error || not_following || pdo_timeout || emcy ||
+             rebooted || malformed || reset_failed);
+  }
+};
+
+class Master;
+
+class DriveProxy {
+ public:
+  int node() const noexcept { return node_; }
+  const Feedback& feedback() const noexcept { return fb_; }
+  Cia402State state() const noexcept { return fb_.state; }
+  bool enabled() const noexcept { return fb_.state == Cia402State::OperationEnabled; }
+  const Health& health() const noexcept { return health_; }
+  bool healthy() const noexcept { return health_.ok(); }
+  // Why the drive is not healthy (first cause, "node N: ..."), "" if healthy.
+  const char* reason() const noexcept { return reason_; }
+  const Emcy& last_emcy() const noexcept { return emcy_; }
+  NmtState nmt_state() const noexcept { return nmt_; }
+
+  // Goals: each write() sends the next controlword toward them.
+  void request_enable() noexcept;
+  void request_disable() noexcept;
+  void request_quick_stop() noexcept;
+  // Bit 7 is sent clear for one cycle, then set until the fault is gone (or the
+  // fault reset timeout: health().reset_failed). Clears latched events. The goal
+  // becomes Disabled: re-enable explicitly.
+  void request_fault_reset() noexcept;
+  Cia402Goal goal() const noexcept { return goal_; }
+  bool fault_reset_pending() const noexcept { return reset_phase_ != 0; }
+  void clear_events() noexcept;
+
+  // Setpoints, taken while enabled; until then CSP tracks the actual position and
+  // torques are 0 so enabling never jumps. Torques are clamped to the axis's
+  // max_torque. False (setpoint unchanged) for a non-finite value or the wrong mode.
+  bool set_position(double d, double torque_offset_nm = 0) noexcept;  // CSP
+  bool set_torque(double nm) noexcept;                                // CST
+
+  // What the last write() sent.
+  std::uint16_t controlword() const noexcept { return cw_; }
+  std::int32_t target_counts() const noexcept { return target_counts_; }
+  std::int16_t torque_permille() const noexcept { return torque_cmd_; }  // 0x60B2 (CSP) or 0x6071 (CST)
+  const AxisScaling& scaling() const noexcept { return scale_; }
+  DriveMode mode() const noexcept { return mode_; }
+
+ private:
+  friend class Master;
+  void set_reason(const char* fmt, ...) noexcept __attribute__((format(printf, 2, 3)));
+  void on_tpdo1(const can::Frame& f, double period) noexcept;
+  void on_tpdo2(const can::Frame& f) noexcept;
+  void on_emcy(const Emcy& e) noexcept;
+  void check(can::Nanos now, bool running) noexcept;
+  can::Frame make_rpdo(double cycle_period, can::Nanos now) noexcept;
+
+  int node_ = 0;
+  DriveMode mode_ = DriveMode::Csp;
+  AxisScaling scale_;
+  double max_torque_ = 0;
+  bool velocity_pdo_ = false;
+  int not_following_limit_ = 3, pdo_timeout_limit_ = 3;
+  can::Nanos hb_timeout_{0}, reset_timeout_{0};
+
+  Feedback fb_;
+  Health health_;
+  Emcy emcy_;
+  NmtState nmt_ = NmtState::Unknown;
+  bool booted_ = false;
+  can::Nanos last_hb_{0};
+  Cia402Goal goal_ = Cia402Goal::Disabled;
+  int reset_phase_ = 0;  // 0 none, 1 send bit 7 clear, 2 send the edge, 3 hold bit 7 until the fault is gone
+  can::Nanos reset_deadline_{0};
+  int syncs_since_tpdo_ = 0;
+  int not_following_cycles_ = 0;
+  bool have_position_ = false;
+  double user_position_ = 0, user_offset_ = 0, user_torque_ = 0;
+  std::uint16_t cw_ = 0;
+  std::int32_t target_counts_ = 0;
+  std::int16_t torque_cmd_ = 0;
+  char reason_[160] = {};
+};
+
+}  // namespace lindelta::canopen

@@ -1,0 +1,122 @@
+// The CANopen master (CiA 301 + CiA 402) for lindelta's drives on one bus.
+//
+// Set-up (may block, allocate and throw std::runtime_error naming the node and
+// the object): configure() resets each node (NMT), waits for its boot-up, checks
+// 0x1000 / 0x6502 / 0x6076, remaps the PDOs the CiA 301 way, sets 0x60C2, 0x1006,
+// the heartbeat producer 0x1017 and the mode (0x6060, Halt clear, confirmed by
+// 0x6061); start() switches the nodes to operational.
+//
+// Per cycle (noexcept, no allocation, no lock): read(now) drains the received
+// frames into the drive proxies and checks heartbeats; the caller computes its
+// setpoints through drive(i); write(now) sends each drive's RPDO and then one
+// SYNC, so every axis's setpoint lands in the same SYNC period. The caller
+// schedules write() at fixed absolute times (no drift).
+#pragma once
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "lindelta/can/bus.hpp"
+#include "lindelta/can/error_frame.hpp"
+#include "lindelta/canopen/bus_budget.hpp"
+#include "lindelta/canopen/drive_proxy.hpp"
+#include "lindelta/canopen/pdo.hpp"
+#include "lindelta/canopen/sdo_client.hpp"
+#include "lindelta/controller_config.hpp"
+#include "lindelta/robot.hpp"
+
+namespace lindelta::canopen {
+
+struct AxisSetup {
+  AxisConfig axis;
+  double pulley_radius = 0;  // Robot::drive[i].r [m]
+};
+
+struct MasterConfig {
+  DriveMode mode = DriveMode::Csp;
+  double cycle_rate = 1000.0;  // [Hz]
+  BusConfig bus;
+  std::vector<AxisSetup> axes;
+  bool velocity_pdo = false;          // TPDO2 with 0x606C; refused if the bus budget does not fit
+  int not_following_cycles = 3;       // bit 12 clear this long while enabled -> not_following
+  int pdo_timeout_cycles = 3;         // no TPDO this long while running -> pdo_timeout
+  double fault_reset_timeout = 0.5;   // [s]
+  double mode_timeout = 1.0;          // [s] for 0x6061 to confirm the mode
+  double rated_torque_tolerance = 0.01;  // relative difference allowed between 0x6076 and the config
+};
+
+// The master's configuration from the controller's (three axes, pulley radii from the robot).
+MasterConfig make_master_config(const ControllerConfig& c, const Robot& robot);
+
+struct MasterStats {
+  std::uint64_t cycles = 0;
+  std::uint64_t frames = 0;       // received
+  std::uint64_t unexpected = 0;   // a COB-ID nobody here expects
+  std::uint64_t malformed = 0;    // an expected COB-ID with the wrong length / RTR
+  std::uint64_t tx_full = 0;      // sends refused with a full buffer (ENOBUFS)
+  std::uint64_t tx_errors = 0;
+  std::uint64_t rx_errors = 0;
+  std::uint64_t error_frames = 0;
+  can::BusErrors bus;             // conditions seen since start (ORed)
+  bool bus_off = false;           // live until an error frame reports a restart
+};
+
+class Master {
+ public:
+  // Validates the configuration (throws std::invalid_argument naming the field).
+  Master(can::Bus& bus, MasterConfig config);
+
+  void configure();
+  void start();
+  // NMT pre-operational for all nodes (set-up path).
+  void stop();
+
+  void read(can::Nanos now) noexcept;
+  void write(can::Nanos now) noexcept;
+
+  std::size_t size() const noexcept { return drives_.size(); }
+  DriveProxy& drive(std::size_t i) noexcept { return drives_[i]; }
+  const DriveProxy& drive(std::size_t i) const noexcept { return drives_[i]; }
+  const MasterStats& stats() const noexcept { return stats_; }
+  const MasterConfig& config() const noexcept { return cfg_; }
+  const BusBudget& budget() const noexcept { return budget_; }
+  bool running() const noexcept { return running_; }
+  // All drives healthy and the bus fine; reason() names the first problem.
+  bool healthy() const noexcept;
+  const char* reason() const noexcept;
+
+  // Blocking set-up helpers (never in the cycle); throw naming node and object.
+  std::vector<std::uint8_t> sdo_upload(int node, std::uint16_t index, std::uint8_t sub);
+  void sdo_download(int node, std::uint16_t index, std::uint8_t sub, std::span<const std::uint8_t> data);
+  std::uint32_t sdo_read_u32(int node, std::uint16_t index, std::uint8_t sub);  // 1..4 bytes, zero-extended
+  void sdo_write(int node, std::uint16_t index, std::uint8_t sub, std::uint32_t value, int bytes);
+  // Same, but returns the abort code (0 on success) instead of throwing for an abort.
+  std::uint32_t sdo_try_write(int node, std::uint16_t index, std::uint8_t sub, std::uint32_t value, int bytes);
+  void nmt(NmtCommand c, std::uint8_t node) noexcept;
+
+ private:
+  void run_sdo(int node, const char* what);
+  void send_blocking(const can::Frame& f, const char* what);
+  void dispatch(const can::Frame& f, can::Nanos now) noexcept;
+  void wait_until(can::Nanos deadline, bool (Master::*done)() const);
+  void configure_drive(DriveProxy& d);
+  void map_pdo(DriveProxy& d, bool rx, int n, const PdoMapping& m, std::uint32_t cob_id);
+  DriveProxy* find(int node) noexcept;
+  bool all_booted() const;
+  bool all_operational() const;
+
+  can::Bus& bus_;
+  MasterConfig cfg_;
+  std::vector<DriveProxy> drives_;
+  std::array<std::int8_t, 128> by_node_{};
+  BusBudget budget_{};
+  MasterStats stats_{};
+  SdoClient sdo_;
+  bool running_ = false;
+  double period_ = 1e-3;
+  char reason_[160] = {};
+};
+
+}  // namespace lindelta::canopen

@@ -1,0 +1,168 @@
+#include "lindelta/canopen/drive_proxy.hpp"
+
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+
+#include "lindelta/canopen/pdo.hpp"
+
+namespace lindelta::canopen {
+
+void DriveProxy::set_reason(const char* fmt, ...) noexcept {
+  if (reason_[0]) return;  // keep the first cause
+  va_list ap;
+  va_start(ap, fmt);
+  std::vsnprintf(reason_, sizeof reason_, fmt, ap);
+  va_end(ap);
+}
+
+void DriveProxy::request_enable() noexcept { goal_ = Cia402Goal::Enabled; }
+void DriveProxy::request_disable() noexcept { goal_ = Cia402Goal::Disabled; }
+void DriveProxy::request_quick_stop() noexcept { goal_ = Cia402Goal::QuickStop; }
+
+void DriveProxy::request_fault_reset() noexcept {
+  goal_ = Cia402Goal::Disabled;
+  health_.reset_failed = false;
+  if (fb_.state == Cia402State::Fault || fb_.state == Cia402State::FaultReactionActive) {
+    reset_phase_ = 1;
+  } else {
+    clear_events();
+  }
+}
+
+void DriveProxy::clear_events() noexcept {
+  health_.emcy = health_.rebooted = health_.malformed = health_.reset_failed = false;
+  reason_[0] = '\0';  // live conditions set it again on the next read()
+}
+
+bool DriveProxy::set_position(double d, double torque_offset_nm) noexcept {
+  if (mode_ != DriveMode::Csp || !std::isfinite(d) || !std::isfinite(torque_offset_nm) || !enabled()) return false;
+  user_position_ = d;
+  user_offset_ = torque_offset_nm;
+  return true;
+}
+
+bool DriveProxy::set_torque(double nm) noexcept {
+  if (mode_ != DriveMode::Cst || !std::isfinite(nm) || !enabled()) return false;
+  user_torque_ = nm;
+  return true;
+}
+
+void DriveProxy::on_tpdo1(const can::Frame& f, double period) noexcept {
+  fb_.statusword = static_cast<std::uint16_t>(get_le(&f.data[0], 2));
+  fb_.state = decode_state(fb_.statusword);
+  const auto counts = static_cast<std::int32_t>(get_le(&f.data[2], 4));
+  fb_.torque_permille = static_cast<std::int16_t>(get_le(&f.data[6], 2));
+  const double pos = scale_.to_metres(counts);
+  if (!velocity_pdo_) {
+    const int n = syncs_since_tpdo_ > 0 ? syncs_since_tpdo_ : 1;
+    fb_.velocity = have_position_ ? (pos - fb_.position) / (period * n) : 0.0;
+  }
+  fb_.position_counts = counts;
+  fb_.position = pos;
+  fb_.torque = scale_.to_nm(fb_.torque_permille);
+  fb_.fresh = true;
+  ++fb_.tpdos;
+  have_position_ = true;
+  syncs_since_tpdo_ = 0;
+}
+
+void DriveProxy::on_tpdo2(const can::Frame& f) noexcept {
+  fb_.velocity = scale_.to_metres_per_s(static_cast<std::int32_t>(get_le(&f.data[0], 4)));
+}
+
+void DriveProxy::on_emcy(const Emcy& e) noexcept {
+  emcy_ = e;
+  if (e.code == 0) return;  // error reset
+  health_.emcy = true;
+  set_reason("node %d: EMCY 0x%04X %s (error register 0x%02X)", node_, e.code, describe_emcy(e.code), e.register_);
+}
+
+void DriveProxy::check(can::Nanos now, bool running) noexcept {
+  const bool fault = fb_.state == Cia402State::Fault || fb_.state == Cia402State::FaultReactionActive;
+  if (fault && !health_.fault) {
+    if (reset_phase_ == 0) goal_ = Cia402Goal::Disabled;  // never re-enable on its own after a fault
+    set_reason("node %d: drive in %s (0x603F error code 0x%04X %s)", node_, to_string(fb_.state), emcy_.code,
+               describe_emcy(emcy_.code));
+  }
+  health_.fault = fault;
+  const bool lost = running && hb_timeout_.count() > 0 && now - last_hb_ > hb_timeout_;
+  if (lost && !health_.heartbeat_lost)
+    set_reason("node %d: heartbeat lost (none for more than %.0f ms)", node_, hb_timeout_.count() * 1e-6);
+  health_.heartbeat_lost = lost;
+  const bool pdo_late = running && syncs_since_tpdo_ >= pdo_timeout_limit_;
+  if (pdo_late && !health_.pdo_timeout) set_reason("node %d: no TPDO for %d SYNC cycles", node_, syncs_since_tpdo_);
+  health_.pdo_timeout = pdo_late;
+  const bool on = enabled() && running;
+  const bool ferr = on && mode_ == DriveMode::Csp && (fb_.statusword & sw::following_error);
+  if (ferr && !health_.following_error) set_reason("node %d: following error (statusword bit 13)", node_);
+  health_.following_error = ferr;
+  not_following_cycles_ = on && !(fb_.statusword & sw::following) ? not_following_cycles_ + 1 : 0;
+  const bool nf = not_following_cycles_ >= not_following_limit_;
+  if (nf && !health_.not_following)
+    set_reason("node %d: drive does not follow the command value (statusword bit 12 clear for %d cycles)", node_,
+               not_following_cycles_);
+  health_.not_following = nf;
+  if (health_.ok()) reason_[0] = '\0';
+}
+
+can::Frame DriveProxy::make_rpdo(double, can::Nanos now) noexcept {
+  const Cia402State st = fb_.state;
+  const bool fault = st == Cia402State::Fault || st == Cia402State::FaultReactionActive;
+  std::uint16_t cw;
+  switch (reset_phase_) {
+    case 1:  // bit 7 clear first, so the next frame is a real rising edge
+      cw = cw::disable_voltage;
+      reset_phase_ = 2;
+      break;
+    case 2:
+      cw = cw::fault_reset;
+      reset_phase_ = 3;
+      reset_deadline_ = now + reset_timeout_;
+      break;
+    case 3:
+      if (!fault) {
+        reset_phase_ = 0;
+        clear_events();
+        cw = next_controlword(st, goal_);
+      } else if (now > reset_deadline_) {
+        reset_phase_ = 0;
+        health_.reset_failed = true;
+        reason_[0] = '\0';
+        set_reason("node %d: fault reset failed, still in %s (error code 0x%04X %s)", node_, to_string(st),
+                   emcy_.code, describe_emcy(emcy_.code));
+        cw = cw::disable_voltage;
+      } else {
+        cw = cw::fault_reset;
+      }
+      break;
+    default:
+      cw = next_controlword(st, goal_);
+  }
+  // Setpoints only count once the drive is enabled and stays so; until then CSP
+  // holds the actual position (so enabling never jumps) and torques are zero.
+  const bool live = st == Cia402State::OperationEnabled && cw == cw::enable_operation;
+  can::Frame f = can::make_frame(cob::rpdo1 + static_cast<std::uint32_t>(node_), mode_ == DriveMode::Csp ? 8 : 4);
+  put_le(&f.data[0], cw, 2);
+  if (mode_ == DriveMode::Csp) {
+    if (!live) {
+      user_position_ = fb_.position;
+      user_offset_ = 0;
+    }
+    target_counts_ = live ? scale_.to_counts(user_position_) : fb_.position_counts;
+    const double off = std::fmax(-max_torque_, std::fmin(max_torque_, user_offset_));
+    torque_cmd_ = live ? scale_.to_permille(off) : 0;
+    put_le(&f.data[2], static_cast<std::uint32_t>(target_counts_), 4);
+    put_le(&f.data[6], static_cast<std::uint16_t>(torque_cmd_), 2);
+  } else {
+    if (!live) user_torque_ = 0;
+    const double t = std::fmax(-max_torque_, std::fmin(max_torque_, user_torque_));
+    torque_cmd_ = live ? scale_.to_permille(t) : 0;
+    target_counts_ = fb_.position_counts;
+    put_le(&f.data[2], static_cast<std::uint16_t>(torque_cmd_), 2);
+  }
+  cw_ = cw;
+  return f;
+}
+
+}  // namespace lindelta::canopen
