@@ -1,0 +1,207 @@
+// config/lindelta.yaml → ControllerConfig + the drive half of the Robot.
+// The schema is the annotated config/lindelta.yaml; every key is checked here.
+#include <yaml-cpp/yaml.h>
+
+#include <array>
+#include <filesystem>
+#include <string>
+
+#include "lindelta/config/load.hpp"
+#include "read_text.hpp"
+#include "urdf_model.hpp"
+#include "yaml_reader.hpp"
+
+namespace lindelta {
+namespace {
+
+using config_detail::fail_at;
+using config_detail::Map;
+using config_detail::non_negative;
+using config_detail::num;
+using config_detail::positive;
+using config_detail::Range;
+
+constexpr std::size_t kMaxYamlBytes = 1u << 20;
+
+// Axis fields that go to Robot::drive[i] and ControllerConfig::axis[i].
+void read_axis(const Map& a, Drive& drive, AxisConfig& axis) {
+  axis.node_id = static_cast<int>(a.integer("node_id", 1, 127));
+  drive.r = a.number("pulley_radius", positive(1.0));
+  const Map in = a.map("inertia", {"rotor", "coupling", "pulley"});
+  // Summed in this order so the reference values reproduce J_m bit for bit.
+  drive.J_m = in.number("rotor", non_negative(1.0)) + in.number("coupling", non_negative(1.0)) +
+              in.number("pulley", non_negative(1.0));
+  if (!(drive.J_m > 0)) a.fail("inertia", "rotor + coupling + pulley must be > 0 (got 0)");
+  if (a.has("friction")) {
+    const Map f = a.map("friction", {"coulomb", "viscous", "smoothing"});
+    drive.F_c = f.number_or("coulomb", non_negative(100.0), 0.0);
+    drive.F_v = f.number_or("viscous", non_negative(100.0), 0.0);
+    drive.w_c = f.number_or("smoothing", positive(1e3), drive.w_c);
+  }
+  axis.counts_per_rev = a.number("counts_per_rev", Range{1, 4294967296.0});
+  const long long pol = a.integer("polarity", -1, 1);
+  if (pol == 0) a.fail("polarity", "must be 1 or -1 (got 0)");
+  axis.polarity = static_cast<int>(pol);
+  axis.home_offset = a.number("home_offset", Range{-100, 100});
+  axis.rated_torque = a.number("rated_torque", positive(1e4));
+  axis.max_torque = a.number("max_torque", positive(1e4));
+  if (axis.max_torque < axis.rated_torque)
+    a.fail("max_torque", "must be >= rated_torque " + num(axis.rated_torque) + " (got " +
+                             num(axis.max_torque) + ")");
+}
+
+Setup parse(const YAML::Node& root, const std::string& file) {
+  Setup setup;
+  Robot& robot = setup.robot;
+  ControllerConfig& cfg = setup.config;
+  cfg.config_path = file;
+  if (root.IsNull() || !root.IsDefined())
+    fail_at(file, root.Mark(), "", "empty: expected the keys robot, controller, limits, axes, bus");
+  const Map top(file, root, "", {"robot", "controller", "limits", "axes", "bus", "sim"});
+
+  // robot: the URDF and what URDF has no place for.
+  const Map r = top.map("robot", {"urdf", "payload", "singularity"});
+  const std::string urdf = r.string("urdf");
+  if (urdf.empty()) r.fail("urdf", "must name the URDF file (relative to this file's folder)");
+  namespace fs = std::filesystem;
+  fs::path urdf_path(urdf);
+  if (urdf_path.is_relative()) urdf_path = fs::path(file).parent_path() / urdf_path;
+  cfg.urdf_path = urdf_path.lexically_normal().string();
+  {
+    std::error_code ec;
+    if (!fs::is_regular_file(cfg.urdf_path, ec))
+      r.fail("urdf", "no such file '" + cfg.urdf_path + "' (the path is relative to the folder of " +
+                         file + ")");
+  }
+  const double payload = r.number("payload", non_negative(1e3));
+  const Map sing = r.map("singularity", {"min_transmission", "min_det_jx"});
+  SingularityLimits singular;
+  singular.min_transmission = sing.number("min_transmission", Range{0, 1, true, true});
+  singular.min_det_Jx = sing.number("min_det_jx", Range{0, 1, true, true});
+
+  const Map c = top.map("controller", {"cycle_rate", "mode", "gains"});
+  cfg.cycle_rate = c.number("cycle_rate", positive(1e5));
+  const std::string mode = c.string("mode");
+  if (mode == "csp")
+    cfg.mode = DriveMode::Csp;
+  else if (mode == "cst")
+    cfg.mode = DriveMode::Cst;
+  else
+    c.fail("mode", "must be csp (cyclic synchronous position) or cst (cyclic synchronous torque), got '" +
+                       mode + "'");
+  const Map g = c.map("gains", {"kp", "kd"});
+  cfg.gains.kp = g.vec3("kp", positive(1e8));
+  cfg.gains.kd = g.vec3("kd", non_negative(1e5));
+
+  const Map l = top.map("limits", {"position", "velocity", "acceleration", "torque", "approach_speed"});
+  cfg.limits.max_velocity = l.number("velocity", positive(100));
+  cfg.limits.max_acceleration = l.number("acceleration", positive(1e4));
+  cfg.limits.max_torque = l.number("torque", positive(1e4));
+  cfg.limits.approach_speed = l.number("approach_speed", positive(100));
+
+  const std::vector<Map> axes =
+      top.maps("axes", 3, {"node_id", "pulley_radius", "inertia", "friction", "counts_per_rev",
+                           "polarity", "home_offset", "rated_torque", "max_torque"});
+  for (std::size_t i = 0; i < 3; ++i) {
+    read_axis(axes[i], robot.drive[i], cfg.axis[i]);
+    for (std::size_t j = 0; j < i; ++j)
+      if (cfg.axis[j].node_id == cfg.axis[i].node_id)
+        axes[i].fail("node_id", "node id " + std::to_string(cfg.axis[i].node_id) +
+                                    " is already used by axes[" + std::to_string(j) + "]");
+    if (cfg.limits.max_torque > cfg.axis[i].max_torque)
+      l.fail("torque", "exceeds axes[" + std::to_string(i) + "].max_torque " +
+                           num(cfg.axis[i].max_torque) + " (got " + num(cfg.limits.max_torque) + ")");
+  }
+
+  const Map b = top.map("bus", {"interface", "bitrate", "sdo_timeout", "boot_timeout",
+                                "heartbeat_period", "heartbeat_timeout"});
+  cfg.bus.interface = b.string("interface");
+  if (cfg.bus.interface.empty() || cfg.bus.interface.size() > 15 ||
+      cfg.bus.interface.find_first_of("/ \t:") != std::string::npos)
+    b.fail("interface", "must be a network interface name of 1 to 15 characters without '/', ':' "
+                        "or spaces (got '" + cfg.bus.interface + "')");
+  cfg.bus.bitrate = static_cast<int>(b.integer("bitrate", 1, 1000000));
+  constexpr std::array<int, 8> rates{10000, 20000, 50000, 125000, 250000, 500000, 800000, 1000000};
+  if (std::find(rates.begin(), rates.end(), cfg.bus.bitrate) == rates.end())
+    b.fail("bitrate", "must be a CiA 301 bit rate (10000, 20000, 50000, 125000, 250000, 500000, "
+                      "800000 or 1000000), got " + std::to_string(cfg.bus.bitrate));
+  cfg.bus.sdo_timeout = b.number("sdo_timeout", positive(60));
+  cfg.bus.boot_timeout = b.number("boot_timeout", positive(600));
+  // 0x1017 and 0x1016 hold whole milliseconds in 16 bits.
+  const Range ms16{0.001, 65.535};
+  cfg.bus.heartbeat_period = b.number("heartbeat_period", ms16);
+  cfg.bus.heartbeat_timeout = b.number("heartbeat_timeout", ms16);
+  for (const char* k : {"heartbeat_period", "heartbeat_timeout"}) {
+    const double v = b.number(k, ms16) * 1000.0;
+    if (std::abs(v - std::round(v)) > 1e-6)
+      b.fail(k, "must be a whole number of milliseconds (got " + num(v / 1000.0) + " s)");
+  }
+  if (!(cfg.bus.heartbeat_timeout > cfg.bus.heartbeat_period))
+    b.fail("heartbeat_timeout", "must exceed heartbeat_period " + num(cfg.bus.heartbeat_period) +
+                                    " s, or every drive times out (got " +
+                                    num(cfg.bus.heartbeat_timeout) + " s)");
+
+  if (top.has("sim")) {
+    const Map s = top.map("sim", {"mass_mismatch", "friction", "friction_coulomb",
+                                  "friction_viscous", "torque_noise", "substeps", "seed"});
+    SimConfig& sim = cfg.sim;
+    sim.mass_mismatch = s.number_or("mass_mismatch", Range{-1, 1, true, false}, sim.mass_mismatch);
+    sim.friction = s.boolean_or("friction", sim.friction);
+    sim.friction_coulomb = s.number_or("friction_coulomb", non_negative(100), sim.friction_coulomb);
+    sim.friction_viscous = s.number_or("friction_viscous", non_negative(100), sim.friction_viscous);
+    sim.torque_noise = s.number_or("torque_noise", non_negative(100), sim.torque_noise);
+    sim.substeps = static_cast<int>(s.integer_or("substeps", 1, 1000, sim.substeps));
+    sim.seed = static_cast<unsigned>(s.integer_or("seed", 0, 4294967295LL, sim.seed));
+  }
+
+  // The geometry, then the checks that need both files.
+  const config_detail::UrdfModel model = config_detail::read_urdf_file(cfg.urdf_path);
+  const std::array<Drive, 3> drives = robot.drive;
+  robot = model.robot;
+  robot.drive = drives;
+  robot.m_load = payload;
+  robot.singular = singular;
+  for (std::size_t i = 0; i < 3; ++i)
+    if (cfg.limits.max_velocity > model.rail_velocity[i])
+      l.fail("velocity", "exceeds the <limit velocity> " + num(model.rail_velocity[i]) + " of rail_" +
+                             std::to_string(i + 1) + " in " + cfg.urdf_path + " (got " +
+                             num(cfg.limits.max_velocity) + ")");
+  if (l.has("position")) {
+    const std::vector<double> p = l.numbers("position", 2, config_detail::any_finite());
+    if (!(p[0] < p[1])) l.fail("position", "needs [lower, upper] with lower < upper");
+    for (std::size_t i = 0; i < 3; ++i) {
+      Chain& ch = robot.chain[i];
+      if (p[0] < ch.d_min || p[1] > ch.d_max)
+        l.fail("position", "[" + num(p[0]) + ", " + num(p[1]) + "] leaves the travel [" +
+                               num(ch.d_min) + ", " + num(ch.d_max) + "] of rail_" +
+                               std::to_string(i + 1) + " in " + cfg.urdf_path);
+      ch.d_min = p[0];
+      ch.d_max = p[1];
+    }
+  }
+  return setup;
+}
+
+}  // namespace
+
+Setup parse_setup(std::string_view yaml_text, const std::string& yaml_path) {
+  if (yaml_text.find('\0') != std::string_view::npos)
+    throw ConfigError(yaml_path, 0, "", "contains a NUL byte: not a YAML text file");
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(yaml_text));
+  } catch (const YAML::Exception& e) {
+    fail_at(yaml_path, e.mark, "YAML", "malformed: " + e.msg);
+  }
+  try {
+    return parse(root, yaml_path);
+  } catch (const YAML::Exception& e) {  // yaml-cpp on a node shape we did not foresee
+    fail_at(yaml_path, e.mark, "YAML", e.msg);
+  }
+}
+
+Setup load_setup(const std::string& yaml_path) {
+  return parse_setup(config_detail::read_text(yaml_path, kMaxYamlBytes), yaml_path);
+}
+
+}  // namespace lindelta
