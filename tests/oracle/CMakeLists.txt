@@ -1,0 +1,14 @@
+# lindelta against Pinocchio on the same robot (issue 6). Without Pinocchio the
+# test is still registered and reports SKIPPED with the reason.
+add_subdirectory(pinocchio ${CMAKE_CURRENT_BINARY_DIR}/pinocchio)
+if(LINDELTA_PINOCCHIO_FOUND)
+  lindelta_add_test(test_oracle_pinocchio
+    SOURCES test_oracle_pinocchio.cpp ${PROJECT_SOURCE_DIR}/bench/pinocchio/naive_dynamics.cpp
+    LIBS lindelta::model lindelta::trajectory lindelta_pinocchio_delta
+    LABELS "oracle;nosan")
+  target_include_directories(test_oracle_pinocchio PRIVATE ${PROJECT_SOURCE_DIR}/bench/pinocchio)
+else()
+  add_test(NAME oracle.pinocchio
+    COMMAND sh -c "echo 'SKIPPED: ${LINDELTA_PINOCCHIO_REASON}'; exit 77")
+  set_tests_properties(oracle.pinocchio PROPERTIES SKIP_RETURN_CODE 77 LABELS "oracle;nosan")
+endif()

@@ -1,0 +1,234 @@
+// lindelta's closed-form dynamics against an independent Pinocchio model of
+// the same robot (a kinematic tree plus loop closures, see pinocchio_delta.hpp).
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+
+#include <algorithm>
+#include <cstdio>
+#include <random>
+#include <string>
+
+#include "lindelta/dynamics.hpp"
+#include "lindelta/kinematics.hpp"
+#include "lindelta/robot.hpp"
+#include "lindelta/trajectory.hpp"
+#include "naive_dynamics.hpp"
+#include "pinocchio_delta.hpp"
+
+namespace lindelta {
+namespace {
+
+using oracle::PinocchioDelta;
+constexpr double kTol = 1e-9;  // relative
+
+template <class A, class B>
+double rel_err(const A& got, const B& want) {
+  return (got - want).cwiseAbs().maxCoeff() / std::max(want.cwiseAbs().maxCoeff(), 1e-12);
+}
+
+// Worst relative errors seen by one comparison run, printed for the record.
+struct Worst {
+  double tau = 0, M = 0, G = 0, c = 0, d = 0;
+  void print(const std::string& what) const {
+    std::printf("[ oracle ] %-28s max rel err: tau %.2e  M %.2e  G %.2e  c %.2e  d,dd,ddd %.2e\n",
+                what.c_str(), tau, M, G, c, d);
+  }
+};
+
+// One state: lindelta vs the oracle on τ, M, G, c and the joint motion.
+void compare(const Robot& robot, PinocchioDelta& pin, const Vec3& P, const Vec3& xd, const Vec3& xdd,
+             Worst& worst, const std::string& where) {
+  SCOPED_TRACE(where);
+  Data data;
+  ASSERT_EQ(inverse_dynamics(robot, data, P, xd, xdd), Status::Ok);
+  joint_terms(robot, data);
+
+  ASSERT_TRUE(pin.set_position(P));
+  EXPECT_LT(pin.closure_residual(), 1e-12);
+  const Vec3 tau = pin.torque(xd, xdd);
+  EXPECT_LT(pin.velocity_residual(), 1e-12);
+  EXPECT_LT(pin.acceleration_residual(), 1e-9);
+  const Vec3 ddd = pin.slider_acceleration();
+  const double ed = std::max({rel_err(data.d, pin.slider_position()), rel_err(data.dd, pin.slider_velocity()),
+                              rel_err(data.ddd, ddd)});
+  const Mat3 M = pin.mass_matrix();
+  pin.set_gravity(Vec3::Zero());
+  const Vec3 G_free = pin.torque(Vec3::Zero(), Vec3::Zero());  // must be 0
+  pin.set_gravity(robot.g);
+  const Vec3 G = pin.torque(Vec3::Zero(), Vec3::Zero());
+  const Vec3 c = tau - M * ddd - G;
+
+  const double scale = tau.cwiseAbs().maxCoeff() + (M * ddd).cwiseAbs().maxCoeff();
+  const double et = rel_err(data.tau, tau), eM = rel_err(data.M, M), eG = rel_err(data.G, G),
+               ec = (data.c - c).cwiseAbs().maxCoeff() / scale;
+  EXPECT_LT(et, kTol) << "lindelta tau " << data.tau.transpose() << "\n  oracle tau " << tau.transpose();
+  EXPECT_LT(eM, kTol) << "lindelta M\n" << data.M << "\n  oracle M\n" << M;
+  EXPECT_LT(eG, kTol) << "lindelta G " << data.G.transpose() << "\n  oracle G " << G.transpose();
+  EXPECT_LT(ec, kTol) << "lindelta c " << data.c.transpose() << "\n  oracle c " << c.transpose();
+  EXPECT_LT(ed, kTol);
+  EXPECT_LT(G_free.cwiseAbs().maxCoeff(), 1e-12);
+  worst.tau = std::max(worst.tau, et);
+  worst.M = std::max(worst.M, eM);
+  worst.G = std::max(worst.G, eG);
+  worst.c = std::max(worst.c, ec);
+  worst.d = std::max(worst.d, ed);
+}
+
+// Random states where lindelta's kinematics is Ok (in travel, away from singularities).
+struct RandomStates {
+  std::mt19937_64 rng{20261213};
+  std::uniform_real_distribution<double> u{-1.0, 1.0};
+  bool next(const Robot& robot, Vec3& P, Vec3& xd, Vec3& xdd) {
+    for (int tries = 0; tries < 10000; ++tries) {
+      P = Vec3(0.3 * u(rng), 0.3 * u(rng), -0.95 + 0.25 * u(rng));
+      xd = Vec3(u(rng), u(rng), u(rng));               // up to 1 m/s per axis
+      xdd = 20.0 * Vec3(u(rng), u(rng), u(rng));       // up to 20 m/s² per axis
+      Data data;
+      if (kinematics(robot, data, P, xd, xdd) == Status::Ok) return true;
+    }
+    return false;
+  }
+};
+
+// The reference robot with every per-chain value perturbed: no symmetry to hide behind.
+Robot asymmetric_robot() {
+  Robot robot = reference_robot();
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 3; ++i) {
+    Chain& ch = robot.chain[i];
+    ch.f0 += 0.01 * Vec3(u(rng), u(rng), u(rng));
+    ch.s = (ch.s + 0.03 * Vec3(u(rng), u(rng), u(rng))).normalized();
+    ch.b += 0.005 * Vec3(u(rng), u(rng), u(rng));
+    ch.l *= 1.0 + 0.02 * u(rng);
+    ch.m_s *= 1.0 + 0.2 * u(rng);
+    ch.m_l *= 1.0 + 0.2 * u(rng);
+    robot.drive[i].r *= 1.0 + 0.1 * u(rng);
+    robot.drive[i].J_m *= 1.0 + 0.3 * u(rng);
+  }
+  robot.m_p *= 1.2;
+  robot.m_load = 0.05;
+  return robot;
+}
+
+TEST(OraclePinocchio, AgreesAlongPaperTrajectories) {
+  for (const char* name : {"spiral", "load-x", "load-y"}) {
+    const auto path = paper_trajectory(name);
+    ASSERT_TRUE(path.has_value()) << name;
+    Robot robot = reference_robot();
+    robot.m_load = path->payload;
+    PinocchioDelta pin(robot);
+    Worst worst;
+    constexpr int n = 50;
+    for (int k = 0; k < n; ++k) {
+      const double t = path->duration * k / (n - 1);
+      const TrajectoryPoint s = sample(*path, t);
+      compare(robot, pin, s.p, s.v, s.a, worst, std::string(name) + " t=" + std::to_string(t));
+    }
+    worst.print(std::string(name) + " (50 samples)");
+  }
+}
+
+TEST(OraclePinocchio, AgreesAtRandomStates) {
+  const Robot robot = reference_robot();
+  PinocchioDelta pin(robot);
+  RandomStates states;
+  Worst worst;
+  for (int k = 0; k < 200; ++k) {
+    Vec3 P, xd, xdd;
+    ASSERT_TRUE(states.next(robot, P, xd, xdd));
+    compare(robot, pin, P, xd, xdd, worst, "random state " + std::to_string(k));
+  }
+  worst.print("random (200 states)");
+}
+
+TEST(OraclePinocchio, AgreesOnAnAsymmetricRobot) {
+  const Robot robot = asymmetric_robot();
+  PinocchioDelta pin(robot);
+  RandomStates states;
+  Worst worst;
+  for (int k = 0; k < 100; ++k) {
+    Vec3 P, xd, xdd;
+    ASSERT_TRUE(states.next(robot, P, xd, xdd));
+    compare(robot, pin, P, xd, xdd, worst, "asymmetric state " + std::to_string(k));
+  }
+  worst.print("asymmetric (100 states)");
+}
+
+// The oracle's M (CRBA on the tree, projected on the closure null space) is the
+// same as its own τ(d̈ = e_k) − τ(0) without gravity at rest: the two oracle
+// routes agree with each other, not only with lindelta.
+TEST(OraclePinocchio, MassMatrixIsTheTorquePerSliderAcceleration) {
+  const Robot robot = reference_robot();
+  PinocchioDelta pin(robot);
+  pin.set_gravity(Vec3::Zero());
+  RandomStates states;
+  for (int k = 0; k < 20; ++k) {
+    Vec3 P, xd, xdd;
+    ASSERT_TRUE(states.next(robot, P, xd, xdd));
+    ASSERT_TRUE(pin.set_position(P));
+    const Mat3 M = pin.mass_matrix();
+    EXPECT_LT(rel_err(M, Mat3(M.transpose())), 1e-12);
+    Mat3 cols;
+    for (int j = 0; j < 3; ++j) cols.col(j) = pin.torque_joint(Vec3::Zero(), Vec3::Unit(j));
+    EXPECT_LT(rel_err(cols, M), kTol) << "CRBA route\n" << M << "\nRNEA columns\n" << cols;
+    EXPECT_EQ(M.llt().info(), Eigen::Success) << "M not positive definite";
+  }
+}
+
+// The comparison is sharp: a 1% error in one link mass, or a forgotten rotor
+// inertia, is many orders of magnitude above the tolerance.
+TEST(OraclePinocchio, DetectsAWrongModel) {
+  const Robot robot = reference_robot();
+  const auto path = paper_trajectory("spiral");
+  ASSERT_TRUE(path.has_value());
+  const TrajectoryPoint s = sample(*path, 0.7);
+  Data data;
+  ASSERT_EQ(inverse_dynamics(robot, data, s.p, s.v, s.a), Status::Ok);
+
+  Robot heavier = robot;
+  heavier.chain[1].m_l *= 1.01;
+  PinocchioDelta pin_heavier(heavier);
+  ASSERT_TRUE(pin_heavier.set_position(s.p));
+  EXPECT_GT(rel_err(data.tau, pin_heavier.torque(s.v, s.a)), 1e3 * kTol);
+
+  Robot no_rotor = robot;
+  for (auto& dr : no_rotor.drive) dr.J_m = 0;
+  PinocchioDelta pin_no_rotor(no_rotor);
+  ASSERT_TRUE(pin_no_rotor.set_position(s.p));
+  EXPECT_GT(rel_err(data.tau, pin_no_rotor.torque(s.v, s.a)), 1e3 * kTol);
+}
+
+TEST(OraclePinocchio, RejectsUnreachablePositions) {
+  PinocchioDelta pin(reference_robot());
+  EXPECT_FALSE(pin.set_position(Vec3(0, 0, -5.0)));
+  EXPECT_FALSE(pin.set_position(Vec3(0, 0, std::numeric_limits<double>::quiet_NaN())));
+  Robot bad = reference_robot();
+  bad.chain[2].s *= 2.0;
+  EXPECT_THROW(PinocchioDelta{bad}, std::invalid_argument);
+}
+
+// The benchmark's naive dynamic-size baseline computes the same torques.
+TEST(NaiveBaseline, AgreesWithLindelta) {
+  const Robot robot = asymmetric_robot();
+  const naive::NaiveRobot nr = naive::to_naive(robot);
+  RandomStates states;
+  double worst = 0;
+  for (int k = 0; k < 200; ++k) {
+    Vec3 P, xd, xdd;
+    ASSERT_TRUE(states.next(robot, P, xd, xdd));
+    Data data;
+    ASSERT_EQ(inverse_dynamics(robot, data, P, xd, xdd), Status::Ok);
+    const Eigen::VectorXd tau = naive::inverse_dynamics(nr, P, xd, xdd);
+    ASSERT_EQ(tau.size(), 3);
+    const double e = rel_err(Vec3(tau), data.tau);
+    EXPECT_LT(e, kTol) << "state " << k;
+    worst = std::max(worst, e);
+  }
+  std::printf("[ naive  ] random (200 states) max rel err tau %.2e\n", worst);
+  EXPECT_EQ(naive::inverse_dynamics(nr, Vec3(0, 0, -5.0), Vec3::Zero(), Vec3::Zero()).size(), 0);
+}
+
+}  // namespace
+}  // namespace lindelta

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Installs Pinocchio's C++ library from PyPI (pin==4.1.0 pulls libpinocchio,
+# coal, eigenpy, cmeel-boost) into a virtual environment under a build folder,
+# for the oracle test and the peer benchmark only; lindelta itself never links it.
+#
+#   tools/pinocchio/setup.sh BUILD_DIR
+#
+# On success prints the cmeel prefix (pass it as -DCMAKE_PREFIX_PATH) as the only
+# line on stdout and exits 0; quick when already installed. On failure explains
+# why on stderr, prints nothing on stdout and exits 1 (the oracle test then skips).
+set -uo pipefail
+version=4.1.0
+build=${1:?usage: tools/pinocchio/setup.sh BUILD_DIR}
+mkdir -p "$build" || exit 1
+venv=$(cd "$build" && pwd)/pinocchio-venv
+stamp=$venv/.lindelta-pin-$version
+
+prefix() {
+  "$venv/bin/python" - <<'PY'
+import glob, os, sys, sysconfig
+for root in {sysconfig.get_paths()["purelib"], sysconfig.get_paths()["platlib"]}:
+    p = os.path.join(root, "cmeel.prefix")
+    if glob.glob(os.path.join(p, "lib", "cmake", "pinocchio", "pinocchioConfig.cmake")):
+        print(p)
+        sys.exit(0)
+sys.exit(1)
+PY
+}
+
+if [ -f "$stamp" ] && p=$(prefix); then echo "$p"; exit 0; fi
+
+echo "pinocchio setup: installing pin==$version into $venv" >&2
+if ! { [ -x "$venv/bin/python" ] || python3 -m venv "$venv" >&2; }; then
+  echo "pinocchio setup: cannot create a virtual environment (python3-venv missing?)" >&2
+  exit 1
+fi
+if ! "$venv/bin/python" -m pip install --disable-pip-version-check -q "pin==$version" >&2; then
+  echo "pinocchio setup: pip install pin==$version failed (offline? no wheel for this platform?)" >&2
+  exit 1
+fi
+if ! p=$(prefix); then
+  echo "pinocchio setup: pin installed but no cmeel.prefix/lib/cmake/pinocchio found in $venv" >&2
+  exit 1
+fi
+touch "$stamp"
+echo "$p"
