@@ -1,0 +1,114 @@
+// A simulated CiA 402 servo drive on any can::Bus: an object dictionary with
+// the objects lindelta's master uses (0x1000, 0x1001, 0x1006, 0x1008, 0x1017,
+// 0x1018, 0x1400-0x1403, 0x1600-0x1603, 0x1800-0x1803, 0x1A00-0x1A03, 0x603F,
+// 0x6040/41, 0x6060/61, 0x6064, 0x6065, 0x606C, 0x6071, 0x6072, 0x6076, 0x6077,
+// 0x607A, 0x60B2, 0x60C2, 0x6502), an SDO server (expedited and segmented),
+// NMT with boot-up, heartbeat producer, EMCY on fault, PDOs as the master maps
+// them (RPDO latched at SYNC, synchronous TPDO sent at SYNC) and the power
+// state machine.
+//
+// Mechanics: torque(dt) is the torque the drive applies now (CSP: its own
+// position loop on the target interpolated over 0x60C2, plus torque offset
+// 0x60B2; CST: target torque 0x6071; quick stop / fault reaction: braking;
+// otherwise 0), clamped to 0x6072. A plant couples it by calling torque(dt) and
+// set_feedback(angle, velocity, torque) in motor units (rad, rad/s, N·m); for a
+// slider d on a pulley r with the master's AxisConfig: angle = polarity·(d −
+// home_offset)/r. step_motor(dt) uses a built-in single-inertia motor instead.
+//
+// Everything after construction is noexcept and allocation-free.
+#pragma once
+#include <cstdint>
+#include <memory>
+
+#include "lindelta/can/bus.hpp"
+#include "lindelta/canopen/cia402.hpp"
+#include "lindelta/canopen/objects.hpp"
+
+namespace lindelta::sim {
+
+struct DriveParams {
+  std::uint8_t node = 1;
+  double counts_per_rev = 131072;     // encoder
+  double rated_torque = 1.27;         // [N·m], 0x6076 (stored in mN·m)
+  double max_torque = 3.81;           // [N·m], initial 0x6072
+  double inertia = 2e-4;              // [kg·m²] built-in motor, and the plant the loop gains assume
+  double viscous = 0;                 // [N·m·s/rad] built-in motor friction
+  double coulomb = 0;                 // [N·m]
+  double bandwidth = 30;              // [Hz] CSP position loop
+  double damping = 1.0;               // CSP loop damping ratio
+  std::uint32_t supported_modes = 0x000003A5;  // PP, PV, HM, CSP, CSV, CST (0x6502)
+  can::Nanos boot_delay = std::chrono::milliseconds(20);  // NMT reset -> boot-up
+  std::uint32_t following_error_window = 20000;  // [counts] 0x6065
+  std::int16_t quick_stop_option = 2;  // 0x605A: 2 = stop, then switch on disabled
+};
+
+// What the drive latched and sent at the last SYNC (for tests).
+struct SyncRecord {
+  std::uint32_t count = 0;       // SYNCs processed while operational
+  bool rpdo_fresh = false;       // an RPDO arrived since the previous SYNC
+  std::uint16_t controlword = 0;
+  std::int32_t target_position = 0;
+  std::int16_t torque_offset = 0;
+  std::int16_t target_torque = 0;
+  std::uint16_t statusword = 0;  // as sent in the TPDO
+  std::int32_t position = 0;
+  std::int16_t torque = 0;
+  bool tpdo_sent = false;
+};
+
+class SimDrive {
+ public:
+  SimDrive(can::Bus& bus, const DriveParams& p);
+  ~SimDrive();
+  SimDrive(const SimDrive&) = delete;
+  SimDrive& operator=(const SimDrive&) = delete;
+
+  // Power on (as NMT reset node): boot-up message after boot_delay.
+  void power_on(can::Nanos now) noexcept;
+  // Drain this drive's bus (poll) and handle every frame, then tick().
+  void process(can::Nanos now) noexcept;
+  // For drives sharing one bus: hand each received frame to each drive, then tick each.
+  void handle(const can::Frame& f, can::Nanos now) noexcept;
+  void tick(can::Nanos now) noexcept;  // boot-up, heartbeat, late SDO answers, stop detection
+
+  double torque(double dt) noexcept;
+  void set_feedback(double angle, double velocity, double measured_torque) noexcept;
+  void step_motor(double dt, double load_torque = 0) noexcept;
+
+  // Observers.
+  std::uint8_t node() const noexcept;
+  canopen::Cia402State state() const noexcept;
+  canopen::NmtState nmt_state() const noexcept;  // Unknown while booting
+  std::uint16_t statusword() const noexcept;
+  std::int8_t mode() const noexcept;              // 0x6061
+  double angle() const noexcept;
+  double velocity() const noexcept;
+  double applied_torque() const noexcept;         // last torque(dt)
+  std::int32_t position_counts() const noexcept;
+  const SyncRecord& last_sync() const noexcept;
+  std::uint32_t emcy_sent() const noexcept;
+  std::uint32_t rpdos() const noexcept;           // RPDOs received
+  // Object dictionary access (as an SDO would; returns the abort code, 0 = ok).
+  std::uint32_t read(std::uint16_t index, std::uint8_t sub, std::uint32_t& value) noexcept;
+  std::uint32_t write(std::uint16_t index, std::uint8_t sub, std::uint32_t value) noexcept;
+
+  // Fault injection.
+  void inject_fault(std::uint16_t emcy_code, bool persistent = false) noexcept;  // persistent: reset does not clear it
+  void clear_fault_condition() noexcept;  // a persistent fault can now be reset
+  void set_heartbeat(bool on) noexcept;   // stop / resume the heartbeat producer
+  void set_boots(bool boots) noexcept;    // false: never sends boot-up after a reset
+  void set_silent(bool silent) noexcept;  // ignores every frame, sends nothing
+  void refuse_mode(std::int8_t mode) noexcept;        // 0x6060 writes of it abort 0x06090030
+  void set_mode_display_stuck(bool stuck) noexcept;   // accepts 0x6060 but 0x6061 keeps the old mode
+  void set_sdo_delay(can::Nanos delay) noexcept;      // answers SDO requests late
+  void inject_sdo_abort(std::uint16_t index, std::uint8_t sub, std::uint32_t code) noexcept;  // code 0 clears
+  void set_mapping_read_only(bool ro) noexcept;       // PDO mapping objects refuse writes (0x06010002)
+  void force_status_bits(std::uint16_t set, std::uint16_t clear) noexcept;  // e.g. bit 13 set, bit 12 clear
+  void set_short_tpdo(bool on) noexcept;              // sends its TPDO one byte short
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> p_;
+};
+
+}  // namespace lindelta::sim
