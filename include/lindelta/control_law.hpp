@@ -1,0 +1,40 @@
+// The two control laws of a cycle (noexcept, allocation-free).
+#pragma once
+#include "lindelta/controller_config.hpp"
+#include "lindelta/data.hpp"
+#include "lindelta/robot.hpp"
+#include "lindelta/torque_sample.hpp"
+
+namespace lindelta {
+
+// Per-axis torque clamp; returns true if any axis was clamped.
+bool clamp_torque(Vec3& tau, const Vec3& tau_max) noexcept;
+
+// CST: τ = M(d)(d̈_ref + Kd(ḋ_ref − ḋ) + Kp(d_ref − d)) + c(d, ḋ) + G(d) (+ friction),
+// from the measured d, ḋ (FK through `data`), clamped to ±tau_max.
+// On a non-Ok status (e.g. the measured state is inconsistent) `tau` is left zero.
+Status computed_torque(const Robot& robot, Data& data, const TorqueSample& ref, const Vec3& d,
+                       const Vec3& dd, const ControlGains& gains, const Vec3& tau_max, Vec3& tau,
+                       bool* clamped = nullptr) noexcept;
+
+// CSP: the drive follows d_ref with its own loop; the model adds the feedforward
+// torque offset τ(d_ref, ḋ_ref, d̈_ref), clamped to ±tau_max.
+Vec3 csp_feedforward(const TorqueSample& ref, const Vec3& tau_max, bool* clamped = nullptr) noexcept;
+
+// Joint velocity from positions only (no velocity PDO at 1 kHz): an α-β-γ
+// tracker (triple pole at the bandwidth), whose velocity estimate has no
+// steady-state lag at constant velocity or constant acceleration.
+class VelocityEstimator {
+ public:
+  VelocityEstimator(double dt, double bandwidth_hz) noexcept;
+  void reset(const Vec3& d, const Vec3& dd = Vec3::Zero()) noexcept;
+  void update(const Vec3& d_measured) noexcept;
+  const Vec3& position() const noexcept { return d_; }
+  const Vec3& velocity() const noexcept { return v_; }
+
+ private:
+  double dt_, alpha_, beta_, gamma_;
+  Vec3 d_ = Vec3::Zero(), v_ = Vec3::Zero(), a_ = Vec3::Zero();
+};
+
+}  // namespace lindelta

@@ -1,0 +1,105 @@
+#include "lindelta/motion_check.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "lindelta/torque_sample.hpp"
+
+namespace lindelta {
+
+std::string MotionViolation::message() const {
+  std::string where = chain >= 0 ? fmt::format(", chain {}", chain + 1) : "";
+  return fmt::format("commanded motion fails at t = {:.4f} s ({}){}: {}", t, segment, where, what);
+}
+
+namespace {
+
+const char* segment_of(const Motion& m, double t) {
+  return t < m.t_path() ? "approach" : (t < m.t_stop() ? "path" : "stop");
+}
+
+std::optional<MotionViolation> check_range(const Robot& robot, const Motion& motion, double rate,
+                                           const MotionLimits& limits, const Vec3& tau_max, double t0,
+                                           double t1, bool include_end = false) {
+  // The samples k / rate in [t0, t1) (or [t0, t1]), the same grid the run uses.
+  Data data;
+  TorqueSample s;
+  const long k0 = static_cast<long>(std::ceil(t0 * rate - 1e-9));
+  const long k1 = include_end ? static_cast<long>(std::floor(t1 * rate + 1e-9)) + 1
+                              : static_cast<long>(std::ceil(t1 * rate - 1e-9));
+  for (long k = k0; k < k1; ++k) {
+    const double t = static_cast<double>(k) / rate;
+    const Status st = evaluate(robot, data, sample(motion, t), s);
+    MotionViolation v{t, data.chain, "", segment_of(motion, t)};
+    if (st != Status::Ok) {
+      v.what = std::string(to_string(st));
+      if (st == Status::OutOfTravel && data.chain >= 0)
+        v.what += fmt::format(" (d = {:.4f} m, travel [{}, {}] m)", data.d[data.chain],
+                              robot.chain[data.chain].d_min, robot.chain[data.chain].d_max);
+      if (st == Status::Singular)
+        v.what += fmt::format(" (min e·s = {:.3f}, limit {}; |det Jx| = {:.4f}, limit {})",
+                              data.margins.min_transmission, robot.singular.min_transmission,
+                              data.margins.det_Jx, robot.singular.min_det_Jx);
+      return v;
+    }
+    for (int i = 0; i < 3; ++i) {
+      v.chain = i;
+      if (std::abs(s.dd[i]) > limits.max_velocity) {
+        v.what = fmt::format("slider speed {:.3f} m/s > limit {} m/s", std::abs(s.dd[i]), limits.max_velocity);
+        return v;
+      }
+      if (std::abs(s.ddd[i]) > limits.max_acceleration) {
+        v.what = fmt::format("slider acceleration {:.2f} m/s² > limit {} m/s²", std::abs(s.ddd[i]),
+                             limits.max_acceleration);
+        return v;
+      }
+      if (std::abs(s.tau[i]) > tau_max[i]) {
+        v.what = fmt::format("motor torque {:.3f} N·m > limit {} N·m", std::abs(s.tau[i]), tau_max[i]);
+        return v;
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<MotionViolation> check_motion(const Robot& robot, const Motion& motion, double rate,
+                                            const MotionLimits& limits, const Vec3& tau_max) {
+  return check_range(robot, motion, rate, limits, tau_max, 0.0, motion.t_end(), true);
+}
+
+Motion plan_motion(const Robot& robot, const Vec3& start, const SpiralPath& path, double duration,
+                   double rate, const MotionLimits& limits, const Vec3& tau_max) {
+  if (!start.allFinite()) throw MotionError({0, -1, "start pose is not finite", "approach"});
+  Motion m;
+  m.path = path;
+  m.path_duration = duration;
+  TrajectoryPoint rest;
+  rest.p = start;
+  const TrajectoryPoint first = sample(path, 0.0), last = sample(path, duration);
+  // A rest-to-rest quintic peaks at 1.875× its mean speed; if a limit is still
+  // exceeded (entering the path at speed), take longer.
+  const double dist = (first.p - start).norm();
+  double T = std::max(1.0, 1.875 * dist / limits.approach_speed);
+  std::optional<MotionViolation> v;
+  for (int attempt = 0; attempt < 6; ++attempt, T *= 1.5) {
+    m.approach = make_quintic(rest, first, T);
+    v = check_range(robot, m, rate, limits, tau_max, 0.0, m.t_path());
+    if (!v) break;
+    if (v->what.find("limit") == std::string::npos) break;  // not a matter of time: unreachable etc.
+  }
+  if (v) throw MotionError(*v);
+  v = check_range(robot, m, rate, limits, tau_max, m.t_path(), m.t_stop());
+  if (v) throw MotionError(*v);
+  // The shortest stop that respects every limit (longer stops travel further).
+  for (double Ts = 0.1; Ts <= 2.0 + 1e-9; Ts += 0.05) {
+    m.stop = make_stop(last, Ts);
+    v = check_range(robot, m, rate, limits, tau_max, m.t_stop(), m.t_end(), true);
+    if (!v) return m;
+  }
+  throw MotionError(*v);
+}
+
+}  // namespace lindelta

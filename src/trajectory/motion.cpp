@@ -1,0 +1,52 @@
+#include "lindelta/motion.hpp"
+
+#include <algorithm>
+
+namespace lindelta {
+
+Quintic make_quintic(const TrajectoryPoint& from, const TrajectoryPoint& to, double T) noexcept {
+  // Boundary conditions p, v, a at 0 and T; closed form of the 6×6 solve.
+  Quintic q;
+  q.T = T;
+  const double T2 = T * T, T3 = T2 * T, T4 = T3 * T, T5 = T4 * T;
+  const Vec3 dp = to.p - from.p;
+  q.c[0] = from.p;
+  q.c[1] = from.v;
+  q.c[2] = 0.5 * from.a;
+  q.c[3] = (20 * dp - (8 * to.v + 12 * from.v) * T - (3 * from.a - to.a) * T2) / (2 * T3);
+  q.c[4] = (-30 * dp + (14 * to.v + 16 * from.v) * T + (3 * from.a - 2 * to.a) * T2) / (2 * T4);
+  q.c[5] = (12 * dp - 6 * (to.v + from.v) * T + (to.a - from.a) * T2) / (2 * T5);
+  return q;
+}
+
+TrajectoryPoint sample(const Quintic& q, double t) noexcept {
+  const double s = std::clamp(t, 0.0, q.T);
+  TrajectoryPoint pt;
+  pt.t = t;
+  const auto& c = q.c;
+  pt.p = c[0] + s * (c[1] + s * (c[2] + s * (c[3] + s * (c[4] + s * c[5]))));
+  pt.v = c[1] + s * (2 * c[2] + s * (3 * c[3] + s * (4 * c[4] + s * 5 * c[5])));
+  pt.a = 2 * c[2] + s * (6 * c[3] + s * (12 * c[4] + s * 20 * c[5]));
+  return pt;
+}
+
+Quintic make_stop(const TrajectoryPoint& end, double T) noexcept {
+  TrajectoryPoint rest;
+  rest.p = end.p + 0.5 * T * end.v;
+  return make_quintic(end, rest, T);
+}
+
+TrajectoryPoint sample(const Motion& m, double t) noexcept {
+  TrajectoryPoint pt;
+  if (t < m.t_path()) {
+    pt = sample(m.approach, t);
+  } else if (t < m.t_stop()) {
+    pt = sample(m.path, t - m.t_path());
+  } else {
+    pt = sample(m.stop, t - m.t_stop());
+  }
+  pt.t = t;
+  return pt;
+}
+
+}  // namespace lindelta

@@ -1,0 +1,108 @@
+// The commanded motion: quintic joins, limits checked before anything moves.
+#include <gtest/gtest.h>
+
+#include "lindelta/motion_check.hpp"
+#include "lindelta/torque_sample.hpp"
+
+using namespace lindelta;
+
+namespace {
+
+TEST(Quintic, MeetsBothBoundaryStatesAndItsDerivativesAreConsistent) {
+  TrajectoryPoint a, b;
+  a.p = Vec3(0.1, -0.2, -0.9);
+  a.v = Vec3(0.3, 0, -0.1);
+  a.a = Vec3(-2, 1, 0);
+  b.p = Vec3(-0.05, 0.02, -0.95);
+  b.v = Vec3(-0.1, 0.2, 0);
+  b.a = Vec3(3, 0, -1);
+  const Quintic q = make_quintic(a, b, 0.7);
+  const TrajectoryPoint s0 = sample(q, 0.0), s1 = sample(q, 0.7);
+  EXPECT_LT((s0.p - a.p).norm() + (s0.v - a.v).norm() + (s0.a - a.a).norm(), 1e-14);
+  EXPECT_LT((s1.p - b.p).norm() + (s1.v - b.v).norm() + (s1.a - b.a).norm(), 1e-12);
+  const double h = 1e-6;
+  for (double t = 0.05; t < 0.7; t += 0.1) {
+    EXPECT_LT(((sample(q, t + h).p - sample(q, t - h).p) / (2 * h) - sample(q, t).v).norm(), 1e-8);
+    EXPECT_LT(((sample(q, t + h).v - sample(q, t - h).v) / (2 * h) - sample(q, t).a).norm(), 1e-7);
+  }
+}
+
+class PlannedMotion : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(PlannedMotion, StartsAndEndsAtRestAndJoinsThePathSmoothly) {
+  const SpiralPath path = *paper_trajectory(GetParam());
+  Robot robot = reference_robot();
+  robot.m_load = path.payload;
+  const MotionLimits limits;
+  const Vec3 tau_max = Vec3::Constant(1.91);
+  const Vec3 home(0.02, -0.01, -0.90);
+  const Motion m = plan_motion(robot, home, path, path.duration, 1000.0, limits, tau_max);
+  EXPECT_FALSE(check_motion(robot, m, 1000.0, limits, tau_max));
+  const TrajectoryPoint start = sample(m, 0.0), end = sample(m, m.t_end());
+  EXPECT_LT((start.p - home).norm(), 1e-14);
+  EXPECT_LT(start.v.norm() + start.a.norm(), 1e-14);
+  EXPECT_LT(end.v.norm() + end.a.norm(), 1e-9);
+  for (double tj : {m.t_path(), m.t_stop()}) {  // no jump in p, v or a at the joins
+    const TrajectoryPoint before = sample(m, tj - 1e-9), after = sample(m, tj);
+    EXPECT_LT((after.p - before.p).norm(), 1e-8);
+    EXPECT_LT((after.v - before.v).norm(), 1e-7);
+    EXPECT_LT((after.a - before.a).norm(), 1e-5);
+  }
+  // The path part is the paper's path itself, time-shifted.
+  for (double t = 0; t < path.duration; t += 0.1)
+    EXPECT_LT((sample(m, m.t_path() + t).p - sample(path, t).p).norm(), 1e-12);
+}
+
+INSTANTIATE_TEST_SUITE_P(PaperPaths, PlannedMotion, ::testing::Values("spiral", "load-x", "load-y"));
+
+TEST(PlanMotion, RefusesAPathThatLeavesTheWorkspaceNamingTimeAndChain) {
+  SpiralPath wide = *paper_trajectory("load-x");
+  wide.rho_x = -0.4;  // sweeps out to 0.8 m: past what the links reach
+  const Robot robot = reference_robot();
+  try {
+    plan_motion(robot, Vec3(0, 0, -0.98), wide, wide.duration, 1000.0, MotionLimits{}, Vec3::Constant(100));
+    FAIL() << "a path out of the workspace was accepted";
+  } catch (const MotionError& e) {
+    EXPECT_EQ(e.violation.segment, "path");
+    EXPECT_GE(e.violation.chain, 0);
+    EXPECT_GT(e.violation.t, 1.0);  // after the approach (at least 1 s)
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("chain"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("t = "), std::string::npos) << msg;
+  }
+}
+
+TEST(PlanMotion, RefusesAPathOverTheTorqueLimitNamingTheLimit) {
+  const SpiralPath path = *paper_trajectory("load-x");
+  Robot robot = reference_robot();
+  robot.m_load = path.payload;
+  try {
+    plan_motion(robot, Vec3(0, 0, -0.98), path, path.duration, 1000.0, MotionLimits{}, Vec3::Constant(0.8));
+    FAIL() << "a path needing 1.3 N·m was accepted with a 0.8 N·m limit";
+  } catch (const MotionError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("motor torque"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("limit 0.8"), std::string::npos) << msg;
+    EXPECT_EQ(e.violation.chain, 0);  // motor 1 carries the load-x peak
+  }
+}
+
+TEST(PlanMotion, RefusesASliderSpeedOverTheLimit) {
+  const SpiralPath path = *paper_trajectory("load-y");
+  MotionLimits slow;
+  slow.max_velocity = 0.5;  // load-y needs 0.71 m/s
+  try {
+    plan_motion(reference_robot(), Vec3(0, 0, -0.98), path, path.duration, 1000.0, slow, Vec3::Constant(5));
+    FAIL();
+  } catch (const MotionError& e) {
+    EXPECT_NE(std::string(e.what()).find("slider speed"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PlanMotion, RefusesAnUnreachableStart) {
+  EXPECT_THROW(plan_motion(reference_robot(), Vec3(0, 0, -0.5), *paper_trajectory("spiral"), 2.0, 1000.0,
+                           MotionLimits{}, Vec3::Constant(5)),
+               MotionError);
+}
+
+}  // namespace
