@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # build-guest.sh CACHE_DIR
-# Prepares what the vcan guest boots: the Debian kernel (vmlinuz) and an
+# Prepares what the vcan guest boots: the Debian kernel (vmlinuz, and its
+# uncompressed vmlinux, which qemu boots faster) and an
 # initramfs holding busybox-static, the virtio/9p/CAN modules and
 # guest-init.sh as /init. Everything is cached in CACHE_DIR, so a second call
 # only checks and prints. On success prints two lines: the kernel path and the
@@ -24,6 +25,8 @@ cannot() { echo "$*" >&2; exit 3; }
 # Modules the guest needs beyond the built-in kernel; their dependencies are
 # resolved from each .ko's own modinfo "depends=" field.
 wanted_modules=(virtio_pci 9pnet_virtio 9p can_raw vcan)
+# Bumped when what an unpacked kernel folder holds changes: older ones are redone.
+format=3
 
 as_root() {
   if [ "$(id -u)" -eq 0 ]; then "$@"
@@ -36,10 +39,12 @@ kernel_package_name() {
     awk '$1 == "Depends:" && $2 ~ /^linux-image-[0-9].*-amd64$/ { print $2; exit }'
 }
 
+is_complete() { [ "$(cat "$1/complete" 2>/dev/null)" = "$format" ]; }
+
 newest_cached_kernel() {
   local d best=""
   for d in "$cache"/linux-image-*/; do
-    [ -f "$d/complete" ] && best=$(printf '%s\n%s\n' "$best" "$(basename "$d")" | sort -V | tail -1)
+    is_complete "$d" && best=$(printf '%s\n%s\n' "$best" "$(basename "$d")" | sort -V | tail -1)
   done
   printf '%s' "$best" | tr -d '\n'
 }
@@ -84,12 +89,22 @@ unpack_kernel_into() {
 
   rm -rf "$dest.new"; mkdir -p "$dest.new/modules"
   cp "$vmlinuz" "$dest.new/vmlinuz"
+  # Unpacking bzImage's xz payload takes TCG ~6 s per boot; qemu boots the
+  # uncompressed ELF directly (PVH entry), so keep that too where possible.
+  local off
+  if grep -q '^CONFIG_PVH=y' "$work"/root/boot/config-* 2>/dev/null && command -v xz >/dev/null &&
+     off=$(LC_ALL=C grep -obUaP '\xfd7zXZ\x00' "$vmlinuz" | head -1 | cut -d: -f1) && [ -n "$off" ] &&
+     xz -dc --single-stream < <(tail -c +$((off + 1)) "$vmlinuz") > "$dest.new/vmlinux" 2>/dev/null &&
+     [ "$(head -c 4 "$dest.new/vmlinux" | od -An -tx1 | tr -d ' ')" = 7f454c46 ]; then :
+  else
+    rm -f "$dest.new/vmlinux"; say "no uncompressed kernel (needs xz and CONFIG_PVH): booting the slower bzImage"
+  fi
   for m in "${order[@]}"; do
     cp "${path_of[$m]}" "$dest.new/modules/$m.ko"
     echo "$m.ko" >> "$dest.new/modules.load"
   done
   basename "$deb" > "$dest.new/package"
-  touch "$dest.new/complete"
+  echo "$format" > "$dest.new/complete"
   rm -rf "$dest"; mv "$dest.new" "$dest"
   say "kernel $(basename "$vmlinuz"), modules: ${order[*]}"
 }
@@ -99,7 +114,7 @@ prepare_kernel() {
   if [ -n "${LINDELTA_VCAN_KERNEL_DEB:-}" ]; then
     [ -f "$LINDELTA_VCAN_KERNEL_DEB" ] || cannot "LINDELTA_VCAN_KERNEL_DEB=$LINDELTA_VCAN_KERNEL_DEB does not exist"
     name=$(dpkg-deb -f "$LINDELTA_VCAN_KERNEL_DEB" Package) || cannot "cannot read $LINDELTA_VCAN_KERNEL_DEB"
-    [ -f "$cache/$name/complete" ] || unpack_kernel "$LINDELTA_VCAN_KERNEL_DEB" "$name" || exit 1
+    is_complete "$cache/$name" || unpack_kernel "$LINDELTA_VCAN_KERNEL_DEB" "$name" || exit 1
     kernel_dir="$cache/$name"; return
   fi
 
@@ -112,7 +127,7 @@ prepare_kernel() {
       name=$(kernel_package_name || true)
     fi
   fi
-  if [ -n "$name" ] && [ -f "$cache/$name/complete" ]; then kernel_dir="$cache/$name"; return; fi
+  if [ -n "$name" ] && is_complete "$cache/$name"; then kernel_dir="$cache/$name"; return; fi
 
   if [ -n "$name" ]; then
     dl=$(mktemp -d "$cache/download.XXXXXX")
@@ -183,5 +198,5 @@ flock 9
 kernel_dir=""; initrd=""
 prepare_kernel
 prepare_initrd
-echo "$kernel_dir/vmlinuz"
+if [ -f "$kernel_dir/vmlinux" ]; then echo "$kernel_dir/vmlinux"; else echo "$kernel_dir/vmlinuz"; fi
 echo "$initrd"

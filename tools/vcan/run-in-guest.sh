@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# run-in-guest.sh [--rw DIR]... [--run-dir DIR] [--timeout SECONDS] -- COMMAND [ARGS...]
+# run-in-guest.sh [--rw DIR]... [--run-dir DIR] [--timeout SECONDS] [--guest KERNEL INITRD]
+#                 -- COMMAND [ARGS...]
 # Runs COMMAND on this machine's own files, but under a Debian kernel in a
 # qemu (TCG) guest that has a real vcan0 up: the host root is exported
 # read-only over 9p and the command runs in `chroot` there, with a fresh /tmp,
@@ -19,12 +20,13 @@
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 
-rw_dirs=(); run_dir=""; timeout_s=${LINDELTA_VCAN_TIMEOUT:-900}
+rw_dirs=(); run_dir=""; timeout_s=${LINDELTA_VCAN_TIMEOUT:-900}; vmlinuz=""; initrd=""
 while [ $# -gt 0 ]; do
   case $1 in
     --rw) rw_dirs+=("$(cd "$2" && pwd)"); shift 2 ;;
     --run-dir) run_dir=$2; shift 2 ;;
     --timeout) timeout_s=$2; shift 2 ;;
+    --guest) vmlinuz=$2; initrd=$3; shift 3 ;;  # kernel + initramfs from build-guest.sh
     --) shift; break ;;
     *) echo "run-in-guest.sh: unknown option $1 (the command comes after --)" >&2; exit 2 ;;
   esac
@@ -36,15 +38,17 @@ command -v "$qemu" >/dev/null || { echo "no $qemu (install the qemu-system-x86 p
 [ "$(uname -m)" = x86_64 ] || { echo "the guest is an amd64 Debian kernel; this host is $(uname -m)" >&2; exit 3; }
 cache=${LINDELTA_VCAN_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/lindelta-vcan}
 
-set +e
-guest=$("$here/build-guest.sh" "$cache")
-rc=$?
-set -e
-if [ $rc -ne 0 ]; then
-  [ $rc -eq 3 ] && exit 3
-  echo "run-in-guest.sh: preparing the guest failed (build-guest.sh exit $rc)" >&2; exit 4
+if [ -z "$vmlinuz" ]; then
+  set +e
+  guest=$("$here/build-guest.sh" "$cache")
+  rc=$?
+  set -e
+  if [ $rc -ne 0 ]; then
+    [ $rc -eq 3 ] && exit 3
+    echo "run-in-guest.sh: preparing the guest failed (build-guest.sh exit $rc)" >&2; exit 4
+  fi
+  vmlinuz=$(sed -n 1p <<<"$guest"); initrd=$(sed -n 2p <<<"$guest")
 fi
-vmlinuz=$(sed -n 1p <<<"$guest"); initrd=$(sed -n 2p <<<"$guest")
 
 own_run_dir=0
 if [ -z "$run_dir" ]; then run_dir=$(mktemp -d "${TMPDIR:-/tmp}/lindelta-vcan.XXXXXX"); own_run_dir=1; fi

@@ -72,20 +72,22 @@ command -v "${LINDELTA_VCAN_QEMU:-qemu-system-x86_64}" >/dev/null ||
   skip "no qemu-system-x86_64 (install qemu-system-x86; tools/setup.sh does)"
 [ "$(uname -m)" = x86_64 ] || skip "no vcan0 and the qemu guest needs an x86_64 host (this is $(uname -m))"
 cache=${LINDELTA_VCAN_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/lindelta-vcan}
+mkdir -p "$build/vcan-vm"
 set +e
-reason=$("$here/build-guest.sh" "$cache" 2>&1 >/dev/null)
+"$here/build-guest.sh" "$cache" > "$build/vcan-vm/guest" 2> "$build/vcan-vm/guest.log"
 rc=$?
 set -e
-[ $rc -eq 3 ] && skip "$(tail -1 <<<"$reason")"
-[ -n "$reason" ] && printf '%s\n' "$reason" >&2
+cat "$build/vcan-vm/guest.log" >&2
+[ $rc -eq 3 ] && skip "$(tail -1 "$build/vcan-vm/guest.log")"
 [ $rc -eq 0 ] || { echo "run-tests.sh: preparing the qemu guest failed (exit $rc)" >&2; exit 1; }
 
 # One guest per build folder at a time: ctest's own files there are shared.
-mkdir -p "$build/vcan-vm"
 exec 9> "$build/vcan-vm/lock"
 flock 9
 set +e
-"$here/run-in-guest.sh" --rw "$build" --run-dir "$build/vcan-vm/run" -- "${ctest_cmd[@]}"
+mapfile -t guest < "$build/vcan-vm/guest"
+"$here/run-in-guest.sh" --guest "${guest[0]}" "${guest[1]}" --rw "$build" --run-dir "$build/vcan-vm/run" \
+  -- "${ctest_cmd[@]}"
 rc=$?
 set -e
 cp "$build/vcan-vm/run/output.log" "$build/vcan-vm/output.log" 2>/dev/null || true
