@@ -1,6 +1,7 @@
 #include "read_text.hpp"
 
 #include <cerrno>
+#include <cmath>
 #include <charconv>
 #include <cstring>
 #include <filesystem>
@@ -34,8 +35,11 @@ std::string read_text(const std::string& path, std::size_t max_bytes) {
 }
 
 std::string num(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  char buf[400];
+  const double a = std::abs(v);
+  const bool plain = a == 0 || (a >= 1e-5 && a < 1e16);  // 100000, not 1e+05
+  const auto r = plain ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed)
+                       : std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
 }
 

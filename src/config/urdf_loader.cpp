@@ -6,8 +6,11 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <Eigen/Geometry>
+#include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <mutex>
 #include <string>
@@ -27,6 +30,12 @@ constexpr std::size_t kMaxUrdfBytes = 16u << 20;
 constexpr int kMaxXmlDepth = 256;  // TinyXML parses recursively: bound the stack
 
 std::string vec_str(const Vec3& v) { return num(v.x()) + " " + num(v.y()) + " " + num(v.z()); }
+
+std::string vec_g4(const Vec3& v) {  // 4 significant digits: computed values, not the user's
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.4g %.4g %.4g", v.x(), v.y(), v.z());
+  return buf;
+}
 
 // urdfdom reports through console_bridge; collect its errors for one parse
 // instead of letting them reach stderr (one clear message, ours).
@@ -112,7 +121,8 @@ class UrdfReader {
     return it == m.end() ? 0 : it->second;
   }
 
-  // TinyXML first: it knows the line of a syntax error, and of each element.
+  // TinyXML first: it knows the line of a syntax error and of each element,
+  // and it sees the numbers as written (urdfdom reads some malformed ones as 0).
   void index_lines(const std::string& xml) {
     TiXmlDocument doc;
     doc.Parse(xml.c_str());
@@ -124,9 +134,61 @@ class UrdfReader {
     for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
       const char* name = e->Attribute("name");
       if (!name) continue;
-      if (e->ValueStr() == "link") link_lines_.emplace(name, e->Row());
-      if (e->ValueStr() == "joint") joint_lines_.emplace(name, e->Row());
+      const bool is_link = e->ValueStr() == "link", is_joint = e->ValueStr() == "joint";
+      if (is_link) link_lines_.emplace(name, e->Row());
+      if (is_joint) joint_lines_.emplace(name, e->Row());
+      if (is_link || is_joint)
+        lint(*e, std::string(is_link ? "link '" : "joint '") + name + "'", 0);
     }
+  }
+
+  // Numeric attributes must be finite numbers; an <inertial> needs its <mass>
+  // and <inertia> (urdfdom would quietly take 0).
+  void lint(const TiXmlElement& e, const std::string& owner, int depth) const {
+    static const std::map<std::string, std::vector<std::string>> numeric = {
+        {"origin", {"xyz", "rpy"}},
+        {"axis", {"xyz"}},
+        {"mass", {"value"}},
+        {"inertia", {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}},
+        {"limit", {"lower", "upper", "effort", "velocity"}},
+        {"dynamics", {"damping", "friction"}},
+    };
+    if (depth > kMaxXmlDepth) return;
+    const std::string tag = e.ValueStr();
+    if (tag == "inertial") {
+      for (const char* child : {"mass", "inertia"})
+        if (!e.FirstChildElement(child))
+          fail(e.Row(), owner, std::string("<inertial> has no <") + child + ">" +
+                                   (std::string(child) == "mass" ? " (missing mass)" : ""));
+    }
+    const auto it = numeric.find(tag);
+    if (it != numeric.end()) {
+      for (const std::string& attr : it->second) {
+        const char* value = e.Attribute(attr.c_str());
+        if (!value) continue;
+        const std::string_view v(value);
+        std::size_t i = 0;
+        int count = 0;
+        while (i < v.size()) {
+          if (v[i] == ' ' || v[i] == '\t' || v[i] == '\n' || v[i] == '\r') { ++i; continue; }
+          std::size_t j = i;
+          while (j < v.size() && !(v[j] == ' ' || v[j] == '\t' || v[j] == '\n' || v[j] == '\r')) ++j;
+          double x = 0;
+          const auto r = std::from_chars(v.data() + i, v.data() + j, x);
+          if (r.ec != std::errc() || r.ptr != v.data() + j || !std::isfinite(x))
+            fail(e.Row(), owner, "<" + tag + " " + attr + "=\"" + std::string(v) + "\">: '" +
+                                     std::string(v.substr(i, j - i)) + "' is not a finite number");
+          ++count;
+          i = j;
+        }
+        const std::size_t want = (attr == "xyz" || attr == "rpy") ? 3 : 1;
+        if (static_cast<std::size_t>(count) != want)
+          fail(e.Row(), owner, "<" + tag + " " + attr + "=\"" + std::string(v) + "\">: needs " +
+                                   std::to_string(want) + (want == 1 ? " number" : " numbers"));
+      }
+    }
+    for (const TiXmlElement* c = e.FirstChildElement(); c; c = c->NextSiblingElement())
+      lint(*c, owner, depth + 1);
   }
 
   void parse(const std::string& xml) {
@@ -205,7 +267,7 @@ class UrdfReader {
       if (!I.allFinite()) fail_link(name, "inertia has a non-finite entry");
       const Vec3 ev = Eigen::SelfAdjointEigenSolver<Mat3>(I, Eigen::EigenvaluesOnly).eigenvalues();
       if (!(ev.minCoeff() > 0))
-        fail_link(name, "inertia is not positive definite (eigenvalues " + vec_str(ev) + ")");
+        fail_link(name, "inertia is not positive definite (eigenvalues " + vec_g4(ev) + ")");
       const urdf::Pose& o = in.origin;
       if (!Vec3(o.position.x, o.position.y, o.position.z).allFinite())
         fail_link(name, "inertial <origin> is not finite");
@@ -360,9 +422,20 @@ class UrdfReader {
     if (forward_kinematics(robot, data, d) == Status::Ok) return;
     std::string ls;
     for (const Chain& ch : robot.chain) ls += (ls.empty() ? "" : ", ") + num(ch.l);
-    fail(line_of(link_lines_, "link_1_tip"), "link lengths",
-         "the link lengths (" + ls + " m, from the link_i_tip frames) do not close the loops "
-         "with the rail and platform frames: at mid-travel d = (" + vec_str(d) +
+    // Point at the length that differs most from the median of the three.
+    std::array<double, 3> l{robot.chain[0].l, robot.chain[1].l, robot.chain[2].l};
+    std::array<double, 3> sorted = l;
+    std::sort(sorted.begin(), sorted.end());
+    int odd = 0;
+    for (int i = 1; i < 3; ++i)
+      if (std::abs(l[static_cast<std::size_t>(i)] - sorted[1]) >
+          std::abs(l[static_cast<std::size_t>(odd)] - sorted[1]))
+        odd = i;
+    const std::string tip = "link_" + std::to_string(odd + 1) + "_tip";
+    fail(line_of(joint_lines_, tip + "_joint") ? line_of(joint_lines_, tip + "_joint") : line_of(link_lines_, tip),
+         "link '" + tip + "'",
+         "link lengths " + ls + " m (from the link_i_tip frames) do not close the loops with the "
+         "rail and platform frames: at mid-travel d = (" + vec_str(d) +
              ") no platform position meets all three links below the sliders");
   }
 
