@@ -71,7 +71,10 @@ trap cleanup EXIT
   printf 'exec'; printf ' %q' "$@"; printf '\n'
 } > "$run_dir/cmd.sh"
 
-qemu_args=(-accel tcg -cpu max -smp "${LINDELTA_VCAN_SMP:-2}" -m "${LINDELTA_VCAN_MEM:-2048}"
+# One vCPU by default: on a 2-core host multi-threaded TCG with -smp 2 ran the
+# smoke tests about twice as slowly (LINDELTA_VCAN_SMP=2 to try it anyway).
+# -cpu max: the host's binaries may use instructions the default qemu64 lacks.
+qemu_args=(-accel tcg -cpu max -smp "${LINDELTA_VCAN_SMP:-1}" -m "${LINDELTA_VCAN_MEM:-2048}"
   -kernel "$vmlinuz" -initrd "$initrd"
   -append "console=ttyS0 quiet loglevel=3 panic=-1"
   -display none -serial stdio -monitor none -no-reboot -net none
@@ -103,6 +106,8 @@ if [ "$qemu_rc" -eq 124 ] || [ "$qemu_rc" -eq 137 ]; then
   echo "run-in-guest.sh: ERROR: the guest run was killed after the ${timeout_s}s timeout (LINDELTA_VCAN_TIMEOUT)" >&2
 elif [ -s "$run_dir/guest-error" ]; then
   echo "run-in-guest.sh: ERROR: $(cat "$run_dir/guest-error")" >&2
+elif grep -q 'LINDELTA-GUEST-ERROR' "$run_dir/console.log"; then
+  echo "run-in-guest.sh: ERROR: $(grep 'LINDELTA-GUEST-ERROR' "$run_dir/console.log" | tail -1)" >&2
 elif grep -q 'LINDELTA-GUEST-STATUS: [0-9]' "$run_dir/console.log"; then
   exit "$(sed -n 's/.*LINDELTA-GUEST-STATUS: \([0-9]*\).*/\1/p' "$run_dir/console.log" | tail -1)"
 else
