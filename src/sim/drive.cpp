@@ -148,6 +148,10 @@ struct SimDrive::Impl {
       add(static_cast<std::uint16_t>(od::tpdo_comm + k), 5, 2, Rw, 0);
       PdoMapping rm, tm;
       if (k == 0) { rm.entry[0] = {od::controlword, 0, 16}; rm.count = 1; tm.entry[0] = {od::statusword, 0, 16}; tm.count = 1; }
+      if (k == 0 && (prm.fixed_mapping == mode_csp || prm.fixed_mapping == mode_cst)) {
+        rm = default_rpdo(prm.fixed_mapping == mode_csp ? DriveMode::Csp : DriveMode::Cst);
+        tm = default_tpdo();
+      }
       if (k == 1) {
         rm.entry[0] = {od::controlword, 0, 16}; rm.entry[1] = {od::modes_of_operation, 0, 8}; rm.count = 2;
         tm.entry[0] = {od::statusword, 0, 16}; tm.entry[1] = {od::modes_display, 0, 8}; tm.count = 2;

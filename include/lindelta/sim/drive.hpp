@@ -40,6 +40,9 @@ struct DriveParams {
   can::Nanos boot_delay = std::chrono::milliseconds(20);  // NMT reset -> boot-up
   std::uint32_t following_error_window = 20000;  // [counts] 0x6065
   std::int16_t quick_stop_option = 2;  // 0x605A: 2 = stop, then switch on disabled
+  // Factory PDO mapping: 0 = a typical drive's (RPDO1 controlword, TPDO1 statusword, ...);
+  // 8 or 10 = RPDO1/TPDO1 already hold lindelta's CSP or CST mapping (with set_mapping_read_only).
+  int fixed_mapping = 0;
 };
 
 // What the drive latched and sent at the last SYNC (for tests).

@@ -1,0 +1,11 @@
+lindelta_add_test(canopen_protocol_test
+  SOURCES cia402_test.cpp sdo_client_test.cpp text_test.cpp bus_budget_test.cpp units_test.cpp
+  LIBS lindelta::canopen lindelta::sim)
+lindelta_add_test(canopen_master_test
+  SOURCES master_test.cpp master_faults_test.cpp
+  LIBS lindelta::canopen lindelta::sim)
+# Counts heap allocations by replacing malloc and operator new: not under ASan.
+lindelta_add_test(canopen_alloc_test
+  SOURCES alloc_test.cpp
+  LIBS lindelta::canopen lindelta::sim
+  LABELS nosan)

@@ -1,0 +1,341 @@
+// Unhappy paths of the master, each against a simulated drive told to misbehave.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "lindelta/canopen/sdo_abort.hpp"
+#include "rig.hpp"
+
+using namespace lindelta;
+using namespace lindelta::canopen;
+using namespace std::chrono_literals;
+using lindelta::test::Rig;
+using lindelta::test::rig_config;
+
+namespace {
+
+std::string configure_error(Rig& rig) {
+  try {
+    rig.master->configure();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+::testing::AssertionResult contains(const std::string& s, const std::string& part) {
+  if (s.find(part) != std::string::npos) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "'" << s << "' does not contain '" << part << "'";
+}
+
+}  // namespace
+
+TEST(MasterFaults, SdoAbortNamesNodeObjectAndMeaning) {
+  Rig rig(rig_config(DriveMode::Csp));
+  rig.drive(1).inject_sdo_abort(0x6076, 0, abort_code::no_object);
+  const std::string e = configure_error(rig);
+  EXPECT_TRUE(contains(e, "node 2"));
+  EXPECT_TRUE(contains(e, "0x6076:00"));
+  EXPECT_TRUE(contains(e, "motor rated torque"));
+  EXPECT_TRUE(contains(e, "0x06020000"));
+  EXPECT_TRUE(contains(e, "object does not exist"));
+}
+
+TEST(MasterFaults, SdoTimeoutAfterTheConfiguredTime) {
+  Rig rig(rig_config(DriveMode::Csp));
+  rig.drive(2).set_sdo_delay(800ms);  // later than the 500 ms default
+  const can::Nanos t0 = rig.hub.now();
+  const std::string e = configure_error(rig);
+  EXPECT_TRUE(contains(e, "node 3"));
+  EXPECT_TRUE(contains(e, "0x1000:00"));
+  EXPECT_TRUE(contains(e, "no SDO answer within 500 ms"));
+  EXPECT_GE(rig.hub.now() - t0, 500ms);
+}
+
+TEST(MasterFaults, LateSdoAnswersWithinTheTimeoutAreFine) {
+  Rig rig(rig_config(DriveMode::Csp));
+  rig.drive(0).set_sdo_delay(120ms);  // ros2_canopen #194: drives do answer this late
+  EXPECT_NO_THROW(rig.bring_up());
+}
+
+TEST(MasterFaults, NodeThatNeverBoots) {
+  Rig rig(rig_config(DriveMode::Csp));
+  rig.drive(2).set_boots(false);
+  const can::Nanos t0 = rig.hub.now();
+  const std::string e = configure_error(rig);
+  EXPECT_TRUE(contains(e, "node 3: no boot-up message within 5.0 s"));
+  EXPECT_GE(rig.hub.now() - t0, 5s);
+}
+
+TEST(MasterFaults, RefusedModeIsNamed) {
+  Rig rig(rig_config(DriveMode::Csp));
+  rig.drive(0).refuse_mode(8);
+  const std::string e = configure_error(rig);
+  EXPECT_TRUE(contains(e, "node 1: drive refused mode CSP (8)"));
+  EXPECT_TRUE(contains(e, "0x06090030"));
+}
+
+TEST(MasterFaults, UnsupportedModeCheckedAgainst6502) {
+  auto params = std::vector<sim::DriveParams>{test::rig_drive(1), test::rig_drive(2), test::rig_drive(3)};
+  params[1].supported_modes = supported_mode_bit(mode_csp);
+  Rig rig(rig_config(DriveMode::Cst), params);
+  const std::string e = configure_error(rig);
+  EXPECT_TRUE(contains(e, "node 2: drive does not support CST (10)"));
+  EXPECT_TRUE(contains(e, "0x6502"));
+}
+
+TEST(MasterFaults, ModeNotConfirmedBy6061) {
+  Rig rig(rig_config(DriveMode::Csp));
+  rig.drive(1).set_mode_display_stuck(true);
+  const std::string e = configure_error(rig);
+  EXPECT_TRUE(contains(e, "node 2: mode CSP (8) not confirmed"));
+  EXPECT_TRUE(contains(e, "0x6061"));
+}
+
+TEST(MasterFaults, RatedTorqueMismatch) {
+  auto params = std::vector<sim::DriveParams>{test::rig_drive(1), test::rig_drive(2), test::rig_drive(3)};
+  params[0].rated_torque = 2.39;
+  Rig rig(rig_config(DriveMode::Csp), params);
+  const std::string e = configure_error(rig);
+  EXPECT_TRUE(contains(e, "node 1: 0x6076 motor rated torque is 2.390 N·m but the configuration says 1.270 N·m"));
+}
+
+TEST(MasterFaults, ReadOnlyMappingToleratedWhenItIsTheRightOne) {
+  std::vector<sim::DriveParams> params;
+  for (int i = 1; i <= 3; ++i) {
+    params.push_back(test::rig_drive(i));
+    params.back().fixed_mapping = 8;  // factory mapping = lindelta's CSP mapping
+  }
+  Rig rig(rig_config(DriveMode::Csp), params);
+  for (int i = 0; i < 3; ++i) rig.drive(i).set_mapping_read_only(true);
+  EXPECT_NO_THROW(rig.bring_up());
+  EXPECT_GE(rig.enable_all(), 0);
+}
+
+TEST(MasterFaults, ReadOnlyMappingThatDiffersIsRefused) {
+  Rig rig(rig_config(DriveMode::Csp));
+  rig.drive(0).set_mapping_read_only(true);  // still the drive's default mapping
+  const std::string e = configure_error(rig);
+  EXPECT_TRUE(contains(e, "node 1: RPDO1 mapping 0x1600 is read-only and holds 0x6040:00/16 instead of"));
+}
+
+TEST(MasterFaults, FullTransmitBufferIsRetried) {
+  Rig rig(rig_config(DriveMode::Csp));
+  rig.master_ep.fail_next_sends(5);
+  EXPECT_NO_THROW(rig.bring_up());
+  ASSERT_GE(rig.enable_all(), 0);
+  rig.master_ep.fail_next_sends(2);
+  rig.cycle();
+  EXPECT_EQ(rig.master->stats().tx_full, 2u);
+  rig.cycle();
+  rig.cycle();
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(rig.proxy(i).enabled());
+}
+
+TEST(MasterFaults, HeartbeatLostMidRun) {
+  Rig rig(rig_config(DriveMode::Csp));
+  rig.bring_up();
+  ASSERT_GE(rig.enable_all(), 0);
+  for (int k = 0; k < 200; ++k) rig.cycle();
+  ASSERT_TRUE(rig.master->healthy()) << rig.master->reason();
+  rig.drive(1).set_heartbeat(false);
+  int lost_at = -1;
+  for (int k = 0; k < 400 && lost_at < 0; ++k) {
+    rig.cycle();
+    if (rig.proxy(1).health().heartbeat_lost) lost_at = k;
+  }
+  // Consumer time 150 ms: flagged after 150..200 ms (the last heartbeat came up to 50 ms before).
+  EXPECT_GE(lost_at, 100);
+  EXPECT_LE(lost_at, 160);
+  EXPECT_FALSE(rig.master->healthy());
+  EXPECT_TRUE(contains(rig.master->reason(), "node 2: heartbeat lost"));
+  EXPECT_TRUE(rig.proxy(0).healthy());
+  rig.drive(1).set_heartbeat(true);
+  for (int k = 0; k < 60; ++k) rig.cycle();
+  EXPECT_FALSE(rig.proxy(1).health().heartbeat_lost);
+  EXPECT_TRUE(rig.proxy(1).healthy()) << rig.proxy(1).reason();
+}
+
+TEST(MasterFaults, EmcyFaultAndFaultReset) {
+  Rig rig(rig_config(DriveMode::Csp));
+  rig.bring_up();
+  ASSERT_GE(rig.enable_all(), 0);
+  rig.drive(0).inject_fault(0x2310);
+  rig.cycle();  // EMCY; the drive brakes (fault reaction), then is in Fault
+  rig.cycle();  // TPDO: fault
+  rig.cycle();  // decoded
+  const auto& p = rig.proxy(0);
+  EXPECT_TRUE(p.health().emcy);
+  EXPECT_TRUE(p.health().fault);
+  EXPECT_EQ(p.last_emcy().code, 0x2310);
+  EXPECT_EQ(p.last_emcy().register_, 0x03);
+  EXPECT_TRUE(contains(p.reason(), "node 1: EMCY 0x2310 continuous over-current"));
+  EXPECT_EQ(p.state(), Cia402State::Fault);
+  EXPECT_EQ(p.goal(), Cia402Goal::Disabled);  // never re-enables on its own
+  EXPECT_TRUE(rig.proxy(1).healthy());
+  // Fault reset: bit 7 clear in one frame, then set: a real rising edge.
+  rig.proxy(0).request_fault_reset();
+  rig.cycle();
+  EXPECT_EQ(rig.drive(0).last_sync().controlword, 0x0000);
+  EXPECT_EQ(rig.drive(0).state(), Cia402State::Fault);
+  rig.cycle();
+  EXPECT_EQ(rig.drive(0).last_sync().controlword, 0x0080);
+  EXPECT_EQ(rig.drive(0).state(), Cia402State::SwitchOnDisabled);
+  for (int k = 0; k < 3; ++k) rig.cycle();
+  EXPECT_FALSE(rig.proxy(0).fault_reset_pending());
+  EXPECT_TRUE(rig.proxy(0).healthy()) << rig.proxy(0).reason();
+  EXPECT_EQ(rig.proxy(0).last_emcy().code, 0x0000);  // the drive's "error reset" EMCY
+  EXPECT_GE(rig.enable_all(), 0);
+}
+
+TEST(MasterFaults, FaultThatStaysMakesTheResetFail) {
+  Rig rig(rig_config(DriveMode::Csp));
+  rig.bring_up();
+  ASSERT_GE(rig.enable_all(), 0);
+  rig.drive(2).inject_fault(0x4310, true);
+  rig.cycle();
+  rig.cycle();
+  rig.proxy(2).request_fault_reset();
+  for (int k = 0; k < 600; ++k) rig.cycle();
+  EXPECT_TRUE(rig.proxy(2).health().reset_failed);
+  EXPECT_TRUE(contains(rig.proxy(2).reason(), "node 3: fault reset failed"));
+  EXPECT_TRUE(contains(rig.proxy(2).reason(), "excess temperature drive"));
+  rig.drive(2).clear_fault_condition();
+  rig.proxy(2).request_fault_reset();
+  for (int k = 0; k < 5; ++k) rig.cycle();
+  EXPECT_TRUE(rig.proxy(2).healthy()) << rig.proxy(2).reason();
+}
+
+TEST(MasterFaults, ShortTpdoIsMalformed) {
+  Rig rig(rig_config(DriveMode::Csp));
+  rig.bring_up();
+  ASSERT_GE(rig.enable_all(), 0);
+  const auto before = rig.proxy(1).feedback().tpdos;
+  rig.drive(1).set_short_tpdo(true);
+  rig.cycle();
+  rig.cycle();
+  EXPECT_TRUE(rig.proxy(1).health().malformed);
+  EXPECT_EQ(rig.proxy(1).feedback().tpdos, before + 1);  // the short ones were not taken
+  EXPECT_GE(rig.master->stats().malformed, 1u);
+  EXPECT_TRUE(contains(rig.proxy(1).reason(), "node 2: malformed frame 0x182 with 7 data bytes"));
+  for (int k = 0; k < 3; ++k) rig.cycle();
+  EXPECT_TRUE(rig.proxy(1).health().pdo_timeout);
+}
+
+TEST(MasterFaults, MalformedHeartbeatAndEmcy) {
+  Rig rig(rig_config(DriveMode::Csp));
+  rig.bring_up();
+  rig.master_ep.deliver(can::make_frame(0x701, 2, {0x05, 0x00}));
+  rig.master_ep.deliver(can::make_frame(0x083, 1, {0x10}));
+  rig.cycle();
+  EXPECT_EQ(rig.master->stats().malformed, 2u);
+  EXPECT_TRUE(rig.proxy(0).health().malformed);
+  EXPECT_TRUE(rig.proxy(2).health().malformed);
+  EXPECT_FALSE(rig.proxy(1).health().malformed);
+  rig.proxy(0).clear_events();
+  rig.cycle();
+  EXPECT_TRUE(rig.proxy(0).healthy()) << rig.proxy(0).reason();
+}
+
+TEST(MasterFaults, UnexpectedCobIdsAreCountedAndHarmless) {
+  Rig rig(rig_config(DriveMode::Csp));
+  rig.bring_up();
+  ASSERT_GE(rig.enable_all(), 0);
+  rig.master_ep.deliver(can::make_frame(0x1A5, 8));  // TPDO1 of node 37: not ours
+  rig.master_ep.deliver(can::make_frame(0x7E5, 8));  // LSS
+  rig.master_ep.deliver(can::make_frame(0x080, 0));  // another SYNC producer
+  rig.master_ep.deliver(can::make_frame(0x581, 8));  // an SDO answer nobody asked for
+  can::Frame ext = can::make_frame(0, 8);
+  ext.extended = true;
+  ext.id = 0x18FF0001;
+  rig.master_ep.deliver(ext);
+  rig.cycle();
+  EXPECT_EQ(rig.master->stats().unexpected, 5u);
+  EXPECT_TRUE(rig.master->healthy()) << rig.master->reason();
+}
+
+TEST(MasterFaults, FollowingErrorAndNotFollowingBits) {
+  Rig rig(rig_config(DriveMode::Csp));
+  rig.bring_up();
+  ASSERT_GE(rig.enable_all(), 0);
+  rig.drive(0).force_status_bits(0x2000, 0);
+  rig.cycle();
+  rig.cycle();
+  EXPECT_TRUE(rig.proxy(0).health().following_error);
+  EXPECT_TRUE(contains(rig.proxy(0).reason(), "following error"));
+  rig.drive(0).force_status_bits(0, 0);
+  rig.cycle();
+  rig.cycle();
+  EXPECT_TRUE(rig.proxy(0).healthy()) << rig.proxy(0).reason();
+  rig.drive(1).force_status_bits(0, 0x1000);
+  rig.cycle();
+  rig.cycle();
+  EXPECT_FALSE(rig.proxy(1).health().not_following);  // grace: 3 cycles
+  rig.cycle();
+  rig.cycle();
+  EXPECT_TRUE(rig.proxy(1).health().not_following);
+  EXPECT_TRUE(contains(rig.proxy(1).reason(), "bit 12"));
+}
+
+TEST(MasterFaults, RealFollowingErrorFromAJump) {
+  Rig rig(rig_config(DriveMode::Csp));
+  rig.bring_up();
+  ASSERT_GE(rig.enable_all(), 0);
+  const double d = rig.proxy(0).feedback().position;
+  rig.cycle([&] { rig.proxy(0).set_position(d + 0.05); });  // 5 cm in one cycle
+  rig.cycle([&] { rig.proxy(0).set_position(d + 0.05); });
+  EXPECT_TRUE(rig.proxy(0).health().following_error);
+}
+
+TEST(MasterFaults, BusOffErrorFrame) {
+  Rig rig(rig_config(DriveMode::Csp));
+  rig.bring_up();
+  can::Frame e;
+  e.error = true;
+  e.id = 0x40;  // CAN_ERR_BUSOFF
+  e.len = 8;
+  rig.master_ep.deliver(e);
+  rig.cycle();
+  EXPECT_TRUE(rig.master->stats().bus.bus_off);
+  EXPECT_FALSE(rig.master->healthy());
+  EXPECT_EQ(std::string(rig.master->reason()), "CAN bus-off");
+  e.id = 0x100;  // CAN_ERR_RESTARTED
+  rig.master_ep.deliver(e);
+  rig.cycle();
+  EXPECT_TRUE(rig.master->healthy()) << rig.master->reason();
+}
+
+TEST(MasterFaults, DriveRebootWhileRunning) {
+  Rig rig(rig_config(DriveMode::Csp));
+  rig.bring_up();
+  ASSERT_GE(rig.enable_all(), 0);
+  rig.drive(1).power_on(rig.hub.now());
+  for (int k = 0; k < 40; ++k) rig.cycle();
+  EXPECT_TRUE(rig.proxy(1).health().rebooted);
+  EXPECT_TRUE(rig.proxy(1).health().pdo_timeout);
+  EXPECT_TRUE(contains(rig.proxy(1).reason(), "node 2: "));
+}
+
+TEST(MasterFaults, ConfigurationErrorsNameTheField) {
+  can::InProcBus hub;
+  auto& ep = hub.endpoint("m");
+  auto cfg = rig_config(DriveMode::Csp);
+  cfg.axes[2].axis.node_id = 1;
+  try {
+    Master m(ep, cfg);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_TRUE(contains(e.what(), "axis 2 (node 1): node id used twice"));
+  }
+  cfg = rig_config(DriveMode::Csp);
+  cfg.axes[0].pulley_radius = 0;
+  EXPECT_THROW(Master(ep, cfg), std::invalid_argument);
+  cfg = rig_config(DriveMode::Csp);
+  cfg.bus.bitrate = 500000;
+  try {
+    Master m(ep, cfg);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_TRUE(contains(e.what(), "865 bits per cycle worst case, 173 % of 500000 bit/s"));
+  }
+}
