@@ -1,0 +1,4 @@
+file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/drive*_test.cpp)
+lindelta_add_test(sim_drive_test
+  SOURCES ${_sources}
+  LIBS lindelta::sim)
