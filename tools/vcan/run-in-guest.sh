@@ -36,7 +36,7 @@ done
 qemu=${LINDELTA_VCAN_QEMU:-qemu-system-x86_64}
 command -v "$qemu" >/dev/null || { echo "no $qemu (install the qemu-system-x86 package)" >&2; exit 3; }
 [ "$(uname -m)" = x86_64 ] || { echo "the guest is an amd64 Debian kernel; this host is $(uname -m)" >&2; exit 3; }
-cache=${LINDELTA_VCAN_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/lindelta-vcan}
+cache=${LINDELTA_VCAN_CACHE:-${XDG_CACHE_HOME:-${HOME:-/tmp}/.cache}/lindelta-vcan}
 
 if [ -z "$vmlinuz" ]; then
   set +e

@@ -71,7 +71,7 @@ echo "run-tests.sh: this kernel has no vcan0 (and cannot create one): running th
 command -v "${LINDELTA_VCAN_QEMU:-qemu-system-x86_64}" >/dev/null ||
   skip "no qemu-system-x86_64 (install qemu-system-x86; tools/setup.sh does)"
 [ "$(uname -m)" = x86_64 ] || skip "no vcan0 and the qemu guest needs an x86_64 host (this is $(uname -m))"
-cache=${LINDELTA_VCAN_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/lindelta-vcan}
+cache=${LINDELTA_VCAN_CACHE:-${XDG_CACHE_HOME:-${HOME:-/tmp}/.cache}/lindelta-vcan}
 mkdir -p "$build/vcan-vm"
 set +e
 "$here/build-guest.sh" "$cache" > "$build/vcan-vm/guest" 2> "$build/vcan-vm/guest.log"
