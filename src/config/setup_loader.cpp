@@ -1,5 +1,6 @@
 // config/lindelta.yaml → ControllerConfig + the drive half of the Robot.
 // The schema is the annotated config/lindelta.yaml; every key is checked here.
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <array>
@@ -190,6 +191,8 @@ Setup parse_setup(std::string_view yaml_text, const std::string& yaml_path) {
   YAML::Node root;
   try {
     root = YAML::Load(std::string(yaml_text));
+  } catch (const YAML::DeepRecursion&) {  // its mark is where scanning stopped, not the culprit
+    throw ConfigError(yaml_path, 0, "YAML", "nested too deeply (yaml-cpp's recursion limit)");
   } catch (const YAML::Exception& e) {
     fail_at(yaml_path, e.mark, "YAML", "malformed: " + e.msg);
   }

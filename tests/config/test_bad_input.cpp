@@ -50,6 +50,7 @@ const std::vector<Case> kCases = {
     // --- YAML ---
     {"no_such_file.yaml", "no_such_file.yaml", 0, "", {"cannot open the file", "No such file"}},
     {"empty.yaml", "empty.yaml", 0, "", {"empty"}},
+    {"deep.yaml", "deep.yaml", 0, "YAML", {"nested too deeply"}},
     {"top_list.yaml", "top_list.yaml", 1, "(top level)", {"must be a mapping", "got a list"}},
     {"malformed.yaml", "malformed.yaml", 16, "YAML", {"malformed", "end of sequence flow not found"}},
     {"unknown_key.yaml", "unknown_key.yaml", 43, "axes[1].pulley_radious", {"unknown key 'pulley_radious'", "did you mean 'pulley_radius'?"}},

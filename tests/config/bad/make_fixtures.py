@@ -81,6 +81,7 @@ yamls = {
     "not_a_number.yaml": y.replace("approach_speed: 0.05", "approach_speed: fast"),
     "position_outside.yaml": y.replace("position: [0.30, 0.90]", "position: [0.30, 0.95]"),
     "empty.yaml": "# nothing here\n",
+    "deep.yaml": "[" * 5000 + "]" * 5000 + "\n",
     "top_list.yaml": "- robot\n- axes\n",
 }
 
