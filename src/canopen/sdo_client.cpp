@@ -108,7 +108,8 @@ void SdoClient::on_frame(const can::Frame& f, can::Nanos now) noexcept {
                       f.data[2] == static_cast<std::uint8_t>(index_ >> 8) && f.data[3] == sub_;
   if (scs == 4) {  // abort from the server
     if (!mux_ok) return;  // an abort of another transfer
-    return fail(get_code(f), true);
+    const std::uint32_t code = get_code(f);
+    return fail(code ? code : abort_code::general, true);  // 0 would read as success
   }
   deadline_ = now + timeout_;
   if (op_ == Op::Download) {

@@ -116,7 +116,6 @@ class Master {
   SdoClient sdo_;
   bool running_ = false;
   double period_ = 1e-3;
-  char reason_[160] = {};
 };
 
 }  // namespace lindelta::canopen
