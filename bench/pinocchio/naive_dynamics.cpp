@@ -19,8 +19,8 @@ MatrixXd skew(const VectorXd& v) {
 
 NaiveRobot to_naive(const Robot& robot) {
   NaiveRobot n;
-  n.f0 = n.s = n.b = MatrixXd(3, 3);
-  n.l = n.m_s = n.m_l = n.r = n.J_m = VectorXd(3);
+  n.f0 = n.s = n.b = MatrixXd::Zero(3, 3);
+  n.l = n.m_s = n.m_l = n.r = n.J_m = VectorXd::Zero(3);
   for (int i = 0; i < 3; ++i) {
     const Chain& ch = robot.chain[i];
     n.f0.col(i) = ch.f0;

@@ -50,6 +50,10 @@ void compare(const Robot& robot, PinocchioDelta& pin, const Vec3& P, const Vec3&
   EXPECT_LT(pin.velocity_residual(), 1e-12);
   EXPECT_LT(pin.acceleration_residual(), 1e-9);
   const Vec3 ddd = pin.slider_acceleration();
+  Vec3 tau_fast;
+  ASSERT_TRUE(pin.inverse_dynamics(P, xd, xdd, tau_fast));
+  EXPECT_LT(rel_err(tau_fast, tau), kTol) << "the benchmark's route " << tau_fast.transpose();
+  EXPECT_LT(rel_err(pin.slider_acceleration(), ddd), kTol);
   const double ed = std::max({rel_err(data.d, pin.slider_position()), rel_err(data.dd, pin.slider_velocity()),
                               rel_err(data.ddd, ddd)});
   const Mat3 M = pin.mass_matrix();
@@ -68,7 +72,7 @@ void compare(const Robot& robot, PinocchioDelta& pin, const Vec3& P, const Vec3&
   EXPECT_LT(ec, kTol) << "lindelta c " << data.c.transpose() << "\n  oracle c " << c.transpose();
   EXPECT_LT(ed, kTol);
   EXPECT_LT(G_free.cwiseAbs().maxCoeff(), 1e-12);
-  worst.tau = std::max(worst.tau, et);
+  worst.tau = std::max({worst.tau, et, rel_err(data.tau, tau_fast)});
   worst.M = std::max(worst.M, eM);
   worst.G = std::max(worst.G, eG);
   worst.c = std::max(worst.c, ec);

@@ -93,7 +93,12 @@ struct PinocchioDelta::Impl {
       v_u1[i] = m.joints[j1].idx_v();
       v_u2[i] = m.joints[j2].idx_v();
     }
-    if (m.nv != nv || m.nq != nv) throw std::logic_error("PinocchioDelta: unexpected tree size");
+    // solve_platform relies on this layout: platform 0..2, chain i's joints contiguous.
+    if (m.nv != nv || m.nq != nv || m.joints[pz].idx_v() != 2)
+      throw std::logic_error("PinocchioDelta: unexpected tree layout");
+    for (int i = 0; i < 3; ++i)
+      if (v_u1[i] != v_slider[i] + 1 || v_u2[i] != v_slider[i] + 2)
+        throw std::logic_error("PinocchioDelta: unexpected tree layout");
     m.gravity = pin::Motion(r.g, Vec3::Zero());
     return m;
   }
@@ -128,11 +133,6 @@ struct PinocchioDelta::Impl {
       K.middleRows<3>(3 * i) -= Jf.topRows<3>();
       closure = std::max(closure, (data.oMf[tip[i]].translation() - data.oMf[joint_pt[i]].translation()).norm());
     }
-    // Generalized forces = slider forces on the actuated joints + closure reactions.
-    A.setZero();
-    for (int i = 0; i < 3; ++i) A(v_slider[i], i) = 1.0;
-    A.rightCols<9>() = K.transpose();
-    lu12.compute(A);
     return true;
   }
 
@@ -165,11 +165,52 @@ struct PinocchioDelta::Impl {
     const Vec9 ad = lu9.solve(rhs_independent(a) - drift);
     for (int j = 0; j < 9; ++j) a[dep[j]] = ad[j];
     const Eigen::VectorXd& tau_tree = pin::rnea(model, data, q, v, a);
+    // Generalized forces = slider forces on the actuated joints + closure reactions.
+    A.setZero();
+    for (int i = 0; i < 3; ++i) A(v_slider[i], i) = 1.0;
+    A.rightCols<9>() = K.transpose();
+    lu12.compute(A);
     const Vec12 x = lu12.solve(Vec12(tau_tree));
     Vec3 tau;
     for (int i = 0; i < 3; ++i) {
       const Drive& dr = robot.drive[i];
       tau[i] = dr.r * x[i] + dr.J_m * a[v_slider[i]] / dr.r;
+    }
+    return tau;
+  }
+
+  // The benchmark's route, the same equations exploiting the structure: with the
+  // platform independent each chain's closure involves only its own three joints,
+  // K = [−D_i | C_i] per chain, so q̇_i = C_i⁻¹ D_i ẋ, and projecting the RNEA
+  // forces on the closure null space q̇ = N ẋ leaves Jᵀ f = Nᵀ τ_tree (3×3 solves only).
+  Vec3 solve_platform(const Vec3& xd, const Vec3& xdd) noexcept {
+    std::array<Mat3, 3> CinvD;
+    Mat3 J;
+    v.head<3>() = xd;
+    for (int i = 0; i < 3; ++i) {
+      const Mat3 C = K.block<3, 3>(3 * i, v_slider[i]);
+      const Mat3 D = -K.block<3, 3>(3 * i, 0);
+      CinvD[i] = C.partialPivLu().solve(D);
+      v.segment<3>(v_slider[i]) = CinvD[i] * xd;
+      J.row(i) = CinvD[i].row(0);
+    }
+    pin::forwardKinematics(model, data, q, v, zero);
+    a.head<3>() = xdd;
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 drift_i =
+          pin::getFrameClassicalAcceleration(model, data, tip[i], pin::LOCAL_WORLD_ALIGNED).linear() -
+          pin::getFrameClassicalAcceleration(model, data, joint_pt[i], pin::LOCAL_WORLD_ALIGNED).linear();
+      const Mat3 C = K.block<3, 3>(3 * i, v_slider[i]);
+      a.segment<3>(v_slider[i]) = CinvD[i] * xdd - C.partialPivLu().solve(drift_i);
+    }
+    const Eigen::VectorXd& tau_tree = pin::rnea(model, data, q, v, a);
+    Vec3 Ntau = tau_tree.head<3>();
+    for (int i = 0; i < 3; ++i) Ntau += CinvD[i].transpose() * tau_tree.segment<3>(v_slider[i]);
+    const Vec3 f = J.transpose().partialPivLu().solve(Ntau);
+    Vec3 tau;
+    for (int i = 0; i < 3; ++i) {
+      const Drive& dr = robot.drive[i];
+      tau[i] = dr.r * f[i] + dr.J_m * a[v_slider[i]] / dr.r;
     }
     return tau;
   }
@@ -191,8 +232,8 @@ Vec3 PinocchioDelta::torque_joint(const Vec3& dd, const Vec3& ddd) noexcept {
 }
 
 bool PinocchioDelta::inverse_dynamics(const Vec3& P, const Vec3& xd, const Vec3& xdd, Vec3& tau) noexcept {
-  if (!set_position(P)) return false;
-  tau = torque(xd, xdd);
+  if (!impl_->configure(P)) return false;
+  tau = impl_->solve_platform(xd, xdd);
   return tau.allFinite();
 }
 

@@ -41,7 +41,8 @@ class PinocchioDelta {
   // closure null space N (q̇ = N ḋ): M = r Nᵀ M_tree N + (J_m / r) E3.
   Mat3 mass_matrix() noexcept;
 
-  // The per-sample job of the benchmark: set_position + torque.
+  // The per-sample job of the benchmark: the same as set_position + torque, by a
+  // route exploiting the chains' independence (3×3 solves instead of 9×9 and 12×12).
   bool inverse_dynamics(const Vec3& P, const Vec3& xd, const Vec3& xdd, Vec3& tau) noexcept;
 
   void set_gravity(const Vec3& g) noexcept;
