@@ -12,7 +12,10 @@ status=0
 stage() { echo; echo "=== $* ==="; }
 
 stage "build (Release)"
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+# Pinocchio (pip, cached in build/pinocchio-venv) for the oracle test and the peer
+# benchmark; if it cannot be installed those tests report SKIPPED.
+pin_prefix=$(tools/pinocchio/setup.sh build) || pin_prefix=""
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DLINDELTA_PINOCCHIO_PREFIX="$pin_prefix" >/dev/null
 cmake --build build -j"$jobs"
 
 stage "tests (Release, host)"
