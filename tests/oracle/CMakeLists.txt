@@ -5,10 +5,10 @@ if(LINDELTA_PINOCCHIO_FOUND)
   lindelta_add_test(test_oracle_pinocchio
     SOURCES test_oracle_pinocchio.cpp ${PROJECT_SOURCE_DIR}/bench/pinocchio/naive_dynamics.cpp
     LIBS lindelta::model lindelta::trajectory lindelta_pinocchio_delta
-    LABELS "oracle;nosan")
+    LABELS oracle)  # Pinocchio is only set up for the Release build
   target_include_directories(test_oracle_pinocchio PRIVATE ${PROJECT_SOURCE_DIR}/bench/pinocchio)
 else()
-  add_test(NAME oracle.pinocchio
+  add_test(NAME oracle.pinocchio_unavailable
     COMMAND sh -c "echo 'SKIPPED: ${LINDELTA_PINOCCHIO_REASON}'; exit 77")
-  set_tests_properties(oracle.pinocchio PROPERTIES SKIP_RETURN_CODE 77 LABELS "oracle;nosan")
+  set_tests_properties(oracle.pinocchio_unavailable PROPERTIES SKIP_RETURN_CODE 77 LABELS "oracle;nosan")
 endif()
