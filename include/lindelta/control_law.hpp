@@ -26,7 +26,7 @@ Vec3 csp_feedforward(const TorqueSample& ref, const Vec3& tau_max, bool* clamped
 // steady-state lag at constant velocity or constant acceleration.
 class VelocityEstimator {
  public:
-  VelocityEstimator(double dt, double bandwidth_hz) noexcept;
+  VelocityEstimator(double dt, double bandwidth_hz) noexcept;  // bandwidth capped for stability
   void reset(const Vec3& d, const Vec3& dd = Vec3::Zero()) noexcept;
   void update(const Vec3& d_measured) noexcept;
   const Vec3& position() const noexcept { return d_; }

@@ -21,6 +21,11 @@ void velocity_term(const Robot& robot, Data& data) noexcept;  // data.c (needs m
 void gravity_term(const Robot& robot, Data& data) noexcept;   // data.G
 void joint_terms(const Robot& robot, Data& data) noexcept;    // all three
 
+// Forward dynamics in slider coordinates: d̈ = M(d)⁻¹ (τ − c(d, ḋ) − G(d) − τ_f(ḋ))
+// for motor torques τ (joint_state + joint_terms at (d, ḋ) through `data`).
+Status forward_dynamics(const Robot& robot, Data& data, const Vec3& d, const Vec3& dd, const Vec3& tau,
+                        Vec3& ddd) noexcept;
+
 // Friction torque for joint velocities ḋ (zero when the drives have none).
 Vec3 friction_torque(const Robot& robot, const Vec3& dd) noexcept;
 

@@ -30,6 +30,8 @@ Status kinematics(const Robot& robot, Data& data, const Vec3& P, const Vec3& xd,
                   const Vec3& xdd) noexcept;
 
 // Joint-space state (d, ḋ), e.g. measured: FK + jacobian + ẋ = J⁻¹ ḋ + velocity.
+// OutOfTravel and Singular are reported with the state still filled (if J⁻¹
+// exists); NonFinite and Inconsistent leave it unusable.
 Status joint_state(const Robot& robot, Data& data, const Vec3& d, const Vec3& dd) noexcept;
 
 

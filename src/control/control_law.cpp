@@ -20,9 +20,9 @@ Status computed_torque(const Robot& robot, Data& data, const TorqueSample& ref, 
                        bool* clamped) noexcept {
   tau.setZero();
   const Status st = joint_state(robot, data, d, dd);
-  // A singular margin is a reason to stop the motion, not to stop controlling:
-  // the law needs only a finite J⁻¹, so only a hard failure returns early.
-  if (st != Status::Ok && !(st == Status::Singular && data.Jinv.allFinite())) return st;
+  // Out of travel or a small margin is a reason to stop the motion, not to
+  // stop controlling: the law needs only a state (d, ḋ) with a finite J⁻¹.
+  if (st == Status::NonFinite || st == Status::Inconsistent || !data.Jinv.allFinite()) return st;
   joint_terms(robot, data);
   const Vec3 e = ref.d - d, edot = ref.dd - dd;
   const Vec3 v = ref.ddd + gains.kd.cwiseProduct(edot) + gains.kp.cwiseProduct(e);
@@ -41,8 +41,9 @@ Vec3 csp_feedforward(const TorqueSample& ref, const Vec3& tau_max, bool* clamped
 
 VelocityEstimator::VelocityEstimator(double dt, double bandwidth_hz) noexcept : dt_(dt) {
   // Triple pole at ω_n: loop gains K1 = 3ω_n, K2 = 3ω_n², K3 = ω_n³, discretised
-  // as α = K1 dt, β = K2 dt², γ = K3 dt³ / 2.
-  const double wn = 2.0 * std::numbers::pi * bandwidth_hz, x = wn * dt;
+  // as α = K1 dt, β = K2 dt², γ = K3 dt³ / 2. The discrete tracker is stable only
+  // for ω_n dt well below 1 (β < 4 − 2α): the bandwidth is capped at ω_n dt = 0.3.
+  const double wn = 2.0 * std::numbers::pi * bandwidth_hz, x = std::min(wn * dt, 0.3);
   alpha_ = 3.0 * x;
   beta_ = 3.0 * x * x;
   gamma_ = 0.5 * x * x * x;

@@ -120,6 +120,19 @@ void joint_terms(const Robot& robot, Data& data) noexcept {
   gravity_term(robot, data);
 }
 
+Status forward_dynamics(const Robot& robot, Data& data, const Vec3& d, const Vec3& dd, const Vec3& tau,
+                        Vec3& ddd) noexcept {
+  ddd.setZero();
+  if (!tau.allFinite()) return Status::NonFinite;
+  const Status st = joint_state(robot, data, d, dd);
+  // Physics goes on through rail ends and small margins; only a pose that
+  // does not exist (or a non-invertible J) stops it.
+  if (st == Status::NonFinite || st == Status::Inconsistent || !data.Jinv.allFinite()) return st;
+  joint_terms(robot, data);
+  ddd = data.M.partialPivLu().solve(tau - data.c - data.G - friction_torque(robot, dd));
+  return ddd.allFinite() ? Status::Ok : Status::Singular;
+}
+
 double kinetic_energy(const Robot& robot, const Data& data) noexcept {
   double T = 0.5 * platform_mass(robot) * data.xd.squaredNorm();
   for (int i = 0; i < 3; ++i) {

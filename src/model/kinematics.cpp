@@ -170,11 +170,23 @@ Status joint_state(const Robot& robot, Data& data, const Vec3& d, const Vec3& dd
     data.chain = -1;
     return Status::NonFinite;
   }
-  Status st = forward_kinematics(robot, data, d);
-  if (st != Status::Ok) return st;
-  if ((st = jacobian(robot, data)) != Status::Ok) return st;
+  // Out of travel or a small margin is reported, but the state is still
+  // filled: a controller must be able to brake a robot that is already there.
+  const Status fk = forward_kinematics(robot, data, d);
+  if (fk == Status::NonFinite || fk == Status::Inconsistent) return fk;
+  const int fk_chain = data.chain;
+  const Status jac = jacobian(robot, data);
+  if (!data.Jinv.allFinite()) return Status::Singular;
   velocity(robot, data, data.Jinv * dd);  // ẋ = J⁻¹ ḋ
   data.dd = dd;                           // exact, not re-multiplied
+  if (fk != Status::Ok) {
+    data.chain = fk_chain;
+    return fk;
+  }
+  if (jac != Status::Ok) {
+    jacobian(robot, data);  // restore its chain
+    return jac;
+  }
   return Status::Ok;
 }
 

@@ -582,7 +582,7 @@ struct SimDrive::Impl {
     ++r.count;
     r.rpdo_fresh = false;
     // Latch the RPDOs that arrived in the last period, then sample and send.
-    const double here = prev_target + std::min(1.0, t_sync / period()) * (cur_target - prev_target);
+    const double here = prev_target + std::min(2.0, t_sync / period()) * (cur_target - prev_target);
     for (int k = 0; k < 4; ++k) {
       const auto type = find(static_cast<std::uint16_t>(od::rpdo_comm + k), 2)->u32();
       const bool valid = !(find(static_cast<std::uint16_t>(od::rpdo_comm + k), 1)->u32() & cob::invalid);
@@ -684,9 +684,12 @@ struct SimDrive::Impl {
       } else if (mode() == mode_csp) {
         t_sync += dt;
         const double T = period();
-        const double a = std::min(1.0, t_sync / T);
+        // Linear interpolation to the target over one period, extrapolated
+        // (at most one more period) if the next SYNC is late: the reference
+        // velocity never drops to zero between two setpoints.
+        const double a = std::min(2.0, t_sync / T);
         const double ref = (prev_target + a * (cur_target - prev_target)) * rad_per_count();
-        const double wref = a < 1.0 ? (cur_target - prev_target) / T * rad_per_count() : 0.0;
+        const double wref = (cur_target - prev_target) / T * rad_per_count();
         tau = kp * (ref - angle) + kd * (wref - vel_rad) +
               static_cast<std::int16_t>(tq_off->u32()) * prm.rated_torque / 1000.0;
       } else if (mode() == mode_cst) {

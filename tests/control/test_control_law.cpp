@@ -98,4 +98,14 @@ TEST(VelocityEstimator, TracksARampWithoutLagAndASineClosely) {
   EXPECT_LT(worst, 0.02 * 0.1 * w);  // within 2 % of the amplitude
 }
 
+TEST(VelocityEstimator, StaysStableForAnyRequestedBandwidth) {
+  for (double bw : {10.0, 50.0, 100.0, 500.0, 5000.0}) {
+    VelocityEstimator est(1e-3, bw);
+    est.reset(Vec3::Zero());
+    for (int k = 1; k <= 5000; ++k) est.update(Vec3::Constant(0.2 * k * 1e-3 + (k % 2 ? 1e-6 : -1e-6)));
+    EXPECT_TRUE(est.velocity().allFinite()) << bw;
+    EXPECT_NEAR(est.velocity()[0], 0.2, 0.01) << "bandwidth " << bw;
+  }
+}
+
 }  // namespace

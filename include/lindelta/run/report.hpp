@@ -1,0 +1,46 @@
+// The load-test report (the paper's Fig. 12 against Fig. 13, in numbers):
+// per motor, how measured torque compares with the model torque of the
+// commanded motion, how well the path was tracked, and the cycle statistics.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "lindelta/run/record.hpp"
+
+namespace lindelta::run {
+
+struct TorqueComparison {
+  int samples = 0;
+  std::array<double, 3> rms_diff{}, peak_diff{}, correlation{}, rms_model{};
+  std::array<double, 3> rms_tracking{}, peak_tracking{};  // |d_ref − d| [m]
+};
+
+// Over the rows of the given phases (e.g. only Path, or Approach..Stop).
+TorqueComparison compare(const std::vector<CycleRecord>& rows, bool path_only);
+
+struct CycleStats {
+  std::uint64_t cycles = 0;
+  double latency_p50_us = 0, latency_p99_us = 0, latency_max_us = 0, latency_mean_us = 0;
+  std::uint64_t overruns = 0, ring_drops = 0, torque_clamped = 0;
+  std::uint64_t bus_tx_full = 0, bus_tx_errors = 0, bus_rx_errors = 0, bus_error_frames = 0;
+  std::uint64_t unexpected_frames = 0, malformed_frames = 0;
+};
+
+struct RunReport {
+  std::string trajectory, mode, bus;
+  double rate = 0;
+  bool completed = false;
+  std::string outcome;  // "completed" or the fault
+  std::string realtime; // what real-time set-up achieved
+  std::string bus_budget;
+  TorqueComparison path, motion;
+  CycleStats cycles;
+};
+
+std::string format_report(const RunReport& r);  // text
+std::string report_json(const RunReport& r);
+void write_report_files(const RunReport& r, const std::string& dir);  // report.txt, report.json
+
+}  // namespace lindelta::run

@@ -1,0 +1,52 @@
+// The simulated robot: the forward dynamics of the same model, M d̈ = τ − c − G − τ_f,
+// driven by three simulated drives' torques and integrated (RK4, torque held over
+// each substep) at a finer step than the control cycle. Its parameters may differ
+// from the controller's model (SimConfig: mass mismatch, friction, torque-sensor
+// noise), so that "measured" is not simply "theoretical". A motor's holding
+// brake is on (the slider locked) unless its drive is enabled or stopping.
+// Everything after construction is noexcept and allocation-free.
+#pragma once
+#include <array>
+#include <random>
+
+#include "lindelta/controller_config.hpp"
+#include "lindelta/data.hpp"
+#include "lindelta/robot.hpp"
+#include "lindelta/sim/drive.hpp"
+
+namespace lindelta::sim {
+
+// The plant's own robot: the model's with SimConfig's mismatch and friction applied.
+Robot plant_robot(const Robot& model, const SimConfig& sim);
+
+class RobotPlant {
+ public:
+  RobotPlant(const Robot& model, const SimConfig& sim, const std::array<AxisConfig, 3>& axes);
+
+  // At rest at slider positions d; the drives' encoders are set to match.
+  void reset(const Vec3& d, std::array<SimDrive*, 3> drives) noexcept;
+  // One control period: `substeps` × (feedback → drive torque → RK4 step).
+  Status step(std::array<SimDrive*, 3> drives, double period) noexcept;
+
+  const Vec3& d() const noexcept { return d_; }
+  const Vec3& dd() const noexcept { return dd_; }
+  const Vec3& platform() const noexcept { return data_.P; }
+  const Vec3& torque() const noexcept { return tau_; }  // applied by the drives, model sign
+  bool braked(int i) const noexcept { return braked_[i]; }
+  const Robot& robot() const noexcept { return robot_; }
+
+ private:
+  Status derivative(const Vec3& d, const Vec3& dd, Vec3& ddd) noexcept;
+  void feedback(std::array<SimDrive*, 3>& drives, const Vec3& torque) noexcept;
+
+  Robot robot_;
+  SimConfig sim_;
+  std::array<AxisConfig, 3> axes_;
+  Data data_;
+  Vec3 d_ = Vec3::Zero(), dd_ = Vec3::Zero(), tau_ = Vec3::Zero();
+  Eigen::Array<bool, 3, 1> braked_ = Eigen::Array<bool, 3, 1>::Constant(true);
+  std::mt19937 rng_;
+  std::normal_distribution<double> noise_{0.0, 1.0};
+};
+
+}  // namespace lindelta::sim
