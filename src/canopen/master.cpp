@@ -25,6 +25,11 @@ std::string format(const char* fmt, ...) {
   return buf;
 }
 
+// A node sent a boot-up while we configured it: everything written so far is gone.
+struct NodeRebooted {
+  int node;
+};
+
 can::Nanos seconds(double s) { return can::Nanos{static_cast<long long>(std::llround(s * 1e9))}; }
 
 const char* object_name(std::uint16_t i) noexcept {
@@ -177,7 +182,10 @@ void Master::dispatch(const can::Frame& f, can::Nanos now) noexcept {
       const auto st = static_cast<NmtState>(f.data[0] & 0x7F);
       d->last_hb_ = now;
       d->nmt_ = st;
-      if (st == NmtState::BootUp) d->booted_ = true;
+      if (st == NmtState::BootUp) {
+        d->booted_ = true;
+        ++d->boots_;
+      }
       if (running_ && st != NmtState::Operational) {
         if (!d->health_.rebooted)
           d->set_reason("node %d: NMT state %s while running", d->node_, to_string(st));
@@ -275,6 +283,11 @@ void Master::run_sdo(int node, const char* what) {
     else if (r == can::RecvStatus::Error)
       throw std::runtime_error(format("node %d: %s: receive failed on %s", node, what, bus_.name()));
     sdo_.on_time(bus_.now());
+    if (guard_node_ == node && find(node)->boots_ != guard_boots_) {
+      sdo_.abort(abort_code::general);
+      sdo_.request_sent();  // the rebooted node has no transfer to abort
+      throw NodeRebooted{node};
+    }
   }
   if (sdo_.state() == SdoState::TimedOut)
     throw std::runtime_error(format("node %d: %s: no SDO answer within %.0f ms", node, what, cfg_.bus.sdo_timeout * 1e3));
@@ -481,7 +494,25 @@ void Master::configure() {
     throw std::runtime_error(format("node %s: no boot-up message within %.1f s after NMT reset node (is the drive powered "
                                     "and on %s, with the right node id and bit rate?)",
                                     missing.c_str(), cfg_.bus.boot_timeout, bus_.name()));
-  for (auto& d : drives_) configure_drive(d);
+  for (auto& d : drives_) {
+    // A node can send a boot-up after we already saw one (its power-on boot-up crossing
+    // our reset on the bus): then it lost what we wrote, so configure it again.
+    for (int attempt = 1;; ++attempt) {
+      guard_node_ = d.node_;
+      guard_boots_ = d.boots_;
+      try {
+        configure_drive(d);
+        break;
+      } catch (const NodeRebooted&) {
+        if (attempt == 3) {
+          guard_node_ = 0;
+          throw std::runtime_error(format("node %d: rebooted during configuration %d times", d.node_, attempt));
+        }
+        wait_until(bus_.now() + seconds(cfg_.bus.boot_timeout), &Master::all_booted);
+      }
+    }
+    guard_node_ = 0;
+  }
 }
 
 bool Master::all_booted() const {

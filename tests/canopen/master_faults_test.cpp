@@ -339,3 +339,29 @@ TEST(MasterFaults, ConfigurationErrorsNameTheField) {
     EXPECT_TRUE(contains(e.what(), "865 bits per cycle worst case, 173 % of 500000 bit/s"));
   }
 }
+
+TEST(MasterFaults, PowerOnBootUpCrossingTheResetIsSurvived) {
+  Rig rig(rig_config(DriveMode::Csp));
+  // The drives' power-on boot-ups go out before they see the master's reset, so the
+  // master first hears a boot-up that the reset then makes stale.
+  rig.hub.set_idle([&] {
+    for (auto& d : rig.drives) d->tick(rig.hub.now());
+    for (auto& d : rig.drives) d->process(rig.hub.now());
+  });
+  rig.hub.advance(20ms);
+  EXPECT_NO_THROW(rig.bring_up());
+  EXPECT_GE(rig.enable_all(), 0);
+}
+
+TEST(MasterFaults, NodeThatKeepsRebootingIsNamed) {
+  Rig rig(rig_config(DriveMode::Csp));
+  int idles = 0;
+  rig.hub.set_idle([&] {
+    rig.pump();
+    // Once booted, it reboots again after a few SDO exchanges.
+    if (rig.drive(1).nmt_state() == NmtState::Unknown) idles = 0;
+    else if (++idles == 25) rig.drive(1).power_on(rig.hub.now());
+  });
+  const std::string e = configure_error(rig);
+  EXPECT_TRUE(contains(e, "node 2: rebooted during configuration 3 times"));
+}

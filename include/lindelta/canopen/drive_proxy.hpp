@@ -108,6 +108,7 @@ class DriveProxy {
   Emcy emcy_;
   NmtState nmt_ = NmtState::Unknown;
   bool booted_ = false;
+  std::uint32_t boots_ = 0;  // boot-up messages seen
   can::Nanos last_hb_{0};
   Cia402Goal goal_ = Cia402Goal::Disabled;
   int reset_phase_ = 0;  // 0 none, 1 send bit 7 clear, 2 send the edge, 3 hold bit 7 until the fault is gone

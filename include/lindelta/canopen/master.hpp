@@ -115,6 +115,8 @@ class Master {
   MasterStats stats_{};
   SdoClient sdo_;
   bool running_ = false;
+  int guard_node_ = 0;             // the node being configured ...
+  std::uint32_t guard_boots_ = 0;  // ... and its boot-up count when that started
   double period_ = 1e-3;
 };
 

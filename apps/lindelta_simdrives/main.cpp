@@ -1,0 +1,115 @@
+// lindelta_simdrives: three simulated CiA 402 drives on a SocketCAN interface,
+// configured from the same YAML as lindelta_ctrl (node ids, encoder counts,
+// rated and max torque, motor inertia and friction), so that lindelta_ctrl can
+// be pointed at the interface as if real drives were there.
+//
+//   lindelta_simdrives [--config FILE] [--interface IF] [--log FILE]
+//
+// Runs until SIGINT / SIGTERM. --log writes every frame the drives send and
+// receive in candump log format.
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "lindelta/can/bus_log.hpp"
+#include "lindelta/can/socketcan_bus.hpp"
+#include "lindelta/config/load.hpp"
+#include "lindelta/sim/drive.hpp"
+#include "lindelta/sim/drive_runner.hpp"
+
+namespace {
+
+std::atomic<bool> stop{false};
+void on_signal(int) { stop = true; }
+
+int usage(std::FILE* out, int status) {
+  std::fprintf(out,
+               "usage: lindelta_simdrives [--config FILE] [--interface IF] [--log FILE]\n"
+               "  --config FILE     controller YAML (default %s): node ids, encoders, torques, motors\n"
+               "  --interface IF    SocketCAN interface (default: bus.interface from the YAML)\n"
+               "  --log FILE        write every frame in candump log format\n",
+               lindelta::default_config_path);
+  return status;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string config = lindelta::default_config_path, iface, log_path;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](std::string& out) {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "lindelta_simdrives: %s needs a value\n", a.c_str());
+        std::exit(usage(stderr, 2));
+      }
+      out = argv[++i];
+    };
+    if (a == "--config") value(config);
+    else if (a == "--interface") value(iface);
+    else if (a == "--log") value(log_path);
+    else if (a == "--help" || a == "-h") return usage(stdout, 0);
+    else {
+      std::fprintf(stderr, "lindelta_simdrives: unknown argument '%s'\n", a.c_str());
+      return usage(stderr, 2);
+    }
+  }
+  try {
+    const lindelta::Setup setup = lindelta::load_setup(config);
+    if (iface.empty()) iface = setup.config.bus.interface;
+    lindelta::can::SocketCanBus socket(iface);
+    std::unique_ptr<lindelta::can::LoggedBus> logged;
+    std::FILE* log = nullptr;
+    if (!log_path.empty()) {
+      log = std::fopen(log_path.c_str(), "w");
+      if (!log) throw std::runtime_error("cannot write the log file " + log_path + ": " + std::strerror(errno));
+      logged = std::make_unique<lindelta::can::LoggedBus>(socket);
+    }
+    lindelta::can::Bus& bus = logged ? static_cast<lindelta::can::Bus&>(*logged) : socket;
+    std::vector<std::unique_ptr<lindelta::sim::SimDrive>> drives;
+    std::vector<lindelta::sim::SimDrive*> ptrs;
+    for (int i = 0; i < 3; ++i) {
+      const auto& ax = setup.config.axis[i];
+      const auto& dr = setup.robot.drive[i];
+      lindelta::sim::DriveParams p;
+      p.node = static_cast<std::uint8_t>(ax.node_id);
+      p.counts_per_rev = ax.counts_per_rev;
+      p.rated_torque = ax.rated_torque;
+      p.max_torque = ax.max_torque > 0 ? ax.max_torque : 3 * ax.rated_torque;
+      if (dr.J_m > 0) p.inertia = dr.J_m;
+      p.coulomb = dr.F_c;
+      p.viscous = dr.F_v;
+      drives.push_back(std::make_unique<lindelta::sim::SimDrive>(bus, p));
+      ptrs.push_back(drives.back().get());
+      std::printf("lindelta_simdrives: node %d on %s: %.0f counts/rev, rated %.3f N·m, max %.3f N·m, J %.3g kg·m²\n",
+                  p.node, iface.c_str(), p.counts_per_rev, p.rated_torque, p.max_torque, p.inertia);
+    }
+    std::fflush(stdout);
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    lindelta::sim::DriveRunner runner(bus, ptrs);
+    runner.power_on();
+    std::thread t([&] { runner.run(stop); });
+    while (!stop) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      if (logged) logged->flush(log);
+    }
+    t.join();
+    if (logged) {
+      logged->flush(log);
+      if (logged->dropped()) std::fprintf(stderr, "lindelta_simdrives: %zu frames not logged (ring full)\n", logged->dropped());
+      std::fclose(log);
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lindelta_simdrives: %s\n", e.what());
+    return 1;
+  }
+}
