@@ -16,7 +16,7 @@ struct MotionViolation {
   double t = 0;      // motion time [s] (0 = start of the approach)
   int chain = -1;    // 0..2, or -1
   std::string what;  // "outside rail travel", "slider speed 1.2 m/s > limit 1 m/s", ...
-  std::string segment;  // "approach", "path", "stop"
+  std::string segment;  // "approach", "entry", "path", "stop"
   std::string message() const;
 };
 
@@ -33,7 +33,7 @@ std::optional<MotionViolation> check_motion(const Robot& robot, const Motion& mo
 
 // From rest at `start` (e.g. FK of the measured sliders) through `path` (over
 // `duration`) to rest: the approach lasts long enough for limits.approach_speed,
-// and the stop is the shortest that keeps within every limit.
+// the entry ramp at least 0.5 s, and the stop is the shortest within every limit.
 // Throws MotionError naming the time, chain and limit when no such motion exists.
 Motion plan_motion(const Robot& robot, const Vec3& start, const SpiralPath& path, double duration,
                    double rate, const MotionLimits& limits, const Vec3& tau_max);

@@ -16,7 +16,7 @@ std::string MotionViolation::message() const {
 namespace {
 
 const char* segment_of(const Motion& m, double t) {
-  return t < m.t_path() ? "approach" : (t < m.t_stop() ? "path" : "stop");
+  return t < m.t_entry() ? "approach" : t < m.t_path() ? "entry" : (t < m.t_stop() ? "path" : "stop");
 }
 
 std::optional<MotionViolation> check_range(const Robot& robot, const Motion& motion, double rate,
@@ -76,20 +76,27 @@ Motion plan_motion(const Robot& robot, const Vec3& start, const SpiralPath& path
   Motion m;
   m.path = path;
   m.path_duration = duration;
-  TrajectoryPoint rest;
-  rest.p = start;
   const TrajectoryPoint first = sample(path, 0.0), last = sample(path, duration);
+  // Enter the path from rest over 0.5 s (longer if the path starts fast), so
+  // the approach itself is a plain rest-to-rest move.
+  const double T_entry = std::max(0.5, 2.0 * first.v.norm() / 0.5);
+  m.entry = make_entry(first, T_entry);
+  TrajectoryPoint rest, entry_point;
+  rest.p = start;
+  entry_point.p = m.entry.c[0];
   // A rest-to-rest quintic peaks at 1.875× its mean speed; if a limit is still
-  // exceeded (entering the path at speed), take longer.
-  const double dist = (first.p - start).norm();
-  double T = std::max(1.0, 1.875 * dist / limits.approach_speed);
+  // exceeded, take longer.
+  const double dist = (entry_point.p - start).norm();
+  double T = std::max(0.5, 1.875 * dist / limits.approach_speed);
   std::optional<MotionViolation> v;
   for (int attempt = 0; attempt < 6; ++attempt, T *= 1.5) {
-    m.approach = make_quintic(rest, first, T);
-    v = check_range(robot, m, rate, limits, tau_max, 0.0, m.t_path());
+    m.approach = make_quintic(rest, entry_point, T);
+    v = check_range(robot, m, rate, limits, tau_max, 0.0, m.t_entry());
     if (!v) break;
     if (v->what.find("limit") == std::string::npos) break;  // not a matter of time: unreachable etc.
   }
+  if (v) throw MotionError(*v);
+  v = check_range(robot, m, rate, limits, tau_max, m.t_entry(), m.t_path());
   if (v) throw MotionError(*v);
   v = check_range(robot, m, rate, limits, tau_max, m.t_path(), m.t_stop());
   if (v) throw MotionError(*v);

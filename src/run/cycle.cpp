@@ -74,14 +74,17 @@ const CycleState& CycleController::step(can::Nanos now, double t, std::int64_t l
   const bool moving = cmd_ == Command::Move && motion_ != nullptr;
   TorqueSample at_meas, target;
   rec.t = t - period_;
-  rec.phase = moving ? (t < motion_->t_path() ? Phase::Approach : t < motion_->t_stop() ? Phase::Path
-                                                                : t <= motion_->t_end() ? Phase::Stop : Phase::Halt)
+  const double tm = t - period_;  // the instant the TPDO describes
+  rec.phase = moving ? (tm < 0 ? Phase::Hold : tm < motion_->t_path() ? Phase::Approach
+                        : tm < motion_->t_stop() ? Phase::Path : tm <= motion_->t_end() ? Phase::Stop : Phase::Halt)
                      : (cmd_ == Command::QuickStop ? Phase::Fault : Phase::Hold);
   if (moving && !st_.fault) {
-    // The reference, model torque at the measurement's instant (for the record) ...
-    if (!evaluate_at(t - period_, at_meas)) fault("reference evaluation failed (model status not ok)");
+    // For the record: the reference at the sampling instant, and the model
+    // torque at the middle of the period the drive averaged its torque over.
+    if (!evaluate_at(tm, at_meas)) fault("reference evaluation failed (model status not ok)");
     rec.ref = at_meas.ref.p;
     rec.d_ref = at_meas.d;
+    if (!evaluate_at(tm - 0.5 * period_, at_meas)) fault("reference evaluation failed (model status not ok)");
     rec.tau_model = at_meas.tau;
   }
 

@@ -36,10 +36,18 @@ Quintic make_stop(const TrajectoryPoint& end, double T) noexcept {
   return make_quintic(end, rest, T);
 }
 
+Quintic make_entry(const TrajectoryPoint& start, double T) noexcept {
+  TrajectoryPoint rest;
+  rest.p = start.p - 0.5 * T * start.v + (T * T / 12.0) * start.a;
+  return make_quintic(rest, start, T);
+}
+
 TrajectoryPoint sample(const Motion& m, double t) noexcept {
   TrajectoryPoint pt;
-  if (t < m.t_path()) {
+  if (t < m.t_entry()) {
     pt = sample(m.approach, t);
+  } else if (t < m.t_path()) {
+    pt = sample(m.entry, t - m.t_entry());
   } else if (t < m.t_stop()) {
     pt = sample(m.path, t - m.t_path());
   } else {

@@ -42,7 +42,7 @@ TEST_P(PlannedMotion, StartsAndEndsAtRestAndJoinsThePathSmoothly) {
   EXPECT_LT((start.p - home).norm(), 1e-14);
   EXPECT_LT(start.v.norm() + start.a.norm(), 1e-14);
   EXPECT_LT(end.v.norm() + end.a.norm(), 1e-9);
-  for (double tj : {m.t_path(), m.t_stop()}) {  // no jump in p, v or a at the joins
+  for (double tj : {m.t_entry(), m.t_path(), m.t_stop()}) {  // no jump in p, v or a at the joins
     const TrajectoryPoint before = sample(m, tj - 1e-9), after = sample(m, tj);
     EXPECT_LT((after.p - before.p).norm(), 1e-8);
     EXPECT_LT((after.v - before.v).norm(), 1e-7);

@@ -4,8 +4,10 @@
 //
 // Timing: the TPDO read in cycle k was sampled by the drives at SYNC k−1, one
 // period T earlier. The record of cycle k therefore describes that instant:
-// its t, reference and model torque are those at t_k − T, beside the measured
-// positions and torques; its tau_cmd is what cycle k commands for [t_k, t_k+T].
+// its t and reference are those at t_k − T, beside the measured positions;
+// the measured torque is the drive's mean over [t_k − 2T, t_k − T], so the
+// model torque beside it is taken at t_k − 1.5T; tau_cmd is what cycle k
+// commands for [t_k, t_k + T].
 // CSP drives interpolate to their target over one period, so cycle k sends the
 // reference at t_k + T.
 #pragma once

@@ -26,7 +26,7 @@ struct CycleRecord {
   Vec3 d_ref = Vec3::Zero();       // commanded slider positions
   Vec3 d = Vec3::Zero();           // measured slider positions (TPDO, sampled at t − period)
   Vec3 tau_cmd = Vec3::Zero();     // commanded torque (CST target, CSP offset)
-  Vec3 tau_model = Vec3::Zero();   // model torque of the commanded motion at the measurement's time
+  Vec3 tau_model = Vec3::Zero();   // model torque of the commanded motion over the measured interval
   Vec3 tau_meas = Vec3::Zero();    // measured torque (TPDO 0x6077)
   std::array<std::uint16_t, 3> statusword{};
   std::int64_t latency_ns = 0;     // wake-up latency of this cycle
