@@ -7,12 +7,24 @@ namespace lindelta::test {
 
 // Allocations made since the process started (all threads).
 std::size_t allocation_count() noexcept;
+// Allocations made by the calling thread (e.g. the cycle, not a logger thread).
+std::size_t thread_allocation_count() noexcept;
 
-// Allocations made while the object was alive.
+// Allocations made while the object was alive (all threads).
 class AllocationScope {
  public:
   AllocationScope() noexcept : start_(allocation_count()) {}
   std::size_t count() const noexcept { return allocation_count() - start_; }
+
+ private:
+  std::size_t start_;
+};
+
+// Allocations made by this thread while the object was alive.
+class ThreadAllocationScope {
+ public:
+  ThreadAllocationScope() noexcept : start_(thread_allocation_count()) {}
+  std::size_t count() const noexcept { return thread_allocation_count() - start_; }
 
  private:
   std::size_t start_;

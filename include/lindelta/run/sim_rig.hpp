@@ -27,6 +27,9 @@ class SimRig {
   sim::SimDrive& drive(int i) noexcept { return *drives_[i]; }
   sim::RobotPlant& plant() noexcept { return *plant_; }
 
+  // Puts the robot at rest at slider positions d (e.g. beyond a soft limit).
+  void place(const Vec3& d) noexcept { plant_->reset(d, ptrs()); }
+
   // After the master's write(): the drives take their frames (RPDOs latched at
   // SYNC, TPDOs sent), the robot moves one period, virtual time advances.
   Status advance(double period) noexcept;
