@@ -119,7 +119,10 @@ Master::Master(can::Bus& bus, MasterConfig config) : bus_(bus), cfg_(std::move(c
     d.velocity_pdo_ = cfg_.velocity_pdo;
     d.not_following_limit_ = std::max(1, cfg_.not_following_cycles);
     d.pdo_timeout_limit_ = std::max(1, cfg_.pdo_timeout_cycles);
-    d.hb_timeout_ = cfg_.bus.heartbeat_period > 0 ? seconds(cfg_.bus.heartbeat_timeout) : can::Nanos{0};
+    const double hb = a.heartbeat_timeout > 0 ? a.heartbeat_timeout : cfg_.bus.heartbeat_timeout;
+    if (cfg_.bus.heartbeat_period > 0 && !(hb > cfg_.bus.heartbeat_period))
+      bad(where + format("heartbeat timeout %g s must exceed the heartbeat period %g s", hb, cfg_.bus.heartbeat_period));
+    d.hb_timeout_ = cfg_.bus.heartbeat_period > 0 ? seconds(hb) : can::Nanos{0};
     d.reset_timeout_ = seconds(cfg_.fault_reset_timeout);
   }
   PdoLayout layout;

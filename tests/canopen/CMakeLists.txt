@@ -4,8 +4,11 @@ lindelta_add_test(canopen_protocol_test
 lindelta_add_test(canopen_master_test
   SOURCES master_test.cpp master_faults_test.cpp
   LIBS lindelta::canopen lindelta::sim)
-# Counts heap allocations by replacing malloc and operator new: not under ASan.
-lindelta_add_test(canopen_alloc_test
-  SOURCES alloc_test.cpp
-  LIBS lindelta::canopen lindelta::sim
-  LABELS nosan)
+# Counts heap allocations by replacing malloc and operator new: not with a
+# sanitizer (its allocator must own malloc; even test discovery would break).
+if(NOT LINDELTA_SANITIZE)
+  lindelta_add_test(canopen_alloc_test
+    SOURCES alloc_test.cpp
+    LIBS lindelta::canopen lindelta::sim
+    LABELS nosan)
+endif()

@@ -153,6 +153,7 @@ TEST(MasterFaults, HeartbeatLostMidRun) {
   rig.drive(1).set_heartbeat(true);
   for (int k = 0; k < 60; ++k) rig.cycle();
   EXPECT_FALSE(rig.proxy(1).health().heartbeat_lost);
+  EXPECT_FALSE(rig.proxy(1).health().heartbeat_lost);
   EXPECT_TRUE(rig.proxy(1).healthy()) << rig.proxy(1).reason();
 }
 
@@ -364,4 +365,24 @@ TEST(MasterFaults, NodeThatKeepsRebootingIsNamed) {
   });
   const std::string e = configure_error(rig);
   EXPECT_TRUE(contains(e, "node 2: rebooted during configuration 3 times"));
+}
+
+TEST(MasterFaults, HeartbeatTimeoutPerNode) {
+  auto cfg = rig_config(DriveMode::Csp);
+  cfg.axes[0].heartbeat_timeout = 0.4;
+  Rig rig(cfg);
+  rig.bring_up();
+  for (int k = 0; k < 100; ++k) rig.cycle();
+  rig.drive(0).set_heartbeat(false);
+  rig.drive(2).set_heartbeat(false);
+  int lost0 = -1, lost2 = -1;
+  for (int k = 0; k < 600; ++k) {
+    rig.cycle();
+    if (lost0 < 0 && rig.proxy(0).health().heartbeat_lost) lost0 = k;
+    if (lost2 < 0 && rig.proxy(2).health().heartbeat_lost) lost2 = k;
+  }
+  EXPECT_GE(lost2, 100);
+  EXPECT_LE(lost2, 160);
+  EXPECT_GE(lost0, 350);
+  EXPECT_LE(lost0, 410);
 }

@@ -150,11 +150,12 @@ TEST(SimDrive, CspFollowsARampWithItsOwnLoop) {
   b.setup(mode_csp);
   const double rate = 131072.0;  // counts/s: one revolution per second
   for (int k = 0; k < 1000; ++k) b.cycle(static_cast<std::int32_t>(rate * k * 1e-3), 0);
-  // After the transient it runs at the commanded speed, about one cycle behind.
+  // After the transient it runs at the commanded speed and, with the velocity
+  // feedforward from the interpolation, reaches each target by the next SYNC
+  // (a PD loop without feedforward would lag 2ζ/ωn · v ≈ 1400 counts here).
   EXPECT_NEAR(b.d.velocity(), 2 * std::numbers::pi, 0.02 * 2 * std::numbers::pi);
   const double lag_counts = rate * 999e-3 - b.d.position_counts();
-  EXPECT_GT(lag_counts, 0);
-  EXPECT_LT(lag_counts, 3 * rate * 1e-3);
+  EXPECT_LT(std::fabs(lag_counts), 0.5 * rate * 1e-3);
   EXPECT_EQ(b.d.statusword() & sw::following_error, 0);
   EXPECT_NE(b.d.statusword() & sw::following, 0);
 }

@@ -31,7 +31,8 @@ namespace lindelta::canopen {
 
 struct AxisSetup {
   AxisConfig axis;
-  double pulley_radius = 0;  // Robot::drive[i].r [m]
+  double pulley_radius = 0;      // Robot::drive[i].r [m]
+  double heartbeat_timeout = 0;  // [s] this node's consumer time; 0: bus.heartbeat_timeout
 };
 
 struct MasterConfig {
