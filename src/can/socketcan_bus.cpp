@@ -81,8 +81,9 @@ SendStatus SocketCanBus::send(const Frame& f) noexcept {
 
 RecvStatus SocketCanBus::receive(Frame& out, Nanos timeout) noexcept {
   pollfd p{fd_, POLLIN, 0};
-  const long long ms = timeout.count() <= 0 ? 0 : (timeout.count() + 999'999) / 1'000'000;
-  const int r = ::poll(&p, 1, static_cast<int>(ms > 1'000'000 ? 1'000'000 : ms));
+  const long long ns = timeout.count() <= 0 ? 0 : timeout.count();
+  const timespec ts{static_cast<time_t>(ns / 1'000'000'000LL), static_cast<long>(ns % 1'000'000'000LL)};
+  const int r = ::ppoll(&p, 1, &ts, nullptr);
   if (r == 0) return RecvStatus::Timeout;
   if (r < 0) {
     last_errno_ = errno;

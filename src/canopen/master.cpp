@@ -237,6 +237,12 @@ void Master::write(can::Nanos now) noexcept {
   ++stats_.cycles;
 }
 
+bool Master::all_enabled() const noexcept {
+  for (const auto& d : drives_)
+    if (!d.enabled()) return false;
+  return true;
+}
+
 bool Master::healthy() const noexcept {
   if (stats_.bus_off) return false;
   for (const auto& d : drives_)

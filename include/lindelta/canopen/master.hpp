@@ -84,6 +84,7 @@ class Master {
   const MasterConfig& config() const noexcept { return cfg_; }
   const BusBudget& budget() const noexcept { return budget_; }
   bool running() const noexcept { return running_; }
+  bool all_enabled() const noexcept;
   // All drives healthy and the bus fine; reason() names the first problem.
   bool healthy() const noexcept;
   const char* reason() const noexcept;
