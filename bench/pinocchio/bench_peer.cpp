@@ -41,17 +41,19 @@ bool routes_agree() {
   static const bool ok = [] {
     const Robot robot = reference_robot();
     const naive::NaiveRobot nr = naive::to_naive(robot);
-    oracle::PinocchioDelta pin(robot);
+    oracle::PinocchioDelta pin(robot), pin_compact(robot, oracle::Joints::Compact);
     Data data;
     double worst = 0;
     for (std::size_t k = 0; k < samples().pts.size(); ++k) {
       const TrajectoryPoint& s = samples().pts[k];
-      Vec3 tau_pin;
-      if (inverse_dynamics(robot, data, s.p, s.v, s.a) != Status::Ok || !pin.inverse_dynamics(s.p, s.v, s.a, tau_pin))
+      Vec3 tau_pin, tau_compact;
+      if (inverse_dynamics(robot, data, s.p, s.v, s.a) != Status::Ok ||
+          !pin.inverse_dynamics(s.p, s.v, s.a, tau_pin) || !pin_compact.inverse_dynamics(s.p, s.v, s.a, tau_compact))
         return false;
       const Eigen::VectorXd tau_naive = naive::inverse_dynamics(nr, samples().p[k], samples().v[k], samples().a[k]);
       const double scale = data.tau.cwiseAbs().maxCoeff();
       worst = std::max({worst, (tau_pin - data.tau).cwiseAbs().maxCoeff() / scale,
+                        (tau_compact - data.tau).cwiseAbs().maxCoeff() / scale,
                         (Vec3(tau_naive) - data.tau).cwiseAbs().maxCoeff() / scale});
     }
     std::fprintf(stderr, "bench_peer: lindelta, naive and Pinocchio torques agree on %zu spiral samples "
@@ -89,9 +91,9 @@ void BM_Naive_DynamicSizeEigen(benchmark::State& state) {
 }
 BENCHMARK(BM_Naive_DynamicSizeEigen);
 
-void BM_Pinocchio_ClosedChainRNEA(benchmark::State& state) {
+void BM_Pinocchio_ClosedChainRNEA(benchmark::State& state, oracle::Joints joints) {
   if (!routes_agree()) return state.SkipWithError("routes disagree");
-  oracle::PinocchioDelta pin(reference_robot());
+  oracle::PinocchioDelta pin(reference_robot(), joints);
   const auto& pts = samples().pts;
   Vec3 tau;
   std::size_t k = 0;
@@ -102,7 +104,8 @@ void BM_Pinocchio_ClosedChainRNEA(benchmark::State& state) {
     if (++k == pts.size()) k = 0;
   }
 }
-BENCHMARK(BM_Pinocchio_ClosedChainRNEA);
+BENCHMARK_CAPTURE(BM_Pinocchio_ClosedChainRNEA, ElementaryJoints, oracle::Joints::Elementary);
+BENCHMARK_CAPTURE(BM_Pinocchio_ClosedChainRNEA, CompactJoints, oracle::Joints::Compact);
 
 }  // namespace
 

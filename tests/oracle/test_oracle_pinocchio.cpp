@@ -19,7 +19,10 @@
 namespace lindelta {
 namespace {
 
+using oracle::Joints;
 using oracle::PinocchioDelta;
+
+const char* spelled(Joints j) { return j == Joints::Compact ? "compact joints" : "elementary joints"; }
 constexpr double kTol = 1e-9;  // relative
 
 template <class A, class B>
@@ -31,7 +34,7 @@ double rel_err(const A& got, const B& want) {
 struct Worst {
   double tau = 0, M = 0, G = 0, c = 0, d = 0;
   void print(const std::string& what) const {
-    std::printf("[ oracle ] %-28s max rel err: tau %.2e  M %.2e  G %.2e  c %.2e  d,dd,ddd %.2e\n",
+    std::printf("[ oracle ] %-36s max rel err: tau %.2e  M %.2e  G %.2e  c %.2e  d,dd,ddd %.2e\n",
                 what.c_str(), tau, M, G, c, d);
   }
 };
@@ -117,47 +120,54 @@ Robot asymmetric_robot() {
 }
 
 TEST(OraclePinocchio, AgreesAlongPaperTrajectories) {
-  for (const char* name : {"spiral", "load-x", "load-y"}) {
-    const auto path = paper_trajectory(name);
-    ASSERT_TRUE(path.has_value()) << name;
-    Robot robot = reference_robot();
-    robot.m_load = path->payload;
-    PinocchioDelta pin(robot);
-    Worst worst;
-    constexpr int n = 50;
-    for (int k = 0; k < n; ++k) {
-      const double t = path->duration * k / (n - 1);
-      const TrajectoryPoint s = sample(*path, t);
-      compare(robot, pin, s.p, s.v, s.a, worst, std::string(name) + " t=" + std::to_string(t));
+  for (const Joints joints : {Joints::Elementary, Joints::Compact}) {
+    for (const char* name : {"spiral", "load-x", "load-y"}) {
+      const auto path = paper_trajectory(name);
+      ASSERT_TRUE(path.has_value()) << name;
+      Robot robot = reference_robot();
+      robot.m_load = path->payload;
+      PinocchioDelta pin(robot, joints);
+      Worst worst;
+      constexpr int n = 50;
+      for (int k = 0; k < n; ++k) {
+        const double t = path->duration * k / (n - 1);
+        const TrajectoryPoint s = sample(*path, t);
+        compare(robot, pin, s.p, s.v, s.a, worst,
+                std::string(name) + " t=" + std::to_string(t) + ", " + spelled(joints));
+      }
+      worst.print(std::string(name) + " (50), " + spelled(joints));
     }
-    worst.print(std::string(name) + " (50 samples)");
   }
 }
 
 TEST(OraclePinocchio, AgreesAtRandomStates) {
   const Robot robot = reference_robot();
-  PinocchioDelta pin(robot);
-  RandomStates states;
-  Worst worst;
-  for (int k = 0; k < 200; ++k) {
-    Vec3 P, xd, xdd;
-    ASSERT_TRUE(states.next(robot, P, xd, xdd));
-    compare(robot, pin, P, xd, xdd, worst, "random state " + std::to_string(k));
+  for (const Joints joints : {Joints::Elementary, Joints::Compact}) {
+    PinocchioDelta pin(robot, joints);
+    RandomStates states;
+    Worst worst;
+    for (int k = 0; k < 200; ++k) {
+      Vec3 P, xd, xdd;
+      ASSERT_TRUE(states.next(robot, P, xd, xdd));
+      compare(robot, pin, P, xd, xdd, worst, "random state " + std::to_string(k) + ", " + spelled(joints));
+    }
+    worst.print(std::string("random (200), ") + spelled(joints));
   }
-  worst.print("random (200 states)");
 }
 
 TEST(OraclePinocchio, AgreesOnAnAsymmetricRobot) {
   const Robot robot = asymmetric_robot();
-  PinocchioDelta pin(robot);
-  RandomStates states;
-  Worst worst;
-  for (int k = 0; k < 100; ++k) {
-    Vec3 P, xd, xdd;
-    ASSERT_TRUE(states.next(robot, P, xd, xdd));
-    compare(robot, pin, P, xd, xdd, worst, "asymmetric state " + std::to_string(k));
+  for (const Joints joints : {Joints::Elementary, Joints::Compact}) {
+    PinocchioDelta pin(robot, joints);
+    RandomStates states;
+    Worst worst;
+    for (int k = 0; k < 100; ++k) {
+      Vec3 P, xd, xdd;
+      ASSERT_TRUE(states.next(robot, P, xd, xdd));
+      compare(robot, pin, P, xd, xdd, worst, "asymmetric state " + std::to_string(k) + ", " + spelled(joints));
+    }
+    worst.print(std::string("asymmetric (100), ") + spelled(joints));
   }
-  worst.print("asymmetric (100 states)");
 }
 
 // The oracle's M (CRBA on the tree, projected on the closure null space) is the

@@ -59,21 +59,27 @@ struct PinocchioDelta::Impl {
   std::array<int, 9> dep{};
   double closure = 0;
 
-  explicit Impl(const Robot& r) : robot(r), model(build(r)), data(model) {
+  Impl(const Robot& r, Joints joints) : robot(r), model(build(r, joints)), data(model) {
     for (int i = 0; i < 3; ++i) rail[i] = rail_frame(r.chain[i].s);
   }
 
-  pin::Model build(const Robot& r) {
+  pin::Model build(const Robot& r, Joints joints) {
     for (int i = 0; i < 3; ++i) {
       const Chain& ch = r.chain[i];
       if (!(std::abs(ch.s.norm() - 1.0) < 1e-9) || !(ch.l > 0) || !(r.drive[i].r > 0))
         throw std::invalid_argument("PinocchioDelta: chain " + std::to_string(i) +
                                     " needs a unit rail direction, l > 0 and r > 0");
     }
+    const bool compact = joints == Joints::Compact;
     pin::Model m;
-    const auto px = m.addJoint(0, pin::JointModelPX(), pin::SE3::Identity(), "platform_x");
-    const auto py = m.addJoint(px, pin::JointModelPY(), pin::SE3::Identity(), "platform_y");
-    const auto pz = m.addJoint(py, pin::JointModelPZ(), pin::SE3::Identity(), "platform_z");
+    pin::JointIndex pz;
+    if (compact) {
+      pz = m.addJoint(0, pin::JointModelTranslation(), pin::SE3::Identity(), "platform");
+    } else {
+      const auto px = m.addJoint(0, pin::JointModelPX(), pin::SE3::Identity(), "platform_x");
+      const auto py = m.addJoint(px, pin::JointModelPY(), pin::SE3::Identity(), "platform_y");
+      pz = m.addJoint(py, pin::JointModelPZ(), pin::SE3::Identity(), "platform_z");
+    }
     // The platform only translates: a point mass at P is all of it.
     m.appendBodyToJoint(pz, pin::Inertia(r.m_p + r.m_load, Vec3::Zero(), Mat3::Zero()));
     for (int i = 0; i < 3; ++i) {
@@ -82,19 +88,27 @@ struct PinocchioDelta::Impl {
       const Mat3 R = rail_frame(ch.s);
       const auto js = m.addJoint(0, pin::JointModelPX(), pin::SE3(R, ch.f0), "slider_" + k);
       m.appendBodyToJoint(js, pin::Inertia(ch.m_s, Vec3::Zero(), Mat3::Zero()));
-      const auto j1 = m.addJoint(js, pin::JointModelRZ(), pin::SE3::Identity(), "u1_" + k);
-      const auto j2 = m.addJoint(j1, pin::JointModelRY(), pin::SE3::Identity(), "u2_" + k);
+      // Universal joint: R = R_z(q1) R_y(q2) in the rail frame either way.
+      pin::JointIndex j2;
+      if (compact) {
+        j2 = m.addJoint(js, pin::JointModelUniversal(Vec3::UnitZ(), Vec3::UnitY()), pin::SE3::Identity(), "u_" + k);
+        v_u1[i] = m.joints[j2].idx_v();
+        v_u2[i] = v_u1[i] + 1;
+      } else {
+        const auto j1 = m.addJoint(js, pin::JointModelRZ(), pin::SE3::Identity(), "u1_" + k);
+        j2 = m.addJoint(j1, pin::JointModelRY(), pin::SE3::Identity(), "u2_" + k);
+        v_u1[i] = m.joints[j1].idx_v();
+        v_u2[i] = m.joints[j2].idx_v();
+      }
       // Rod along local x from the slider joint centre F_i; slender: no inertia about its axis.
       const double Ic = ch.m_l * ch.l * ch.l / 12.0;
       m.appendBodyToJoint(j2, pin::Inertia(ch.m_l, Vec3(ch.l / 2, 0, 0), Vec3(0, Ic, Ic).asDiagonal().toDenseMatrix()));
       tip[i] = m.addFrame(pin::Frame("tip_" + k, j2, pin::SE3(Mat3::Identity(), Vec3(ch.l, 0, 0)), pin::OP_FRAME));
       joint_pt[i] = m.addFrame(pin::Frame("platform_joint_" + k, pz, pin::SE3(Mat3::Identity(), ch.b), pin::OP_FRAME));
       v_slider[i] = m.joints[js].idx_v();
-      v_u1[i] = m.joints[j1].idx_v();
-      v_u2[i] = m.joints[j2].idx_v();
     }
     // solve_platform relies on this layout: platform 0..2, chain i's joints contiguous.
-    if (m.nv != nv || m.nq != nv || m.joints[pz].idx_v() != 2)
+    if (m.nv != nv || m.nq != nv || m.joints[pz].idx_v() + m.joints[pz].nv() != 3)
       throw std::logic_error("PinocchioDelta: unexpected tree layout");
     for (int i = 0; i < 3; ++i)
       if (v_u1[i] != v_slider[i] + 1 || v_u2[i] != v_slider[i] + 2)
@@ -216,7 +230,8 @@ struct PinocchioDelta::Impl {
   }
 };
 
-PinocchioDelta::PinocchioDelta(const Robot& robot) : impl_(std::make_unique<Impl>(robot)) {}
+PinocchioDelta::PinocchioDelta(const Robot& robot, Joints joints)
+    : impl_(std::make_unique<Impl>(robot, joints)) {}
 PinocchioDelta::~PinocchioDelta() = default;
 
 bool PinocchioDelta::set_position(const Vec3& P) noexcept { return impl_->configure(P); }

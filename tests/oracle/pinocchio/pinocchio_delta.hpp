@@ -3,7 +3,7 @@
 // and the peer in the benchmark. Pinocchio stays behind this interface so
 // only one translation unit pays for its headers.
 //
-// Tree (12 joints): platform on prismatic X, Y, Z (mass m_p + m_load at P);
+// Tree (12 degrees of freedom): platform on prismatic X, Y, Z (mass m_p + m_load at P);
 // per chain a prismatic rail joint along s_i at f0_i (slider, m_s) and a
 // universal joint (revolute about t_i = s_i × n_i, then about the turned n_i)
 // carrying the link rod (m_l, COM at mid-length, slender-rod inertia).
@@ -18,10 +18,16 @@
 
 namespace lindelta::oracle {
 
+// How the tree's joints are spelled; the same mechanism and the same q either way.
+enum class Joints {
+  Elementary,  // platform PX, PY, PZ; U joint RZ then RY: 12 joints
+  Compact,     // platform one Translation joint; U joint one Universal joint: 7 joints
+};
+
 class PinocchioDelta {
  public:
   // Builds the tree from the robot's chains, masses, payload, gravity and drives.
-  explicit PinocchioDelta(const Robot& robot);
+  explicit PinocchioDelta(const Robot& robot, Joints joints = Joints::Elementary);
   ~PinocchioDelta();
   PinocchioDelta(const PinocchioDelta&) = delete;
   PinocchioDelta& operator=(const PinocchioDelta&) = delete;
