@@ -47,8 +47,11 @@ extern "C" void on_signal(int) { g_stop.store(true); }
 // source tree this binary was built from, or on PATH.
 int plot(const std::string& dir) {
   const std::filesystem::path script = std::filesystem::path(LINDELTA_SOURCE_DIR) / "tools" / "plot_torque.py";
-  const std::string cmd = fmt::format("python3 '{}' '{}'", std::filesystem::exists(script) ? script.string()
-                                                                                             : std::string("plot_torque.py"), dir);
+  // Debian's interpreter has python3-matplotlib; a python3 earlier on PATH may not.
+  const char* env = std::getenv("LINDELTA_PYTHON");
+  const std::string python = env && *env ? env : std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string cmd = fmt::format("'{}' '{}' '{}'", python,
+                                      std::filesystem::exists(script) ? script.string() : std::string("plot_torque.py"), dir);
   const int rc = std::system(cmd.c_str());
   if (rc != 0) fmt::print(stderr, "lindelta_ctrl plot: '{}' failed (is python3-matplotlib installed?)\n", cmd);
   return rc == 0 ? 0 : 1;

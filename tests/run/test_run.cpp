@@ -15,16 +15,16 @@ struct Case {
 
 class FullRun : public ::testing::TestWithParam<Case> {};
 
-// Tolerances (mismatch and noise off, the plant is the model):
-// - CSP: the drive's own 30 Hz position loop follows setpoints interpolated
-//   linearly over each 1 ms period, so between SYNCs its reference velocity is
-//   piecewise constant while the path's is not; the loop answers that sawtooth
-//   with torque ripple the model does not have. Measured: 0.015–0.018 N·m RMS
-//   (≈ 3–6 % of the model's RMS torque), peak < 0.05 N·m, tracking < 0.03 mm RMS.
-// - CST: the drive applies what the computed-torque law commands, so measured
-//   follows the model to the law's feedback correction, with a 1-cycle
-//   measurement delay and an 8 Hz position loop (kp 2500, kd 100): measured
-//   < 0.0025 N·m RMS, tracking ≈ 0.05–0.15 mm RMS, < 0.46 mm peak.
+// Tolerances (mismatch and noise off, the plant is the model). What remains
+// between measured and model torque is what a real CiA 402 drive adds: setpoints
+// in whole encoder counts (20-bit), linear interpolation over each 1 ms period
+// (a piecewise-constant reference velocity), the drive's own position loop
+// (CSP, 30 Hz) or the computed-torque law's feedback (CST, kp 2500 / kd 100,
+// one cycle of measurement delay), and torque actual in per-mille of the rated
+// torque (0.64 mN·m steps). Measured on all six runs: 0.0006–0.0023 N·m RMS
+// (≤ 0.8 % of the model's RMS torque), peak ≤ 0.006 N·m, correlation ≥ 0.9994;
+// tracking ≤ 0.03 mm RMS (CSP) and ≤ 0.14 mm RMS / 0.46 mm peak (CST).
+// A wrong model (20 % mass error, below) is 20× further off than these bounds.
 TEST_P(FullRun, TracksThePathAndMeasuredTorqueMatchesTheModel) {
   const Case c = GetParam();
   const std::string tag = std::string(c.trajectory) + (c.mode == DriveMode::Csp ? "-csp" : "-cst");
@@ -37,9 +37,9 @@ TEST_P(FullRun, TracksThePathAndMeasuredTorqueMatchesTheModel) {
   for (int i = 0; i < 3; ++i) {
     SCOPED_TRACE("motor " + std::to_string(i + 1));
     EXPECT_GT(p.rms_model[i], 0.2);  // the comparison is about real torque
-    EXPECT_LT(p.rms_diff[i], csp ? 0.03 : 0.005);
-    EXPECT_LT(p.peak_diff[i], csp ? 0.06 : 0.015);
-    EXPECT_GT(p.correlation[i], csp ? 0.95 : 0.999);
+    EXPECT_LT(p.rms_diff[i], 0.004);
+    EXPECT_LT(p.peak_diff[i], 0.012);
+    EXPECT_GT(p.correlation[i], 0.999);
     EXPECT_LT(p.rms_tracking[i], csp ? 0.05e-3 : 0.2e-3);
     EXPECT_LT(p.peak_tracking[i], csp ? 0.1e-3 : 0.6e-3);
   }
