@@ -6,8 +6,8 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Eigenvalues>
-#include <algorithm>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -42,19 +42,23 @@ std::string vec_g4(const Vec3& v) {  // 4 significant digits: computed values, n
 class Collector : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) messages.push_back(text);
+    if (level < console_bridge::CONSOLE_BRIDGE_LOG_ERROR) return;
+    std::string one_line = text;  // the ConfigError is one line
+    std::replace(one_line.begin(), one_line.end(), '\n', ' ');
+    messages.push_back(one_line);
   }
   std::vector<std::string> messages;
 };
 
-// Element nesting depth of XML text, skipping comments, PIs and declarations;
-// stops counting once past `limit`.
+// Element nesting depth of XML text, skipping comments, CDATA, PIs and
+// declarations; stops counting once past `limit`.
 int xml_depth(std::string_view t, int limit) {
   int depth = 0, max_depth = 0;
   for (std::size_t i = 0; i < t.size(); ++i) {
     if (t[i] != '<') continue;
-    if (t.compare(i, 4, "<!--") == 0) {
-      const std::size_t e = t.find("-->", i + 4);
+    const bool comment = t.compare(i, 4, "<!--") == 0, cdata = t.compare(i, 9, "<![CDATA[") == 0;
+    if (comment || cdata) {
+      const std::size_t e = t.find(comment ? "-->" : "]]>", i + 4);
       if (e == std::string_view::npos) break;
       i = e + 2;
     } else if (i + 1 < t.size() && (t[i + 1] == '?' || t[i + 1] == '!')) {

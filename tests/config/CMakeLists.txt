@@ -9,3 +9,17 @@ if(LINDELTA_CHECK_URDF)
   set_tests_properties(config_check_urdf PROPERTIES
     PASS_REGULAR_EXPRESSION "Successfully Parsed XML" FAIL_REGULAR_EXPRESSION "Error|error")
 endif()
+
+# The programs turn a bad config into one message and a non-zero exit.
+if(TARGET lindelta_ctrl)
+  set(_bad ${CMAKE_CURRENT_SOURCE_DIR}/bad)
+  foreach(case "zero_counts.yaml|counts_per_rev" "unknown_key.yaml|unknown key 'pulley_radious'"
+                "malformed.yaml|malformed" "no_such_file.yaml|cannot open the file")
+    string(REPLACE "|" ";" case "${case}")
+    list(GET case 0 file)
+    list(GET case 1 expect)
+    add_test(NAME config_cli_rejects_${file}
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_rejects.sh $<TARGET_FILE:lindelta_ctrl> ${_bad}/${file} "${expect}"
+              plan --trajectory spiral --out ${CMAKE_CURRENT_BINARY_DIR}/never.csv)
+  endforeach()
+endif()

@@ -69,7 +69,7 @@ TEST(Setup, ShippedControllerConfig) {
   EXPECT_EQ(c.mode, DriveMode::Csp);
   for (int i = 0; i < 3; ++i) {
     EXPECT_EQ(c.axis[i].node_id, i + 1);
-    EXPECT_EQ(c.axis[i].counts_per_rev, 131072.0);
+    EXPECT_EQ(c.axis[i].counts_per_rev, 1048576.0);  // 20-bit
     EXPECT_EQ(c.axis[i].polarity, 1);
     EXPECT_EQ(c.axis[i].home_offset, 0.30);
     EXPECT_EQ(c.axis[i].rated_torque, 0.64);

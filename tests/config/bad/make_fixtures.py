@@ -5,6 +5,7 @@ Run from anywhere: python3 tests/config/bad/make_fixtures.py
 test_bad_input.cpp states, per fixture, the message it must produce.
 """
 import pathlib
+import re
 
 here = pathlib.Path(__file__).resolve().parent
 root = here.parents[2]
@@ -64,7 +65,7 @@ yamls = {
     "unknown_key.yaml": edit(y, "- node_id: 2", "pulley_radius:", "pulley_radious:"),
     "unknown_top_key.yaml": y.replace("\nbus:", "\nbuss:"),
     "negative_pulley.yaml": edit(y, "- node_id: 3", "pulley_radius: 0.031", "pulley_radius: -0.031"),
-    "zero_counts.yaml": edit(y, "- node_id: 1", "counts_per_rev: 131072", "counts_per_rev: 0"),
+    "zero_counts.yaml": re.sub(r"counts_per_rev: \d+", "counts_per_rev: 0", y, count=1),
     "zero_cycle_rate.yaml": y.replace("cycle_rate: 1000", "cycle_rate: 0"),
     "nan.yaml": y.replace("payload: 0.0", "payload: .nan"),
     "inf.yaml": y.replace("sdo_timeout: 0.5", "sdo_timeout: .inf"),

@@ -34,7 +34,7 @@ axes:
     pulley_radius: 0.031     # [m] belt pulley pitch radius
     inertia: {rotor: 0.42e-4, coupling: 0.05e-4, pulley: 1.20e-4}   # [kg·m²]
     friction: {coulomb: 0.0, viscous: 0.0, smoothing: 0.05}         # [N·m], [N·m·s/rad], [rad/s]
-    counts_per_rev: 131072   # encoder counts per motor revolution (17-bit)
+    counts_per_rev: 1048576  # encoder counts per motor revolution (20-bit)
     polarity: 1              # 1: +counts moves the slider along +s_i; -1: reversed
     home_offset: 0.30        # [m] slider position d at encoder count 0
     rated_torque: 0.64       # [N·m] the drive's 0x6076 (200 W servo)
@@ -43,7 +43,7 @@ axes:
     pulley_radius: 0.031
     inertia: {rotor: 0.42e-4, coupling: 0.05e-4, pulley: 1.20e-4}
     friction: {coulomb: 0.0, viscous: 0.0, smoothing: 0.05}
-    counts_per_rev: 131072
+    counts_per_rev: 1048576
     polarity: 1
     home_offset: 0.30
     rated_torque: 0.64
@@ -52,7 +52,7 @@ axes:
     pulley_radius: 0.031
     inertia: {rotor: 0.42e-4, coupling: 0.05e-4, pulley: 1.20e-4}
     friction: {coulomb: 0.0, viscous: 0.0, smoothing: 0.05}
-    counts_per_rev: 131072
+    counts_per_rev: 1048576
     polarity: 1
     home_offset: 0.30
     rated_torque: 0.64
