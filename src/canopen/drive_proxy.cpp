@@ -116,6 +116,11 @@ can::Frame DriveProxy::make_rpdo(double, can::Nanos now) noexcept {
       reset_phase_ = 2;
       break;
     case 2:
+      // The edge only counts in Fault: while the fault reaction runs, keep bit 7 clear.
+      if (st == Cia402State::FaultReactionActive) {
+        cw = cw::disable_voltage;
+        break;
+      }
       cw = cw::fault_reset;
       reset_phase_ = 3;
       reset_deadline_ = now + reset_timeout_;

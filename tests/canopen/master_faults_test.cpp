@@ -386,3 +386,20 @@ TEST(MasterFaults, HeartbeatTimeoutPerNode) {
   EXPECT_GE(lost0, 350);
   EXPECT_LE(lost0, 410);
 }
+
+TEST(MasterFaults, FaultResetRequestedDuringTheFaultReactionWaitsForFault) {
+  Rig rig(rig_config(DriveMode::Cst));
+  rig.bring_up();
+  ASSERT_GE(rig.enable_all(), 0);
+  for (int k = 0; k < 50; ++k) rig.cycle([&] { rig.proxy(0).set_torque(2.0); });
+  rig.drive(0).inject_fault(0x3210);
+  rig.cycle();
+  rig.cycle();
+  ASSERT_EQ(rig.proxy(0).state(), Cia402State::FaultReactionActive);  // still braking
+  rig.proxy(0).request_fault_reset();
+  int k = 0;
+  for (; k < 200 && !rig.proxy(0).healthy(); ++k) rig.cycle();
+  EXPECT_LT(k, 200) << rig.proxy(0).reason();
+  EXPECT_FALSE(rig.proxy(0).health().reset_failed);
+  EXPECT_EQ(rig.proxy(0).state(), Cia402State::SwitchOnDisabled);
+}
