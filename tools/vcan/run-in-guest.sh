@@ -8,8 +8,10 @@
 # path (e.g. the build folder, so ctest can write its logs). The command's
 # output is shown live and kept in RUN_DIR/output.log; the exit status is the
 # command's own (qemu's status does not carry it, the guest writes it to
-# RUN_DIR/status). Environment inside: PATH, LANG, LC_ALL, TZ and any
-# GTEST_*, CTEST_*, LINDELTA_*, ASAN_OPTIONS, UBSAN_OPTIONS of the caller.
+# RUN_DIR/status). Guest time follows the guest's instruction count
+# (-icount), so host load cannot make timeouts fire. Environment inside:
+# PATH, LANG, LC_ALL, TZ and any GTEST_*, CTEST_*, LINDELTA_*, ASAN_OPTIONS,
+# UBSAN_OPTIONS of the caller.
 #
 # Exit status: the command's; 3 = no guest can be had here (reason on
 # stderr); 4 = the guest failed or timed out (default timeout 900 s,
@@ -80,6 +82,16 @@ qemu_args=(-accel tcg -cpu max -smp "${LINDELTA_VCAN_SMP:-1}" -m "${LINDELTA_VCA
   -display none -serial stdio -monitor none -no-reboot -net none
   -virtfs local,path=/,mount_tag=hostroot,security_model=none,readonly=on,multidevs=remap
   -virtfs "local,path=$run_dir,mount_tag=run,security_model=none,multidevs=remap")
+# Guest time from the instruction count (-icount), not the host clock: a
+# loaded host then slows the guest down without making its timeouts fire.
+# Each guest instruction counts 1 ns (shift=0): a busy loop here saw 8.7 s of
+# guest time for ~50 s of host time. Idle time still passes in real time
+# (sleep=on), so a wait on 9p I/O never jumps the clock to a timeout.
+# Measured here (load 6-7 on 2 cores, the vcan tests 3x each per boot): 1
+# boot in 3 had failures without it, 0 in 9 with it; it costs ~25% more host
+# time on busy work. LINDELTA_VCAN_ICOUNT=off turns it off.
+icount=${LINDELTA_VCAN_ICOUNT:-shift=0,sleep=on}
+[ "$icount" = off ] || qemu_args+=(-icount "$icount" -rtc clock=vm)
 i=0
 for d in "${rw_dirs[@]}"; do
   qemu_args+=(-virtfs "local,path=$d,mount_tag=rw$i,security_model=none,multidevs=remap")
