@@ -1,6 +1,7 @@
+find_package(urdfdom REQUIRED)  # console_bridge, for the handler-restore test
 lindelta_add_test(test_config
   SOURCES test_urdf.cpp test_setup.cpp test_bad_input.cpp
-  LIBS lindelta::config lindelta::model lindelta::trajectory)
+  LIBS lindelta::config lindelta::model lindelta::trajectory urdfdom::urdfdom_model)
 
 # The usual URDF tool accepts the shipped file (liburdfdom-tools).
 find_program(LINDELTA_CHECK_URDF check_urdf)

@@ -1,5 +1,6 @@
 // The URDF loader: the shipped file is lindelta-ref, and per-chain values of a
 // non-symmetric machine reach the model (which then stays self-consistent).
+#include <console_bridge/console.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -7,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "lindelta/config/load.hpp"
 #include "lindelta/dynamics.hpp"
@@ -194,6 +196,27 @@ TEST(Urdf, PowerBalanceDetectsAWrongModel) {
   }
   std::printf("power residual of the wrong model: %.3g W\n", worst);
   EXPECT_GT(worst, 1e-2);
+}
+
+// The loader silences urdfdom only while it parses: a program's own
+// console_bridge handler and level are back afterwards.
+TEST(Urdf, ConsoleBridgeHandlerIsRestored) {
+  struct Keep : console_bridge::OutputHandler {
+    std::vector<std::string> seen;
+    void log(const std::string& text, console_bridge::LogLevel, const char*, int) override {
+      seen.push_back(text);
+    }
+  } mine;
+  console_bridge::useOutputHandler(&mine);
+  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_DEBUG);
+  EXPECT_THROW(load_urdf(std::string(LINDELTA_SOURCE_DIR) + "/tests/config/bad/no_limit.urdf"), ConfigError);
+  EXPECT_TRUE(mine.seen.empty());  // urdfdom's complaint went into the ConfigError
+  EXPECT_EQ(console_bridge::getLogLevel(), console_bridge::CONSOLE_BRIDGE_LOG_DEBUG);
+  CONSOLE_BRIDGE_logInform("after");
+  console_bridge::restorePreviousOutputHandler();
+  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_WARN);
+  ASSERT_EQ(mine.seen.size(), 1u);
+  EXPECT_EQ(mine.seen[0], "after");
 }
 
 }  // namespace
