@@ -1,5 +1,8 @@
 // Loading the robot (URDF) and the controller configuration (YAML) from files.
 // Set-up path: allocates, and throws ConfigError on any bad input, never crashes.
+// The formats are documented where a user edits them: the naming contract in
+// the comment of config/lindelta.urdf, every YAML key in config/lindelta.yaml.
+// Unknown YAML keys are errors; so is URDF mass the model cannot carry.
 #pragma once
 #include <string>
 #include <string_view>
