@@ -80,14 +80,16 @@ SendStatus SocketCanBus::send(const Frame& f) noexcept {
 }
 
 RecvStatus SocketCanBus::receive(Frame& out, Nanos timeout) noexcept {
-  pollfd p{fd_, POLLIN, 0};
-  const long long ns = timeout.count() <= 0 ? 0 : timeout.count();
-  const timespec ts{static_cast<time_t>(ns / 1'000'000'000LL), static_cast<long>(ns % 1'000'000'000LL)};
-  const int r = ::ppoll(&p, 1, &ts, nullptr);
-  if (r == 0) return RecvStatus::Timeout;
-  if (r < 0) {
-    last_errno_ = errno;
-    return errno == EINTR ? RecvStatus::Timeout : RecvStatus::Error;
+  if (timeout.count() > 0) {  // a poll (timeout 0) goes straight to the non-blocking read
+    pollfd p{fd_, POLLIN, 0};
+    const long long ns = timeout.count();
+    const timespec ts{static_cast<time_t>(ns / 1'000'000'000LL), static_cast<long>(ns % 1'000'000'000LL)};
+    const int r = ::ppoll(&p, 1, &ts, nullptr);
+    if (r == 0) return RecvStatus::Timeout;
+    if (r < 0) {
+      last_errno_ = errno;
+      return errno == EINTR ? RecvStatus::Timeout : RecvStatus::Error;
+    }
   }
   can_frame k{};
   iovec iov{&k, sizeof k};
