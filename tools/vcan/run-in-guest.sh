@@ -70,7 +70,13 @@ trap cleanup EXIT
     esac
   done
   printf 'cd %q 2>/dev/null || cd /\n' "$PWD"
-  printf 'exec'; printf ' %q' "$@"; printf '\n'
+  # The guest starts as root; run as the caller, as a native run would.
+  if [ "$(id -u)" -ne 0 ]; then
+    printf 'exec setpriv --reuid=%d --regid=%d --clear-groups --' "$(id -u)" "$(id -g)"
+  else
+    printf 'exec'
+  fi
+  printf ' %q' "$@"; printf '\n'
 } > "$run_dir/cmd.sh"
 
 # One vCPU by default: on a 2-core host multi-threaded TCG with -smp 2 ran the
