@@ -1,6 +1,6 @@
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
 lindelta_add_layer(config
-  SOURCES error.cpp read_text.cpp urdf_loader.cpp yaml_reader.cpp setup_loader.cpp
+  SOURCES error.cpp read_text.cpp urdf_lint.cpp urdf_loader.cpp yaml_reader.cpp setup_loader.cpp
   DEPS lindelta::model
   PRIVATE_DEPS urdfdom::urdfdom_model yaml-cpp)

@@ -2,13 +2,11 @@
 // config/lindelta.urdf; every deviation from it is a ConfigError naming the
 // element, never a silently different robot.
 #include <console_bridge/console.h>
-#include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -19,6 +17,7 @@
 #include "lindelta/config/load.hpp"
 #include "lindelta/kinematics.hpp"
 #include "read_text.hpp"
+#include "urdf_lint.hpp"
 #include "urdf_model.hpp"
 
 namespace lindelta {
@@ -27,7 +26,6 @@ namespace {
 using config_detail::num;
 
 constexpr std::size_t kMaxUrdfBytes = 16u << 20;
-constexpr int kMaxXmlDepth = 256;  // TinyXML parses recursively: bound the stack
 
 std::string vec_str(const Vec3& v) { return num(v.x()) + " " + num(v.y()) + " " + num(v.z()); }
 
@@ -50,43 +48,14 @@ class Collector : public console_bridge::OutputHandler {
   std::vector<std::string> messages;
 };
 
-// Element nesting depth of XML text, skipping comments, CDATA, PIs and
-// declarations; stops counting once past `limit`.
-int xml_depth(std::string_view t, int limit) {
-  int depth = 0, max_depth = 0;
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    if (t[i] != '<') continue;
-    const bool comment = t.compare(i, 4, "<!--") == 0, cdata = t.compare(i, 9, "<![CDATA[") == 0;
-    if (comment || cdata) {
-      const std::size_t e = t.find(comment ? "-->" : "]]>", i + 4);
-      if (e == std::string_view::npos) break;
-      i = e + 2;
-    } else if (i + 1 < t.size() && (t[i + 1] == '?' || t[i + 1] == '!')) {
-      continue;
-    } else if (i + 1 < t.size() && t[i + 1] == '/') {
-      --depth;
-    } else {
-      const std::size_t e = t.find('>', i);
-      if (e == std::string_view::npos) break;
-      if (t[e - 1] != '/') ++depth;
-      max_depth = std::max(max_depth, depth);
-      if (max_depth > limit) break;
-      i = e;
-    }
-  }
-  return max_depth;
-}
-
 class UrdfReader {
  public:
   UrdfReader(std::string_view text, const std::string& path) : path_(path) {
-    if (text.find('\0') != std::string_view::npos)
-      fail(0, "", "contains a NUL byte: not an XML text file");
-    if (xml_depth(text, kMaxXmlDepth) > kMaxXmlDepth)
-      fail(0, "XML", "elements nested deeper than " + std::to_string(kMaxXmlDepth) + " levels");
-    const std::string xml(text);
-    index_lines(xml);
-    parse(xml);
+    const config_detail::UrdfLines lines = config_detail::lint_urdf(text, path);
+    link_lines_ = lines.link;
+    joint_lines_ = lines.joint;
+    robot_line_ = lines.robot;
+    parse(std::string(text));
   }
 
   config_detail::UrdfModel model() {
@@ -123,76 +92,6 @@ class UrdfReader {
   static int line_of(const std::map<std::string, int>& m, const std::string& name) {
     const auto it = m.find(name);
     return it == m.end() ? 0 : it->second;
-  }
-
-  // TinyXML first: it knows the line of a syntax error and of each element,
-  // and it sees the numbers as written (urdfdom reads some malformed ones as 0).
-  void index_lines(const std::string& xml) {
-    TiXmlDocument doc;
-    doc.Parse(xml.c_str());
-    if (doc.Error())
-      fail(doc.ErrorRow(), "XML", std::string("malformed: ") + doc.ErrorDesc());
-    const TiXmlElement* robot = doc.FirstChildElement("robot");
-    if (!robot) fail(0, "XML", "no <robot> root element: not a URDF");
-    robot_line_ = robot->Row();
-    for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
-      const char* name = e->Attribute("name");
-      if (!name) continue;
-      const bool is_link = e->ValueStr() == "link", is_joint = e->ValueStr() == "joint";
-      if (is_link) link_lines_.emplace(name, e->Row());
-      if (is_joint) joint_lines_.emplace(name, e->Row());
-      if (is_link || is_joint)
-        lint(*e, std::string(is_link ? "link '" : "joint '") + name + "'", 0);
-    }
-  }
-
-  // Numeric attributes must be finite numbers; an <inertial> needs its <mass>
-  // and <inertia> (urdfdom would quietly take 0).
-  void lint(const TiXmlElement& e, const std::string& owner, int depth) const {
-    static const std::map<std::string, std::vector<std::string>> numeric = {
-        {"origin", {"xyz", "rpy"}},
-        {"axis", {"xyz"}},
-        {"mass", {"value"}},
-        {"inertia", {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}},
-        {"limit", {"lower", "upper", "effort", "velocity"}},
-        {"dynamics", {"damping", "friction"}},
-    };
-    if (depth > kMaxXmlDepth) return;
-    const std::string tag = e.ValueStr();
-    if (tag == "inertial") {
-      for (const char* child : {"mass", "inertia"})
-        if (!e.FirstChildElement(child))
-          fail(e.Row(), owner, std::string("<inertial> has no <") + child + ">" +
-                                   (std::string(child) == "mass" ? " (missing mass)" : ""));
-    }
-    const auto it = numeric.find(tag);
-    if (it != numeric.end()) {
-      for (const std::string& attr : it->second) {
-        const char* value = e.Attribute(attr.c_str());
-        if (!value) continue;
-        const std::string_view v(value);
-        std::size_t i = 0;
-        int count = 0;
-        while (i < v.size()) {
-          if (v[i] == ' ' || v[i] == '\t' || v[i] == '\n' || v[i] == '\r') { ++i; continue; }
-          std::size_t j = i;
-          while (j < v.size() && !(v[j] == ' ' || v[j] == '\t' || v[j] == '\n' || v[j] == '\r')) ++j;
-          double x = 0;
-          const auto r = std::from_chars(v.data() + i, v.data() + j, x);
-          if (r.ec != std::errc() || r.ptr != v.data() + j || !std::isfinite(x))
-            fail(e.Row(), owner, "<" + tag + " " + attr + "=\"" + std::string(v) + "\">: '" +
-                                     std::string(v.substr(i, j - i)) + "' is not a finite number");
-          ++count;
-          i = j;
-        }
-        const std::size_t want = (attr == "xyz" || attr == "rpy") ? 3 : 1;
-        if (static_cast<std::size_t>(count) != want)
-          fail(e.Row(), owner, "<" + tag + " " + attr + "=\"" + std::string(v) + "\">: needs " +
-                                   std::to_string(want) + (want == 1 ? " number" : " numbers"));
-      }
-    }
-    for (const TiXmlElement* c = e.FirstChildElement(); c; c = c->NextSiblingElement())
-      lint(*c, owner, depth + 1);
   }
 
   void parse(const std::string& xml) {

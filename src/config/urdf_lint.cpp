@@ -1,0 +1,131 @@
+#include "urdf_lint.hpp"
+
+#include <tinyxml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <vector>
+
+#include "lindelta/config/error.hpp"
+
+namespace lindelta::config_detail {
+namespace {
+
+constexpr int kMaxXmlDepth = 256;
+
+// Element nesting depth of XML text, skipping comments, CDATA, PIs and
+// declarations; stops counting once past `limit`.
+int xml_depth(std::string_view t, int limit) {
+  int depth = 0, max_depth = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] != '<') continue;
+    const bool comment = t.compare(i, 4, "<!--") == 0, cdata = t.compare(i, 9, "<![CDATA[") == 0;
+    if (comment || cdata) {
+      const std::size_t e = t.find(comment ? "-->" : "]]>", i + 4);
+      if (e == std::string_view::npos) break;
+      i = e + 2;
+    } else if (i + 1 < t.size() && (t[i + 1] == '?' || t[i + 1] == '!')) {
+      continue;
+    } else if (i + 1 < t.size() && t[i + 1] == '/') {
+      --depth;
+    } else {
+      const std::size_t e = t.find('>', i);
+      if (e == std::string_view::npos) break;
+      if (t[e - 1] != '/') ++depth;
+      max_depth = std::max(max_depth, depth);
+      if (max_depth > limit) break;
+      i = e;
+    }
+  }
+  return max_depth;
+}
+
+bool space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+
+class Linter {
+ public:
+  explicit Linter(const std::string& path) : path_(path) {}
+
+  [[noreturn]] void fail(int line, const std::string& where, const std::string& what) const {
+    throw ConfigError(path_, line, where, what);
+  }
+
+  // Numeric attributes must be finite numbers; an <inertial> needs its <mass>
+  // and <inertia>.
+  void element(const TiXmlElement& e, const std::string& owner, int depth) const {
+    static const std::map<std::string, std::vector<std::string>> numeric = {
+        {"origin", {"xyz", "rpy"}},
+        {"axis", {"xyz"}},
+        {"mass", {"value"}},
+        {"inertia", {"ixx", "ixy", "ixz", "iyy", "iyz", "izz"}},
+        {"limit", {"lower", "upper", "effort", "velocity"}},
+        {"dynamics", {"damping", "friction"}},
+    };
+    if (depth > kMaxXmlDepth) return;
+    const std::string tag = e.ValueStr();
+    if (tag == "inertial") {
+      for (const std::string child : {"mass", "inertia"})
+        if (!e.FirstChildElement(child.c_str()))
+          fail(e.Row(), owner, "<inertial> has no <" + child + ">" + (child == "mass" ? " (missing mass)" : ""));
+    }
+    if (const auto it = numeric.find(tag); it != numeric.end())
+      for (const std::string& attr : it->second)
+        if (const char* value = e.Attribute(attr.c_str()))
+          numbers(e, owner, tag, attr, value, attr == "xyz" || attr == "rpy" ? 3 : 1);
+    for (const TiXmlElement* c = e.FirstChildElement(); c; c = c->NextSiblingElement())
+      element(*c, owner, depth + 1);
+  }
+
+ private:
+  void numbers(const TiXmlElement& e, const std::string& owner, const std::string& tag,
+               const std::string& attr, std::string_view v, int want) const {
+    const std::string shown = "<" + tag + " " + attr + "=\"" + std::string(v) + "\">";
+    int count = 0;
+    for (std::size_t i = 0; i < v.size();) {
+      if (space(v[i])) {
+        ++i;
+        continue;
+      }
+      std::size_t j = i;
+      while (j < v.size() && !space(v[j])) ++j;
+      double x = 0;
+      const auto r = std::from_chars(v.data() + i, v.data() + j, x);
+      if (r.ec != std::errc() || r.ptr != v.data() + j || !std::isfinite(x))
+        fail(e.Row(), owner, shown + ": '" + std::string(v.substr(i, j - i)) + "' is not a finite number");
+      ++count;
+      i = j;
+    }
+    if (count != want)
+      fail(e.Row(), owner, shown + ": needs " + std::to_string(want) + (want == 1 ? " number" : " numbers"));
+  }
+
+  std::string path_;
+};
+
+}  // namespace
+
+UrdfLines lint_urdf(std::string_view text, const std::string& path) {
+  const Linter lint(path);
+  if (text.find('\0') != std::string_view::npos) lint.fail(0, "", "contains a NUL byte: not an XML text file");
+  if (xml_depth(text, kMaxXmlDepth) > kMaxXmlDepth)
+    lint.fail(0, "XML", "elements nested deeper than " + std::to_string(kMaxXmlDepth) + " levels");
+  TiXmlDocument doc;
+  doc.Parse(std::string(text).c_str());
+  if (doc.Error()) lint.fail(doc.ErrorRow(), "XML", std::string("malformed: ") + doc.ErrorDesc());
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  if (!robot) lint.fail(0, "XML", "no <robot> root element: not a URDF");
+  UrdfLines lines;
+  lines.robot = robot->Row();
+  for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
+    const char* name = e->Attribute("name");
+    if (!name) continue;
+    const bool is_link = e->ValueStr() == "link", is_joint = e->ValueStr() == "joint";
+    if (is_link) lines.link.emplace(name, e->Row());
+    if (is_joint) lines.joint.emplace(name, e->Row());
+    if (is_link || is_joint) lint.element(*e, std::string(is_link ? "link '" : "joint '") + name + "'", 0);
+  }
+  return lines;
+}
+
+}  // namespace lindelta::config_detail
