@@ -97,6 +97,7 @@ Master::Master(can::Bus& bus, MasterConfig config) : bus_(bus), cfg_(std::move(c
     bad(format("bus.heartbeat_timeout %g s must exceed the heartbeat period %g s", cfg_.bus.heartbeat_timeout,
                cfg_.bus.heartbeat_period));
   if (!(cfg_.bus.bitrate > 0)) bad(format("bus.bitrate %d must be > 0", cfg_.bus.bitrate));
+  if (cfg_.master_node < 1 || cfg_.master_node > 127) bad(format("master_node %d must be 1..127", cfg_.master_node));
   period_ = 1.0 / cfg_.cycle_rate;
   drives_.resize(cfg_.axes.size());
   by_node_.fill(-1);
@@ -105,6 +106,8 @@ Master::Master(can::Bus& bus, MasterConfig config) : bus_(bus), cfg_(std::move(c
     const std::string where = format("axis %zu (node %d): ", i, a.axis.node_id);
     if (a.axis.node_id < 1 || a.axis.node_id > 127) bad(where + "node id must be 1..127");
     if (by_node_[a.axis.node_id] >= 0) bad(where + "node id used twice");
+    if (cfg_.produce_heartbeat && a.axis.node_id == cfg_.master_node)
+      bad(where + format("node id is the master's own (master_node %d)", cfg_.master_node));
     if (!(a.axis.counts_per_rev > 0)) bad(where + "counts_per_rev must be > 0");
     if (!(a.pulley_radius > 0)) bad(where + "pulley radius must be > 0");
     if (a.axis.polarity != 1 && a.axis.polarity != -1) bad(where + "polarity must be +1 or -1");
@@ -235,6 +238,15 @@ void Master::write(can::Nanos now) noexcept {
   else if (s == can::SendStatus::Error) ++stats_.tx_errors;
   for (auto& d : drives_) ++d.syncs_since_tpdo_;
   ++stats_.cycles;
+  if (cfg_.produce_heartbeat && cfg_.bus.heartbeat_period > 0 && now >= next_hb_) {
+    const can::SendStatus h =
+        bus_.send(can::make_frame(cob::heartbeat + static_cast<std::uint32_t>(cfg_.master_node), 1,
+                                  {static_cast<std::uint8_t>(NmtState::Operational)}));
+    if (h == can::SendStatus::BufferFull) ++stats_.tx_full;
+    const can::Nanos p{static_cast<long long>(std::llround(cfg_.bus.heartbeat_period * 1e9))};
+    next_hb_ += p;  // fixed rate; after a stall, restart from now rather than burst
+    if (next_hb_ <= now) next_hb_ = now + p;
+  }
 }
 
 bool Master::all_enabled() const noexcept {
@@ -449,6 +461,13 @@ void Master::configure_drive(DriveProxy& d) {
     throw std::runtime_error(format("node %d: SDO download 0x1006:00 (communication cycle period): aborted with 0x%08X (%s)",
                                     n, ac, describe_abort(ac)));
   sdo_write(n, od::producer_heartbeat, 0, static_cast<std::uint32_t>(std::lround(cfg_.bus.heartbeat_period * 1e3)), 2);
+  if (cfg_.produce_heartbeat && cfg_.bus.heartbeat_period > 0) {
+    const auto ms = static_cast<std::uint32_t>(std::min(65535L, std::lround(cfg_.bus.heartbeat_timeout * 1e3)));
+    const std::uint32_t hc = sdo_try_write(n, od::consumer_heartbeat, 1, std::uint32_t(cfg_.master_node) << 16 | ms, 4);
+    if (hc && hc != abort_code::no_object && hc != abort_code::no_subindex)
+      throw std::runtime_error(format("node %d: SDO download 0x1016:01 (consumer heartbeat time): aborted with 0x%08X (%s)",
+                                      n, hc, describe_abort(hc)));
+  }
   // Mode: only with Halt clear, then confirmed by 0x6061.
   sdo_write(n, od::controlword, 0, cw::disable_voltage, 2);
   const auto want = mode_value(cfg_.mode);
@@ -552,6 +571,7 @@ void Master::start() {
     d.health_ = Health{};
     d.reason_[0] = '\0';
   }
+  next_hb_ = now;
   running_ = true;
 }
 

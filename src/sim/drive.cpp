@@ -55,7 +55,7 @@ struct SimDrive::Impl {
   Entry *cw = nullptr, *sw = nullptr, *mode_op = nullptr, *mode_disp = nullptr, *pos = nullptr, *vel = nullptr,
         *tq = nullptr, *target_pos = nullptr, *target_tq = nullptr, *tq_off = nullptr, *max_tq = nullptr,
         *err_code = nullptr, *err_reg = nullptr, *hb_time = nullptr, *ip_value = nullptr, *ip_index = nullptr,
-        *fe_window = nullptr, *qs_option = nullptr;
+        *fe_window = nullptr, *qs_option = nullptr, *hb_consumer = nullptr;
 
   // NMT
   std::uint8_t nmt = kNmtBooting;
@@ -63,6 +63,8 @@ struct SimDrive::Impl {
   Nanos boot_at{0};
   Nanos next_hb{0};
   Nanos now{0};
+  bool master_hb_seen = false;  // consumer monitoring starts with the first heartbeat
+  Nanos master_hb{0};
   // CiA 402
   Cia402State state = Cia402State::NotReadyToSwitchOn;
   std::uint16_t last_cw = 0;
@@ -128,6 +130,8 @@ struct SimDrive::Impl {
     add(od::error_register, 0, 1, Ro, 0);
     add(od::cycle_period, 0, 4, Rw, 0);
     add_string(od::device_name, 0, Const, "lindelta simulated CiA 402 drive");
+    add(od::consumer_heartbeat, 0, 1, Const, 1);
+    add(od::consumer_heartbeat, 1, 4, Rw, 0);  // node << 16 | time [ms]
     add(od::producer_heartbeat, 0, 2, Rw, 0);
     add(od::identity, 0, 1, Const, 4);
     add(od::identity, 1, 4, Const, 0x004C4454);  // vendor id ("LDT")
@@ -194,6 +198,7 @@ struct SimDrive::Impl {
     hb_time = find(od::producer_heartbeat, 0); ip_value = find(od::interpolation_period, 1);
     ip_index = find(od::interpolation_period, 2); fe_window = find(od::following_error_window, 0);
     qs_option = find(od::quick_stop_option, 0);
+    hb_consumer = find(od::consumer_heartbeat, 1);
   }
 
   Entry* find(std::uint16_t index, std::uint8_t sub) noexcept {
@@ -519,6 +524,7 @@ struct SimDrive::Impl {
     }
     rx = {};
     tx_count = {};
+    master_hb_seen = false;
     sdo = Sdo::Idle;
     late_n = 0;
     nmt = kNmtBooting;
@@ -631,6 +637,12 @@ struct SimDrive::Impl {
     if (silent || f.error || f.extended || f.rtr) return;
     if (f.id == cob::nmt) return on_nmt(f);
     if (nmt == kNmtBooting) return;
+    const std::uint32_t hc = hb_consumer->u32();
+    if (hc && f.id == cob::heartbeat + ((hc >> 16) & 0x7F)) {
+      master_hb_seen = true;
+      master_hb = t;
+      return;
+    }
     const bool stopped = nmt == static_cast<std::uint8_t>(NmtState::Stopped);
     if (f.id == cob::sync) return on_sync();
     if (stopped) return;
@@ -657,6 +669,14 @@ struct SimDrive::Impl {
       send(can::make_frame(cob::heartbeat + prm.node, 1, {nmt}));
       next_hb += std::chrono::milliseconds(hb_time->u32());
       if (next_hb <= t) next_hb = t + std::chrono::milliseconds(hb_time->u32());
+    }
+    // Heartbeat consumer 0x1016: the master went silent -> EMCY 0x8130 and a fault.
+    const std::uint32_t hc = hb_consumer->u32();
+    if (hc && (hc & 0xFFFF) && master_hb_seen && nmt == static_cast<std::uint8_t>(NmtState::Operational) &&
+        t - master_hb > std::chrono::milliseconds(hc & 0xFFFF)) {
+      master_hb_seen = false;
+      fault_persistent = false;
+      enter_fault_reaction(0x8130);
     }
     std::size_t keep = 0;
     for (std::size_t i = 0; i < late_n; ++i) {

@@ -403,3 +403,32 @@ TEST(MasterFaults, FaultResetRequestedDuringTheFaultReactionWaitsForFault) {
   EXPECT_FALSE(rig.proxy(0).health().reset_failed);
   EXPECT_EQ(rig.proxy(0).state(), Cia402State::SwitchOnDisabled);
 }
+
+TEST(MasterFaults, DrivesFaultWhenTheMasterGoesSilent) {
+  Rig rig(rig_config(DriveMode::Csp));
+  rig.bring_up();
+  std::uint32_t v = 0;
+  ASSERT_EQ(rig.drive(0).read(0x1016, 1, v), 0u);
+  EXPECT_EQ(v, 127u << 16 | 150u);
+  ASSERT_GE(rig.enable_all(), 0);
+  for (int k = 0; k < 300; ++k) rig.cycle();  // the master's heartbeat keeps them happy
+  for (int i = 0; i < 3; ++i) ASSERT_EQ(rig.drive(i).state(), Cia402State::OperationEnabled);
+  // The controller dies: no more write(), so no SYNC, RPDO or heartbeat.
+  for (int k = 0; k < 250; ++k) {
+    rig.hub.advance(1ms);
+    rig.pump();
+    for (auto& d : rig.drives) d->step_motor(1e-3);
+  }
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(rig.drive(i).state(), Cia402State::Fault) << "drive " << i;
+    ASSERT_EQ(rig.drive(i).read(0x603F, 0, v), 0u);
+    EXPECT_EQ(v, 0x8130u);
+  }
+  // Back again: the master sees the EMCY and the fault, and can reset.
+  rig.cycle();
+  rig.cycle();
+  EXPECT_TRUE(contains(rig.proxy(0).reason(), "EMCY 0x8130 life guard or heartbeat error"));
+  for (int i = 0; i < 3; ++i) rig.proxy(i).request_fault_reset();
+  for (int k = 0; k < 5; ++k) rig.cycle();
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(rig.proxy(i).healthy()) << rig.proxy(i).reason();
+}

@@ -46,6 +46,11 @@ struct MasterConfig {
   double fault_reset_timeout = 0.5;   // [s]
   double mode_timeout = 1.0;          // [s] for 0x6061 to confirm the mode
   double rated_torque_tolerance = 0.01;  // relative difference allowed between 0x6076 and the config
+  // The master's own heartbeat (every bus.heartbeat_period, from write()), and each
+  // drive's consumer 0x1016 set to watch it with bus.heartbeat_timeout: a drive
+  // whose controller dies faults instead of holding the last setpoint.
+  bool produce_heartbeat = true;
+  int master_node = 127;  // the master's node id for its heartbeat (not a drive's)
 };
 
 // The master's configuration from the controller's (three axes, pulley radii from the robot).
@@ -117,6 +122,7 @@ class Master {
   MasterStats stats_{};
   SdoClient sdo_;
   bool running_ = false;
+  can::Nanos next_hb_{0};
   int guard_node_ = 0;             // the node being configured ...
   std::uint32_t guard_boots_ = 0;  // ... and its boot-up count when that started
   double period_ = 1e-3;
