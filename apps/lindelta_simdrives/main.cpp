@@ -22,6 +22,7 @@
 #include "lindelta/can/socketcan_bus.hpp"
 #include "lindelta/config/load.hpp"
 #include "lindelta/sim/drive.hpp"
+#include "lindelta/sim/drive_bank.hpp"
 #include "lindelta/sim/drive_runner.hpp"
 
 namespace {
@@ -75,17 +76,7 @@ int main(int argc, char** argv) {
     lindelta::can::Bus& bus = logged ? static_cast<lindelta::can::Bus&>(*logged) : socket;
     std::vector<std::unique_ptr<lindelta::sim::SimDrive>> drives;
     std::vector<lindelta::sim::SimDrive*> ptrs;
-    for (int i = 0; i < 3; ++i) {
-      const auto& ax = setup.config.axis[i];
-      const auto& dr = setup.robot.drive[i];
-      lindelta::sim::DriveParams p;
-      p.node = static_cast<std::uint8_t>(ax.node_id);
-      p.counts_per_rev = ax.counts_per_rev;
-      p.rated_torque = ax.rated_torque;
-      p.max_torque = ax.max_torque > 0 ? ax.max_torque : 3 * ax.rated_torque;
-      if (dr.J_m > 0) p.inertia = dr.J_m;
-      p.coulomb = dr.F_c;
-      p.viscous = dr.F_v;
+    for (const lindelta::sim::DriveParams& p : lindelta::sim::drive_params(setup.config, setup.robot)) {
       drives.push_back(std::make_unique<lindelta::sim::SimDrive>(bus, p));
       ptrs.push_back(drives.back().get());
       std::printf("lindelta_simdrives: node %d on %s: %.0f counts/rev, rated %.3f N·m, max %.3f N·m, J %.3g kg·m²\n",

@@ -1,9 +1,10 @@
 // A simulated CiA 402 servo drive on any can::Bus: an object dictionary with
-// the objects lindelta's master uses (0x1000, 0x1001, 0x1006, 0x1008, 0x1017,
+// the objects lindelta's master uses (0x1000, 0x1001, 0x1006, 0x1008, 0x1016, 0x1017,
 // 0x1018, 0x1400-0x1403, 0x1600-0x1603, 0x1800-0x1803, 0x1A00-0x1A03, 0x603F,
 // 0x6040/41, 0x6060/61, 0x6064, 0x6065, 0x606C, 0x6071, 0x6072, 0x6076, 0x6077,
 // 0x607A, 0x60B2, 0x60C2, 0x6502), an SDO server (expedited and segmented),
-// NMT with boot-up, heartbeat producer, EMCY on fault, PDOs as the master maps
+// NMT with boot-up, heartbeat producer and consumer (a silent master faults
+// it with EMCY 0x8130), EMCY on fault, PDOs as the master maps
 // them (RPDO latched at SYNC, synchronous TPDO sent at SYNC) and the power
 // state machine.
 //

@@ -1,0 +1,39 @@
+// A master and a DriveBank on the in-process bus: the set-up the simulated robot uses.
+#include <gtest/gtest.h>
+
+#include "lindelta/canopen/master.hpp"
+#include "lindelta/sim/drive_bank.hpp"
+
+using namespace lindelta;
+
+TEST(DriveBank, BringsUpAgainstTheMasterFromTheControllerConfig) {
+  ControllerConfig c;
+  Robot robot;
+  for (int i = 0; i < 3; ++i) {
+    c.axis[i] = {i + 4, 65536, 1, 0.0, 0.64, 1.9};
+    robot.drive[i].r = 0.015;
+    robot.drive[i].J_m = 1.2e-4;
+  }
+  can::InProcBus hub;
+  auto& ep = hub.endpoint("master");
+  sim::DriveBank bank(hub, sim::drive_params(c, robot));
+  ASSERT_EQ(bank.size(), 3u);
+  EXPECT_EQ(bank[1].node(), 5);
+  bank.power_on();
+  canopen::Master m(ep, canopen::make_master_config(c, robot));
+  ASSERT_NO_THROW(m.configure());
+  ASSERT_NO_THROW(m.start());
+  for (std::size_t i = 0; i < 3; ++i) m.drive(i).request_enable();
+  for (int k = 0; k < 10; ++k) {
+    m.read(hub.now());
+    m.write(hub.now());
+    bank.process(hub.now());
+    bank.step_motors(1e-3);
+    hub.advance(std::chrono::milliseconds(1));
+  }
+  EXPECT_TRUE(m.all_enabled()) << m.reason();
+  EXPECT_DOUBLE_EQ(m.drive(2).scaling().rated_torque, 0.64);
+  std::uint32_t v = 0;
+  ASSERT_EQ(bank[0].read(0x6072, 0, v), 0u);
+  EXPECT_EQ(v, 2969u);  // 1.9 / 0.64 N·m in per mille
+}
