@@ -14,7 +14,11 @@
 // otherwise 0), clamped to 0x6072. A plant couples it by calling torque(dt) and
 // set_feedback(angle, velocity, torque) in motor units (rad, rad/s, N·m); for a
 // slider d on a pulley r with the master's AxisConfig: angle = polarity·(d −
-// home_offset)/r. step_motor(dt) uses a built-in single-inertia motor instead.
+// home_offset)/r, velocity = polarity·ḋ/r, and the drive's torque acts on the
+// slider's motor axis as polarity·torque(dt). Call torque(dt) once per plant
+// step (it advances the drive's interpolation by dt). The CSP gains assume the
+// motor sees DriveParams::inertia. step_motor(dt) uses a built-in
+// single-inertia motor instead.
 //
 // Everything after construction is noexcept and allocation-free.
 #pragma once
