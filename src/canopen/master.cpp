@@ -454,8 +454,23 @@ void Master::configure_drive(DriveProxy& d) {
   if (value == 0)
     throw std::runtime_error(format("node %d: cycle period %g s cannot be expressed in 0x60C2 (value 1..255 x 10^index s)",
                                     n, period_));
+  // Many drives fix the unit (0x60C2:02, often -3): then express the period in theirs.
+  const std::uint32_t iac =
+      sdo_try_write(n, od::interpolation_period, 2, static_cast<std::uint8_t>(static_cast<std::int8_t>(index)), 1);
+  if (iac == abort_code::read_only || iac == abort_code::bad_value) {
+    index = static_cast<std::int8_t>(sdo_read_u32(n, od::interpolation_period, 2));
+    const double v = period_ * std::pow(10.0, -index);
+    value = std::lround(v);
+    if (std::fabs(v - value) > 1e-6 * std::max(1.0, v) || value < 1 || value > 255)
+      throw std::runtime_error(format("node %d: cycle period %g s cannot be set in 0x60C2: the drive fixes its unit "
+                                      "(0x60C2:02) at 10^%d s",
+                                      n, period_, index));
+  } else if (iac) {
+    throw std::runtime_error(format("node %d: SDO download 0x60C2:02 (interpolation time period index): aborted with "
+                                    "0x%08X (%s)",
+                                    n, iac, describe_abort(iac)));
+  }
   sdo_write(n, od::interpolation_period, 1, static_cast<std::uint32_t>(value), 1);
-  sdo_write(n, od::interpolation_period, 2, static_cast<std::uint8_t>(static_cast<std::int8_t>(index)), 1);
   const std::uint32_t ac = sdo_try_write(n, od::cycle_period, 0, static_cast<std::uint32_t>(std::lround(period_ * 1e6)), 4);
   if (ac && ac != abort_code::no_object)
     throw std::runtime_error(format("node %d: SDO download 0x1006:00 (communication cycle period): aborted with 0x%08X (%s)",

@@ -95,6 +95,7 @@ struct SimDrive::Impl {
   std::uint16_t abort_index = 0;
   std::uint8_t abort_sub = 0;
   std::uint32_t abort_value = 0;
+  bool abort_writes_only = false;
   std::uint16_t force_set = 0, force_clear = 0;
   std::uint32_t emcy_count = 0;
 
@@ -396,7 +397,7 @@ struct SimDrive::Impl {
   }
 
   std::uint32_t read_object(std::uint16_t index, std::uint8_t sub, const Entry*& out) noexcept {
-    if (abort_value && index == abort_index && sub == abort_sub) return abort_value;
+    if (abort_value && !abort_writes_only && index == abort_index && sub == abort_sub) return abort_value;
     refresh();
     const Entry* e = find(index, sub);
     if (!e) return has_index(index) ? ac::no_subindex : ac::no_object;
@@ -800,7 +801,8 @@ void SimDrive::set_silent(bool s) noexcept { p_->silent = s; }
 void SimDrive::refuse_mode(std::int8_t mode) noexcept { p_->refused_modes |= supported_mode_bit(mode); }
 void SimDrive::set_mode_display_stuck(bool s) noexcept { p_->mode_stuck = s; }
 void SimDrive::set_sdo_delay(Nanos d) noexcept { p_->sdo_delay = d; }
-void SimDrive::inject_sdo_abort(std::uint16_t index, std::uint8_t sub, std::uint32_t code) noexcept {
+void SimDrive::inject_sdo_abort(std::uint16_t index, std::uint8_t sub, std::uint32_t code, bool writes_only) noexcept {
+  p_->abort_writes_only = writes_only;
   p_->abort_index = index;
   p_->abort_sub = sub;
   p_->abort_value = code;

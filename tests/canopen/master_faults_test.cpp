@@ -432,3 +432,20 @@ TEST(MasterFaults, DrivesFaultWhenTheMasterGoesSilent) {
   for (int k = 0; k < 5; ++k) rig.cycle();
   for (int i = 0; i < 3; ++i) EXPECT_TRUE(rig.proxy(i).healthy()) << rig.proxy(i).reason();
 }
+
+TEST(MasterFaults, InterpolationPeriodInTheDrivesFixedUnit) {
+  auto cfg = rig_config(DriveMode::Csp);
+  cfg.cycle_rate = 400;  // 2.5 ms: the master would say 25 x 10^-4 s
+  Rig rig(cfg);
+  for (int i = 0; i < 3; ++i) rig.drive(i).inject_sdo_abort(0x60C2, 2, abort_code::read_only, true);  // fixed at -3
+  const std::string e = configure_error(rig);
+  EXPECT_TRUE(contains(e, "node 1: cycle period 0.0025 s cannot be set in 0x60C2"));
+  auto cfg2 = rig_config(DriveMode::Csp);
+  cfg2.cycle_rate = 500;  // 2 ms = 2 x 10^-3 s: fine in the drive's unit
+  Rig ok(cfg2);
+  for (int i = 0; i < 3; ++i) ok.drive(i).inject_sdo_abort(0x60C2, 2, abort_code::read_only, true);
+  EXPECT_NO_THROW(ok.bring_up());
+  std::uint32_t v = 0;
+  ASSERT_EQ(ok.drive(0).read(0x60C2, 1, v), 0u);
+  EXPECT_EQ(v, 2u);
+}

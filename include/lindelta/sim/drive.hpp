@@ -109,7 +109,8 @@ class SimDrive {
   void refuse_mode(std::int8_t mode) noexcept;        // 0x6060 writes of it abort 0x06090030
   void set_mode_display_stuck(bool stuck) noexcept;   // accepts 0x6060 but 0x6061 keeps the old mode
   void set_sdo_delay(can::Nanos delay) noexcept;      // answers SDO requests late
-  void inject_sdo_abort(std::uint16_t index, std::uint8_t sub, std::uint32_t code) noexcept;  // code 0 clears
+  // SDO access to index:sub aborts with `code` (0 clears); `writes_only`: reads still work.
+  void inject_sdo_abort(std::uint16_t index, std::uint8_t sub, std::uint32_t code, bool writes_only = false) noexcept;
   void set_mapping_read_only(bool ro) noexcept;       // PDO mapping objects refuse writes (0x06010002)
   void force_status_bits(std::uint16_t set, std::uint16_t clear) noexcept;  // e.g. bit 13 set, bit 12 clear
   void set_short_tpdo(bool on) noexcept;              // sends its TPDO one byte short
