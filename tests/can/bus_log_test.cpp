@@ -79,3 +79,32 @@ TEST(BusLog, LoggedBusRecordsBothDirectionsAndFlushes) {
   log.send(make_frame(0x100, 0));
   EXPECT_EQ(log.flush(nullptr), 0u);
 }
+
+// can-utils (installed by tools/setup.sh) reads what LoggedBus writes.
+TEST(BusLog, CanUtilsLog2longReadsIt) {
+  InProcBus hub;
+  auto& a = hub.endpoint("vcan0");
+  auto& b = hub.endpoint("other");
+  LoggedBus log(a, 64, false);
+  hub.set_time(Nanos{1'500'000'000LL});
+  log.send(make_frame(0x201, 8, {0x0F, 0, 0x10, 0x27, 0, 0, 0xF4, 0x01}));
+  log.send(make_frame(0x080, 0));
+  b.send(make_frame(0x181, 8, {0x37, 0x12, 0x10, 0x27, 0, 0, 0xE8, 0x03}));
+  Frame f;
+  ASSERT_EQ(log.poll(f), RecvStatus::Ok);
+  const std::string path = ::testing::TempDir() + "lindelta_bus_log_test.log";
+  std::FILE* out = std::fopen(path.c_str(), "w");
+  ASSERT_NE(out, nullptr);
+  ASSERT_EQ(log.flush(out), 3u);
+  std::fclose(out);
+  std::FILE* p = ::popen(("log2long < " + path + " 2>&1").c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string text;
+  char buf[256];
+  while (std::fgets(buf, sizeof buf, p)) text += buf;
+  ASSERT_EQ(::pclose(p), 0) << "log2long (can-utils) failed: " << text;
+  EXPECT_NE(text.find("(1.500000)  vcan0       201   [8]  0F 00 10 27 00 00 F4 01"), std::string::npos) << text;
+  EXPECT_NE(text.find("(1.500000)  vcan0       080   [0]"), std::string::npos) << text;
+  EXPECT_NE(text.find("(1.500000)  vcan0       181   [8]  37 12 10 27 00 00 E8 03"), std::string::npos) << text;
+  std::remove(path.c_str());
+}
