@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "lindelta/config/error.hpp"
@@ -117,6 +118,7 @@ UrdfLines lint_urdf(std::string_view text, const std::string& path) {
   if (!robot) lint.fail(0, "XML", "no <robot> root element: not a URDF");
   UrdfLines lines;
   lines.robot = robot->Row();
+  std::map<std::string, std::pair<std::string, std::string>> parent_of;  // child → (parent, joint)
   for (const TiXmlElement* e = robot->FirstChildElement(); e; e = e->NextSiblingElement()) {
     const char* name = e->Attribute("name");
     if (!name) continue;
@@ -124,6 +126,33 @@ UrdfLines lint_urdf(std::string_view text, const std::string& path) {
     if (is_link) lines.link.emplace(name, e->Row());
     if (is_joint) lines.joint.emplace(name, e->Row());
     if (is_link || is_joint) lint.element(*e, std::string(is_link ? "link '" : "joint '") + name + "'", 0);
+    if (!is_joint) continue;
+    // urdfdom reads the first <parent> and <child>; it does not reject a
+    // loop of joints, and its shared_ptr tree then leaks: stop loops here.
+    const TiXmlElement* p = e->FirstChildElement("parent");
+    const TiXmlElement* c = e->FirstChildElement("child");
+    const char* pl = p ? p->Attribute("link") : nullptr;
+    const char* cl = c ? c->Attribute("link") : nullptr;
+    if (!pl || !cl) continue;  // urdfdom names what is missing
+    const std::string where = std::string("joint '") + name + "'";
+    if (std::string(pl) == cl) lint.fail(e->Row(), where, std::string("link '") + cl + "' is its own parent");
+    const auto [it, fresh] = parent_of.emplace(cl, std::make_pair(std::string(pl), std::string(name)));
+    if (!fresh)
+      lint.fail(e->Row(), where, std::string("link '") + cl + "' is already the child of joint '" +
+                                     it->second.second + "': a URDF is a tree");
+  }
+  for (const auto& [start, unused] : parent_of) {
+    std::string path = start, at = start;
+    for (std::size_t step = 0; step <= parent_of.size(); ++step) {
+      const auto up = parent_of.find(at);
+      if (up == parent_of.end()) break;
+      at = up->second.first;
+      path += " -> " + at;
+      if (at == start)
+        lint.fail(lines.joint.at(up->second.second), "joint '" + up->second.second + "'",
+                  "the joints form a loop (" + path + "): a URDF is a tree; cut closed loops "
+                  "at loop-closure frames");
+    }
   }
   return lines;
 }

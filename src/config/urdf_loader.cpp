@@ -58,6 +58,16 @@ class UrdfReader {
     parse(std::string(text));
   }
 
+  // urdfdom links children by shared_ptr: break those edges so that no
+  // unforeseen cycle outlives the reader.
+  ~UrdfReader() {
+    if (!model_) return;
+    for (auto& [name, l] : model_->links_)
+      if (l) l->child_links.clear();
+  }
+  UrdfReader(const UrdfReader&) = delete;
+  UrdfReader& operator=(const UrdfReader&) = delete;
+
   config_detail::UrdfModel model() {
     check_inertials();
     config_detail::UrdfModel out;

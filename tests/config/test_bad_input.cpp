@@ -46,6 +46,8 @@ const std::vector<Case> kCases = {
     {"rail_revolute.urdf", "rail_revolute.urdf", 49, "joint 'rail_1'", {"must be prismatic (is revolute)"}},
     {"unmodelled_mass.urdf", "unmodelled_mass.urdf", 205, "link 'platform_joint_2'", {"has a mass but is none of the model's bodies"}},
     {"dangling_joint.urdf", "dangling_joint.urdf", 94, "joint 'rail_2'", {"rejected by urdfdom", "[slider_9]", "not found"}},
+    {"joint_loop.urdf", "joint_loop.urdf", 94, "joint 'rail_2'", {"the joints form a loop (link_2 -> slider_2_cross -> slider_2 -> link_2)"}},
+    {"two_parents.urdf", "two_parents.urdf", 94, "joint 'rail_2'", {"link 'slider_2' is already the child of joint 'link_1_tip_joint'"}},
     {"no_limit.urdf", "no_limit.urdf", 94, "joint 'rail_2'", {"rejected by urdfdom", "without limits"}},
     // --- YAML ---
     {"no_such_file.yaml", "no_such_file.yaml", 0, "", {"cannot open the file", "No such file"}},

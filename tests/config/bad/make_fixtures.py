@@ -54,6 +54,8 @@ urdfs = {
     "bad_vector.urdf": edit(urdf, '<joint name="rail_3"', '<axis xyz="0.307830737662829 0.533178477763426 -0.788010753606722"/>',
                             '<axis xyz="0.307830737662829 0.533178477763426"/>'),
     "deep.urdf": "<?xml version=\"1.0\"?>\n<robot name=\"deep\">" + "<a>" * 5000 + "</a>" * 5000 + "</robot>\n",
+    "joint_loop.urdf": edit(urdf, '<joint name="rail_2"', '<parent link="base"/>', '<parent link="link_2"/>'),
+    "two_parents.urdf": edit(urdf, '<joint name="link_1_tip_joint"', '<child link="link_1_tip"/>', '<child link="slider_2"/>'),
     "not_urdf.urdf": "<?xml version=\"1.0\"?>\n<robt name=\"x\"/>\n",
 }
 
