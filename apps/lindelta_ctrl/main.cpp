@@ -101,6 +101,7 @@ int main(int argc, char** argv) {
   run_sub->add_option("--bus", ropt.bus, "sim, or a SocketCAN interface (vcan0, can0)")->capture_default_str();
   run_sub->add_option("--out", ropt.out_dir, "output folder (run.csv, report.txt, report.json, torque.png)")->capture_default_str();
   run_sub->add_option("--duration", ropt.duration, "path duration [s] (default: the trajectory's)")->check(CLI::NonNegativeNumber);
+  run_sub->add_option("--dwell", ropt.dwell, "hold the final pose this long before disabling [s]")->capture_default_str()->check(CLI::NonNegativeNumber);
   run_sub->add_option("--config", config_path, "controller config (YAML)");
   run_sub->add_flag("--no-plot", no_plot, "do not draw torque.png");
   run_sub->add_flag("--no-pace", no_pace, "sim only: run cycles back to back instead of at the cycle rate");

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
@@ -208,11 +210,12 @@ RunResult run(const Setup& setup, const RunOptions& opt) {
     return stop_drives("drives did not reach Operation enabled within 2 s");
   if (ctl.state().fault) return stop_drives(fault_text(ctl.state()));
 
-  // Move: hold the start 0.1 s, run the motion, hold its end 0.1 s.
+  // Move: hold the start 0.1 s, run the motion, hold its end for the dwell.
   ctl.command(Command::Move);
   const long hold = static_cast<long>(0.1 / period);
+  const long dwell = static_cast<long>(std::max(0.0, opt.dwell) / period);
   const long n = static_cast<long>(std::ceil(motion->t_end() / period));
-  for (long k = -hold; k <= n + hold; ++k) {
+  for (long k = -hold; k <= n + dwell; ++k) {
     const CycleState& s = loop.cycle(static_cast<double>(k) * period);
     if (s.fault || ctl.current_command() == Command::QuickStop || !loop.plant_error.empty())
       return stop_drives(fault_text(s));

@@ -37,7 +37,8 @@ extern const char* const run_csv_header;
 // Owns the ring and the logger thread; rows also stay in memory for the report.
 class RecordLogger {
  public:
-  RecordLogger(const std::string& csv_path, std::size_t ring_capacity);  // opens the file (throws)
+  // Opens the file (throws). keep_rows = false: write only, keep nothing in memory.
+  RecordLogger(const std::string& csv_path, std::size_t ring_capacity, bool keep_rows = true);
   ~RecordLogger();  // stops and flushes
   RecordLogger(const RecordLogger&) = delete;
   RecordLogger& operator=(const RecordLogger&) = delete;
@@ -56,6 +57,7 @@ class RecordLogger {
   std::FILE* file_ = nullptr;
   std::string path_;
   std::vector<CycleRecord> rows_;
+  bool keep_rows_ = true;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> written_{0};
   std::thread thread_;

@@ -21,6 +21,7 @@ struct RunOptions {
   std::string bus = "sim";          // "sim" or a SocketCAN interface (vcan0, can0)
   std::string out_dir = "out";
   double duration = -1;             // path duration [s]; < 0: the trajectory's own
+  double dwell = 0.1;               // hold the final pose this long before disabling [s]
   bool pace = true;                 // absolute-time sleeps at the cycle rate (sim may run unpaced)
   bool realtime = true;             // mlockall + SCHED_FIFO when permitted
   Vec3 sim_start{0.0, 0.0, -0.85};  // where the simulated robot stands at power-on

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Installs the already-built lindelta into a scratch prefix, then builds and
+# runs a consumer project against it (find_package) and against the source
+# tree (add_subdirectory).
+set -euo pipefail
+build=$1 source=$2 work=$3
+rm -rf "$work" && mkdir -p "$work"
+cmake --install "$build" --prefix "$work/prefix" >/dev/null
+cmake -S "$source/tests/consumer/project" -B "$work/installed" -G Ninja -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
+cmake --build "$work/installed" >/dev/null
+"$work/installed/consumer"
+cmake -S "$source/tests/consumer/project" -B "$work/subdir" -G Ninja -DLINDELTA_SOURCE="$source" \
+  -DLINDELTA_BUILD_TESTS=OFF -DLINDELTA_BUILD_BENCH=OFF -DLINDELTA_BUILD_APPS=OFF >/dev/null
+cmake --build "$work/subdir" --target consumer >/dev/null
+"$work/subdir/consumer"
