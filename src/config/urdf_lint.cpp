@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <utility>
 #include <vector>
 
@@ -40,6 +41,22 @@ int xml_depth(std::string_view t, int limit) {
     }
   }
   return max_depth;
+}
+
+// Offset of the first byte that breaks UTF-8 (RFC 3629 structure), or npos.
+// TinyXML 2.6 steps over a multi-byte character by its lead byte alone, past
+// the end of the text if the character is cut short: only valid UTF-8 reaches it.
+std::size_t invalid_utf8(std::string_view t) {
+  for (std::size_t i = 0; i < t.size();) {
+    const auto c = static_cast<unsigned char>(t[i]);
+    const std::size_t n = c < 0x80 ? 1 : c >= 0xc2 && c <= 0xdf ? 2 : c >= 0xe0 && c <= 0xef ? 3
+                                     : c >= 0xf0 && c <= 0xf4 ? 4 : 0;
+    if (n == 0 || i + n > t.size()) return i;
+    for (std::size_t k = 1; k < n; ++k)
+      if ((static_cast<unsigned char>(t[i + k]) & 0xc0) != 0x80) return i;
+    i += n;
+  }
+  return std::string_view::npos;
 }
 
 bool space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
@@ -109,6 +126,12 @@ class Linter {
 UrdfLines lint_urdf(std::string_view text, const std::string& path) {
   const Linter lint(path);
   if (text.find('\0') != std::string_view::npos) lint.fail(0, "", "contains a NUL byte: not an XML text file");
+  if (const std::size_t bad = invalid_utf8(text); bad != std::string_view::npos) {
+    char byte[8];
+    std::snprintf(byte, sizeof byte, "0x%02x", static_cast<unsigned char>(text[bad]));
+    const auto line = static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(bad), '\n')) + 1;
+    lint.fail(line, "XML", std::string("not UTF-8 text: byte ") + byte + " at offset " + std::to_string(bad));
+  }
   if (xml_depth(text, kMaxXmlDepth) > kMaxXmlDepth)
     lint.fail(0, "XML", "elements nested deeper than " + std::to_string(kMaxXmlDepth) + " levels");
   TiXmlDocument doc;

@@ -28,6 +28,8 @@ const std::vector<Case> kCases = {
     // --- URDF ---
     {"no_such_file.urdf", "no_such_file.urdf", 0, "", {"cannot open the file", "No such file"}},
     {"malformed.urdf", "malformed.urdf", 107, "XML", {"malformed", "end tag"}},
+    {"latin1.urdf", "latin1.urdf", 3, "XML", {"not UTF-8 text: byte 0xe9"}},
+    {"cut_utf8.urdf", "cut_utf8.urdf", 214, "XML", {"not UTF-8 text: byte 0xd4"}},
     {"not_urdf.urdf", "not_urdf.urdf", 0, "XML", {"no <robot> root element"}},
     {"deep.urdf", "deep.urdf", 0, "XML", {"nested deeper than 256"}},
     {"missing_mass.urdf", "missing_mass.urdf", 101, "link 'slider_2'", {"missing mass", "<inertial>"}},

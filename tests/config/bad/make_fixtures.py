@@ -90,4 +90,8 @@ yamls = {
 
 for name, text in {**urdfs, **yamls}.items():
     (here / name).write_text(text)
+# Latin-1, not UTF-8 (TinyXML would read past a cut-short character).
+(here / "latin1.urdf").write_bytes(urdf.replace("lindelta-ref: the reference", "lindelta-ref: the r\xe9f\xe9rence", 1)
+                                   .encode("latin-1"))
+(here / "cut_utf8.urdf").write_bytes(urdf.encode() + b"\xd4")
 print(f"wrote {len(urdfs)} URDF and {len(yamls)} YAML fixtures to {here}")
