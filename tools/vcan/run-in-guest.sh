@@ -81,8 +81,9 @@ trap cleanup EXIT
 
 # One vCPU by default: on a 2-core host multi-threaded TCG with -smp 2 ran the
 # smoke tests about twice as slowly (LINDELTA_VCAN_SMP=2 to try it anyway).
+smp=${LINDELTA_VCAN_SMP:-1}
 # -cpu max: the host's binaries may use instructions the default qemu64 lacks.
-qemu_args=(-accel tcg -cpu max -smp "${LINDELTA_VCAN_SMP:-1}" -m "${LINDELTA_VCAN_MEM:-2048}"
+qemu_args=(-accel tcg -cpu max -smp "$smp" -m "${LINDELTA_VCAN_MEM:-2048}"
   -kernel "$vmlinuz" -initrd "$initrd"
   -append "console=ttyS0 quiet loglevel=3 panic=-1"
   -display none -serial stdio -monitor none -no-reboot -net none
@@ -95,8 +96,9 @@ qemu_args=(-accel tcg -cpu max -smp "${LINDELTA_VCAN_SMP:-1}" -m "${LINDELTA_VCA
 # (sleep=on), so a wait on 9p I/O never jumps the clock to a timeout.
 # Measured here (load 6-7 on 2 cores, the vcan tests 3x each per boot): 1
 # boot in 3 had failures without it, 0 in 9 with it; it costs ~25% more host
-# time on busy work. LINDELTA_VCAN_ICOUNT=off turns it off.
-icount=${LINDELTA_VCAN_ICOUNT:-shift=0,sleep=on}
+# time on busy work. LINDELTA_VCAN_ICOUNT=off turns it off. With -smp 2 it
+# hung the boot here (no console output in 10 min): off for more than 1 vCPU.
+if [ "$smp" -gt 1 ]; then icount=off; else icount=${LINDELTA_VCAN_ICOUNT:-shift=0,sleep=on}; fi
 [ "$icount" = off ] || qemu_args+=(-icount "$icount" -rtc clock=vm)
 i=0
 for d in "${rw_dirs[@]}"; do
@@ -109,7 +111,9 @@ echo "run-in-guest: booting $(basename "$(dirname "$vmlinuz")") under qemu TCG (
 start=$(date +%s)
 set +e
 # The console (serial) is shown live without its CRs and kept in console.log.
-timeout -k 10 "$timeout_s" "$qemu" "${qemu_args[@]}" < /dev/null 2>"$run_dir/qemu.stderr" |
+# --foreground keeps qemu in our process group, so killing this script (or
+# the group: CI cancel, Ctrl-C) takes the guest with it.
+timeout --foreground -k 10 "$timeout_s" "$qemu" "${qemu_args[@]}" < /dev/null 2>"$run_dir/qemu.stderr" |
   tr -d '\r' | tee "$run_dir/console.log"
 qemu_rc=${PIPESTATUS[0]}
 set -e

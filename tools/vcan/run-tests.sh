@@ -8,7 +8,8 @@
 #   own files (tools/vcan/run-in-guest.sh), with BUILD_DIR writable there;
 # - only if neither is possible: a loud "VCAN TESTS SKIPPED" and exit 0
 #   (LINDELTA_VCAN_REQUIRE=1 makes that a failure).
-# Exit status = ctest's. LINDELTA_VCAN_MODE=auto|native|vm forces a way.
+# Exit status = ctest's. LINDELTA_VCAN_MODE=auto|native|vm forces a way;
+# LINDELTA_VCAN_TEST_TIMEOUT (default 120 s) is ctest's per-test timeout.
 # The guest's kernel and initramfs are cached in LINDELTA_VCAN_CACHE
 # (default ~/.cache/lindelta-vcan); the guest's output is kept in
 # BUILD_DIR/vcan-vm/output.log.
@@ -19,7 +20,11 @@ build=$1; shift
 [ -f "$build/CTestTestfile.cmake" ] || { echo "run-tests.sh: $build is not a configured build folder with tests (no CTestTestfile.cmake)" >&2; exit 2; }
 build=$(cd "$build" && pwd)
 mode=${LINDELTA_VCAN_MODE:-auto}
-ctest_cmd=(ctest --test-dir "$build" -L vcan --output-on-failure --no-tests=error "$@")
+# A hung test fails alone after --timeout (seconds of the guest's clock; a
+# test's own TIMEOUT property wins) instead of the whole guest being killed
+# at LINDELTA_VCAN_TIMEOUT with no summary.
+ctest_cmd=(ctest --test-dir "$build" -L vcan --output-on-failure --no-tests=error
+           --timeout "${LINDELTA_VCAN_TEST_TIMEOUT:-120}" "$@")
 
 skip() {
   {
