@@ -3,8 +3,12 @@
 // rated and max torque, motor inertia and friction), so that lindelta_ctrl can
 // be pointed at the interface as if real drives were there.
 //
-//   lindelta_simdrives [--config FILE] [--interface IF] [--log FILE]
+//   lindelta_simdrives [--config FILE] [--interface IF] [--log FILE] [--robot]
 //
+// --robot couples the three drives to the simulated robot (the model's forward
+// dynamics, with the YAML's sim: section), standing at rest at
+// (0, 0, -0.85) m, so that `lindelta_ctrl run --bus IF` is the same run as
+// `--bus sim`, over a real kernel bus.
 // Runs until SIGINT / SIGTERM. --log writes every frame the drives send and
 // receive in candump log format.
 #include <atomic>
@@ -21,6 +25,7 @@
 #include "lindelta/can/bus_log.hpp"
 #include "lindelta/can/socketcan_bus.hpp"
 #include "lindelta/config/load.hpp"
+#include "lindelta/kinematics.hpp"
 #include "lindelta/sim/drive.hpp"
 #include "lindelta/sim/drive_bank.hpp"
 #include "lindelta/sim/drive_runner.hpp"
@@ -32,10 +37,11 @@ void on_signal(int) { stop = true; }
 
 int usage(std::FILE* out, int status) {
   std::fprintf(out,
-               "usage: lindelta_simdrives [--config FILE] [--interface IF] [--log FILE]\n"
+               "usage: lindelta_simdrives [--config FILE] [--interface IF] [--log FILE] [--robot]\n"
                "  --config FILE     controller YAML (default %s): node ids, encoders, torques, motors\n"
                "  --interface IF    SocketCAN interface (default: bus.interface from the YAML)\n"
-               "  --log FILE        write every frame in candump log format\n",
+               "  --log FILE        write every frame in candump log format\n"
+               "  --robot           the drives move the simulated robot instead of bare motors\n",
                lindelta::default_config_path);
   return status;
 }
@@ -44,6 +50,7 @@ int usage(std::FILE* out, int status) {
 
 int main(int argc, char** argv) {
   std::string config = lindelta::default_config_path, iface, log_path;
+  bool robot = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](std::string& out) {
@@ -56,6 +63,7 @@ int main(int argc, char** argv) {
     if (a == "--config") value(config);
     else if (a == "--interface") value(iface);
     else if (a == "--log") value(log_path);
+    else if (a == "--robot") robot = true;
     else if (a == "--help" || a == "-h") return usage(stdout, 0);
     else {
       std::fprintf(stderr, "lindelta_simdrives: unknown argument '%s'\n", a.c_str());
@@ -76,7 +84,19 @@ int main(int argc, char** argv) {
     lindelta::can::Bus& bus = logged ? static_cast<lindelta::can::Bus&>(*logged) : socket;
     std::vector<std::unique_ptr<lindelta::sim::SimDrive>> drives;
     std::vector<lindelta::sim::SimDrive*> ptrs;
-    for (const lindelta::sim::DriveParams& p : lindelta::sim::drive_params(setup.config, setup.robot)) {
+    std::unique_ptr<lindelta::sim::RobotPlant> plant;
+    lindelta::Vec3 d0 = lindelta::Vec3::Zero();
+    if (robot) {
+      lindelta::Data data;
+      const lindelta::Vec3 start(0.0, 0.0, -0.85);
+      if (lindelta::inverse_kinematics(setup.robot, data, start) != lindelta::Status::Ok)
+        throw std::runtime_error("the simulated robot's start pose (0, 0, -0.85) m is not reachable for this robot");
+      d0 = data.d;
+      plant = std::make_unique<lindelta::sim::RobotPlant>(setup.robot, setup.config.sim, setup.config.axis);
+    }
+    const auto params = robot ? lindelta::sim::robot_drive_params(setup.config, setup.robot, d0)
+                              : lindelta::sim::drive_params(setup.config, setup.robot);
+    for (const lindelta::sim::DriveParams& p : params) {
       drives.push_back(std::make_unique<lindelta::sim::SimDrive>(bus, p));
       ptrs.push_back(drives.back().get());
       std::printf("lindelta_simdrives: node %d on %s: %.0f counts/rev, rated %.3f N·m, max %.3f N·m, J %.3g kg·m²\n",
@@ -85,7 +105,12 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
-    lindelta::sim::DriveRunner runner(bus, ptrs);
+    if (plant) {
+      plant->reset(d0, {ptrs[0], ptrs[1], ptrs[2]});
+      std::printf("lindelta_simdrives: driving the simulated robot '%s' from (0, 0, -0.85) m\n", setup.robot.name.c_str());
+      std::fflush(stdout);
+    }
+    lindelta::sim::DriveRunner runner(bus, ptrs, plant.get());
     runner.power_on();
     std::thread t([&] { runner.run(stop); });
     while (!stop) {

@@ -1,10 +1,14 @@
 #include "lindelta/sim/drive_runner.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace lindelta::sim {
 
-DriveRunner::DriveRunner(can::Bus& bus, std::vector<SimDrive*> drives) : bus_(bus), drives_(std::move(drives)) {}
+DriveRunner::DriveRunner(can::Bus& bus, std::vector<SimDrive*> drives, RobotPlant* plant)
+    : bus_(bus), drives_(std::move(drives)), plant_(plant) {
+  if (plant_ && drives_.size() != 3) throw std::invalid_argument("DriveRunner: a robot plant needs exactly three drives");
+}
 
 void DriveRunner::power_on() noexcept {
   last_ = bus_.now();
@@ -23,6 +27,11 @@ void DriveRunner::step(can::Nanos wait) noexcept {
   // A stalled host (or a qemu guest) must not hand the motor model one huge step.
   const double dt = std::clamp((now - last_).count() * 1e-9, 0.0, 0.02);
   last_ = now;
+  if (plant_) {
+    if (dt > 0) plant_->step({drives_[0], drives_[1], drives_[2]}, dt);
+    for (SimDrive* d : drives_) d->tick(now);
+    return;
+  }
   for (SimDrive* d : drives_) {
     d->step_motor(dt);
     d->tick(now);

@@ -1,6 +1,7 @@
 #include "lindelta/sim/plant.hpp"
 
 #include "lindelta/dynamics.hpp"
+#include "lindelta/sim/drive_bank.hpp"
 #include "lindelta/kinematics.hpp"
 
 namespace lindelta::sim {
@@ -22,6 +23,15 @@ Robot plant_robot(const Robot& model, const SimConfig& sim) {
     }
   }
   return r;
+}
+
+std::vector<DriveParams> robot_drive_params(const ControllerConfig& c, const Robot& robot, const Vec3& d) {
+  std::vector<DriveParams> params = drive_params(c, robot);
+  Data data;
+  joint_state(robot, data, d, Vec3::Zero());
+  mass_matrix(robot, data);
+  for (int i = 0; i < 3; ++i) params[i].inertia = data.M(i, i) * robot.drive[i].r;
+  return params;
 }
 
 RobotPlant::RobotPlant(const Robot& model, const SimConfig& sim, const std::array<AxisConfig, 3>& axes)

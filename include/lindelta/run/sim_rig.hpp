@@ -8,14 +8,10 @@
 #include "lindelta/can/inproc_bus.hpp"
 #include "lindelta/controller_config.hpp"
 #include "lindelta/robot.hpp"
-#include "lindelta/sim/drive.hpp"
+#include "lindelta/sim/drive_bank.hpp"
 #include "lindelta/sim/plant.hpp"
 
 namespace lindelta::run {
-
-// The simulated drive of axis i for this robot and config (node, encoder,
-// torque rating, and the reflected inertia its CSP loop is tuned for).
-sim::DriveParams sim_drive_params(const Robot& robot, const ControllerConfig& cfg, int axis, const Vec3& d);
 
 class SimRig {
  public:
@@ -24,7 +20,7 @@ class SimRig {
 
   can::Bus& master_bus() noexcept { return *master_; }
   can::InProcBus& hub() noexcept { return hub_; }
-  sim::SimDrive& drive(int i) noexcept { return *drives_[i]; }
+  sim::SimDrive& drive(int i) noexcept { return (*bank_)[static_cast<std::size_t>(i)]; }
   sim::RobotPlant& plant() noexcept { return *plant_; }
 
   // Puts the robot at rest at slider positions d (e.g. beyond a soft limit).
@@ -35,10 +31,10 @@ class SimRig {
   Status advance(double period) noexcept;
 
  private:
-  std::array<sim::SimDrive*, 3> ptrs() noexcept { return {drives_[0].get(), drives_[1].get(), drives_[2].get()}; }
+  std::array<sim::SimDrive*, 3> ptrs() noexcept { return {&drive(0), &drive(1), &drive(2)}; }
   can::InProcBus hub_;
   can::InProcEndpoint* master_ = nullptr;
-  std::array<std::unique_ptr<sim::SimDrive>, 3> drives_;
+  std::unique_ptr<sim::DriveBank> bank_;
   std::unique_ptr<sim::RobotPlant> plant_;
 };
 

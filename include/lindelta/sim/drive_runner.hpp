@@ -1,19 +1,22 @@
 // Runs simulated drives that share one bus (e.g. three on a SocketCAN vcan0)
 // in real time: wait for a frame (1 ms at most), hand it to every drive, tick
-// them and step their built-in motor models by the elapsed bus time. Used by
-// the lindelta_simdrives program and the vcan integration tests.
+// them and step their built-in motor models by the elapsed bus time, or, given
+// a robot plant, step the simulated robot they drive. Used by the
+// lindelta_simdrives program and the vcan integration tests.
 #pragma once
 #include <atomic>
 #include <vector>
 
 #include "lindelta/can/bus.hpp"
 #include "lindelta/sim/drive.hpp"
+#include "lindelta/sim/plant.hpp"
 
 namespace lindelta::sim {
 
 class DriveRunner {
  public:
-  DriveRunner(can::Bus& bus, std::vector<SimDrive*> drives);
+  // With a plant, there must be three drives (axes 1..3 in order).
+  DriveRunner(can::Bus& bus, std::vector<SimDrive*> drives, RobotPlant* plant = nullptr);
   void power_on() noexcept;
   // One pass: receive for up to `wait`, dispatch, tick, step the motors.
   void step(can::Nanos wait) noexcept;
@@ -23,6 +26,7 @@ class DriveRunner {
  private:
   can::Bus& bus_;
   std::vector<SimDrive*> drives_;
+  RobotPlant* plant_ = nullptr;
   can::Nanos last_{0};
 };
 

@@ -8,6 +8,7 @@
 #pragma once
 #include <array>
 #include <random>
+#include <vector>
 
 #include "lindelta/controller_config.hpp"
 #include "lindelta/data.hpp"
@@ -18,6 +19,11 @@ namespace lindelta::sim {
 
 // The plant's own robot: the model's with SimConfig's mismatch and friction applied.
 Robot plant_robot(const Robot& model, const SimConfig& sim);
+
+// drive_params() for drives that move this robot: each CSP loop is tuned to the
+// inertia it really sees, M_ii · r at slider positions d (θ = d / r), as a real
+// drive's auto-tuning would.
+std::vector<DriveParams> robot_drive_params(const ControllerConfig& c, const Robot& robot, const Vec3& d);
 
 class RobotPlant {
  public:

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# The main job over a real kernel CAN bus: lindelta_simdrives --robot on vcan0
+# (the simulated robot behind three CiA 402 drives, in another process) and
+# `lindelta_ctrl run --bus vcan0` against it. Passes if the run completes:
+# bring-up, PDO mapping, enable, the whole motion and disable over the kernel
+# bus. Under qemu TCG the guest stalls for tens of ms at times, so the config
+# gets lenient heartbeat and PDO timing, and torque agreement is reported,
+# not asserted (timing there is not the machine's: see the vcan notes).
+set -euo pipefail
+ctrl=$1 simdrives=$2 source=$3 out=$4 mode=$5
+rm -rf "$out" && mkdir -p "$out"
+cp "$source/config/lindelta.urdf" "$out/"
+sed -e 's/^\(  heartbeat_timeout:\) *[0-9.]*/\1 1.0/' "$source/config/lindelta.yaml" >"$out/lindelta.yaml"
+grep -q 'heartbeat_timeout: 1.0' "$out/lindelta.yaml"
+ip link show vcan0 >/dev/null 2>&1 || { echo "run_over_vcan: no vcan0 here" >&2; exit 1; }
+"$simdrives" --robot --config "$out/lindelta.yaml" --interface vcan0 --log "$out/bus.log" >"$out/simdrives.txt" 2>&1 &
+sim=$!
+trap 'kill $sim 2>/dev/null || true' EXIT
+sleep 0.5
+rc=0
+"$ctrl" run --config "$out/lindelta.yaml" --bus vcan0 --trajectory spiral --mode "$mode" \
+  --no-plot --no-realtime --out "$out" || rc=$?
+kill -TERM $sim; wait $sim || true
+cat "$out/report.txt" || true
+[ "$rc" -eq 0 ] || { echo "run_over_vcan: lindelta_ctrl exited $rc"; cat "$out/simdrives.txt"; exit 1; }
+grep -q '"completed": true' "$out/report.json"
+# The whole path ran: 2 s at 1 kHz of path rows in the record.
+python3 - "$out/report.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+p = r["path"]
+print("path samples:", p["samples"], "correlation measured/model:", p["correlation"], "rms diff:", p["rms_diff_Nm"])
+sys.exit(0 if p["samples"] >= 1999 else 1)
+PY
+# The candump log of the simulated drives holds the exchange.
+test "$(grep -c ' 080#' "$out/bus.log")" -gt 1000
