@@ -110,11 +110,12 @@ done
 echo "run-in-guest: booting $(basename "$(dirname "$vmlinuz")") under qemu TCG (timeout ${timeout_s}s)" >&2
 start=$(date +%s)
 set +e
-# The console (serial) is shown live without its CRs and kept in console.log.
+# The console (serial) is shown live without its CRs and kept in console.log
+# (sed -u: unbuffered, so progress shows as it happens).
 # --foreground keeps qemu in our process group, so killing this script (or
 # the group: CI cancel, Ctrl-C) takes the guest with it.
 timeout --foreground -k 10 "$timeout_s" "$qemu" "${qemu_args[@]}" < /dev/null 2>"$run_dir/qemu.stderr" |
-  tr -d '\r' | tee "$run_dir/console.log"
+  sed -u 's/\r//g' | tee "$run_dir/console.log"
 qemu_rc=${PIPESTATUS[0]}
 set -e
 echo "run-in-guest: guest finished after $(( $(date +%s) - start ))s" >&2
