@@ -5,6 +5,6 @@ if(TARGET lindelta_ctrl AND TARGET lindelta_simdrives)
     add_test(NAME vcan_lindelta_ctrl_run_${mode}
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_over_vcan.sh $<TARGET_FILE:lindelta_ctrl>
               $<TARGET_FILE:lindelta_simdrives> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/out-${mode} ${mode})
-    set_tests_properties(vcan_lindelta_ctrl_run_${mode} PROPERTIES LABELS vcan TIMEOUT 600 RUN_SERIAL TRUE)
+    set_tests_properties(vcan_lindelta_ctrl_run_${mode} PROPERTIES LABELS vcan TIMEOUT 600 RESOURCE_LOCK vcan0)
   endforeach()
 endif()
