@@ -1,0 +1,60 @@
+// The control cycle on the simulated robot, brought up to the point where it
+// moves: for tests and benchmarks that exercise CycleController::step directly
+// (the run's phases without its loop). Set-up allocates; tick() does not.
+#pragma once
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "lindelta/config/load.hpp"
+#include "lindelta/motion_check.hpp"
+#include "lindelta/run/cycle.hpp"
+#include "lindelta/run/sim_rig.hpp"
+
+namespace lindelta::test {
+
+struct SimCycleFixture {
+  lindelta::Setup setup;
+  SpiralPath path;
+  std::unique_ptr<run::SimRig> rig;
+  std::unique_ptr<canopen::Master> master;
+  std::unique_ptr<run::RecordLogger> logger;
+  std::unique_ptr<run::CycleController> ctl;
+  Motion motion;
+  double T = 1e-3;
+
+  // Configured, enabled and commanded to follow `trajectory` from (0, 0, start_z).
+  SimCycleFixture(DriveMode mode, const std::string& trajectory, const std::string& csv, bool keep_rows,
+                  double start_z = -0.85)
+      : setup(load_setup(std::string(LINDELTA_SOURCE_DIR) + "/config/lindelta.yaml")),
+        path(*paper_trajectory(trajectory)) {
+    setup.config.mode = mode;
+    setup.robot.m_load = path.payload;
+    T = 1.0 / setup.config.cycle_rate;
+    const Vec3 start(0, 0, start_z);
+    rig = std::make_unique<run::SimRig>(setup.robot, setup.config, start);
+    master = std::make_unique<canopen::Master>(rig->master_bus(), canopen::make_master_config(setup.config, setup.robot));
+    master->configure();
+    master->start();
+    logger = std::make_unique<run::RecordLogger>(csv, 1 << 16, keep_rows);
+    ctl = std::make_unique<run::CycleController>(setup.robot, setup.config, *master, logger.get());
+    for (int k = 0; k < 50 && !ctl->state().feedback; ++k) tick(0);
+    if (!ctl->state().feedback) throw std::runtime_error("no feedback from the simulated drives");
+    motion = plan_motion(setup.robot, start, path, path.duration, setup.config.cycle_rate, setup.config.limits,
+                         ctl->torque_limit());
+    ctl->set_motion(&motion);
+    ctl->command(run::Command::Enable);
+    for (int k = 0; k < 200 && !ctl->state().all_enabled; ++k) tick(0);
+    if (!ctl->state().all_enabled) throw std::runtime_error("the simulated drives did not enable");
+    ctl->command(run::Command::Move);
+  }
+
+  // One cycle at motion time t, then the simulated drives and robot move on.
+  const run::CycleState& tick(double t) noexcept {
+    const run::CycleState& st = ctl->step(rig->hub().now(), t, 0);
+    rig->advance(T);
+    return st;
+  }
+};
+
+}  // namespace lindelta::test
