@@ -6,7 +6,9 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <random>
+#include <stdexcept>
 #include <string>
 
 #include "lindelta/dynamics.hpp"
