@@ -1,6 +1,9 @@
-# Coverage feedback needs the loaders instrumented, not only the fuzz driver.
+# Coverage feedback needs the loaders instrumented, not only the fuzz driver;
+# whatever else links them in this build then needs the sanitizer runtimes.
 target_compile_options(lindelta_config PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
-# Seeds: the shipped files (config/) and every bad-input fixture.
+target_link_options(lindelta_config INTERFACE $<BUILD_INTERFACE:-fsanitize=address,undefined>)
+# Seeds: every bad-input fixture (with good.yaml, the shipped config) and the
+# shipped files.
 lindelta_add_fuzzer(fuzz_config_yaml SOURCES fuzz_yaml.cpp LIBS lindelta::config
   SECONDS 20 CORPUS ${PROJECT_SOURCE_DIR}/tests/config/bad)
 target_compile_definitions(fuzz_config_yaml PRIVATE LINDELTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
