@@ -7,10 +7,12 @@ function(lindelta_add_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main lindelta_warnings)
   target_compile_definitions(${name} PRIVATE LINDELTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # gtest_discover_tests takes PROPERTIES as a flat list: escape the labels' ';'.
+  string(REPLACE ";" "\\;" _labels "${T_LABELS}")
   if("vcan" IN_LIST T_LABELS)  # all vcan tests share one bus: never two at once
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}" RESOURCE_LOCK vcan0)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${_labels}" RESOURCE_LOCK vcan0)
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${_labels}")
   endif()
 endfunction()
 

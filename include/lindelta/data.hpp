@@ -23,8 +23,6 @@ struct Data {
   Mat3 Jx = Mat3::Zero();   // rows e_iᵀ
   Mat3 J = Mat3::Zero();    // ḋ = J ẋ
   Mat3 Jinv = Mat3::Zero();
-  std::array<Mat3, 3> Jv{};  // link COM velocity Jacobians: v_ci = J_vi ẋ
-  std::array<Mat3, 3> Jw{};  // link angular velocity Jacobians: ω_i = J_ωi ẋ
   Margins margins;
 
   // Velocity (velocity).
@@ -39,6 +37,8 @@ struct Data {
   // Dynamics (inverse_dynamics, joint_terms).
   Vec3 tau = Vec3::Zero();  // total motor torque
   Vec3 tau_friction = Vec3::Zero(), tau_external = Vec3::Zero();
+  std::array<Mat3, 3> Jv{};  // link COM velocity Jacobians: v_ci = J_vi ẋ (mass_matrix fills them)
+  std::array<Mat3, 3> Jw{};  // link angular velocity Jacobians: ω_i = J_ωi ẋ (mass_matrix fills them)
   Mat3 Lambda = Mat3::Zero();  // platform-space inertia
   Mat3 M = Mat3::Zero();       // joint-space inertia: τ = M d̈ + c + G (+ friction, external)
   Vec3 c = Vec3::Zero(), G = Vec3::Zero();

@@ -16,7 +16,7 @@ Status inverse_dynamics(const Robot& robot, Data& data, const Vec3& P, const Vec
 
 // Joint-space terms at the configuration and velocity in `data` (after
 // jacobian and velocity): τ = M(d) d̈ + c(d, ḋ) + G(d) (+ friction, external).
-void mass_matrix(const Robot& robot, Data& data) noexcept;    // data.Lambda, data.M
+void mass_matrix(const Robot& robot, Data& data) noexcept;    // data.Jv, data.Jw, data.Lambda, data.M
 void velocity_term(const Robot& robot, Data& data) noexcept;  // data.c (needs mass_matrix's Lambda)
 void gravity_term(const Robot& robot, Data& data) noexcept;   // data.G
 void joint_terms(const Robot& robot, Data& data) noexcept;    // all three

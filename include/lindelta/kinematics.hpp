@@ -15,7 +15,7 @@ Status inverse_kinematics(const Robot& robot, Data& data, const Vec3& P) noexcep
 // the solution is not in the upper assembly mode.
 Status forward_kinematics(const Robot& robot, Data& data, const Vec3& d) noexcept;
 
-// J_x, J = J_d⁻¹ J_x, J⁻¹, the link Jacobians and the margins; Singular below the robot's limits
+// J_x, J = J_d⁻¹ J_x, J⁻¹ and the margins; Singular below the robot's limits
 // (J and J⁻¹ are still filled unless det J_x is exactly zero).
 Status jacobian(const Robot& robot, Data& data) noexcept;
 

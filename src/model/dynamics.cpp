@@ -19,6 +19,12 @@ struct RodInertia {
 
 double platform_mass(const Robot& robot) noexcept { return robot.m_p + robot.m_load; }
 
+Mat3 skew(const Vec3& v) noexcept {
+  Mat3 m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
 }  // namespace
 
 Vec3 friction_torque(const Robot& robot, const Vec3& dd) noexcept {
@@ -36,15 +42,21 @@ Status inverse_dynamics(const Robot& robot, Data& data, const Vec3& f_ext) noexc
   data.chain = -1;
   if (!f_ext.allFinite()) return Status::NonFinite;
   const Vec3& g = robot.g;
-  // Generalized force in platform coordinates (MODEL.md §3, Q).
+  // Generalized force in platform coordinates (MODEL.md §3):
+  // Q = (m_p + m_load)(ẍ − g) − f_e + Σ [m_l J_viᵀ (a_ci − g) + J_ωiᵀ (I_i ω̇_i + ω_i × I_i ω_i)],
+  // with the link Jacobians applied as J_viᵀ x = (x + J_iᵀ (s_i·x))/2 and
+  // J_ωiᵀ y = (z − J_iᵀ (s_i·z))/l_i, z = y × e_i: the J_iᵀ parts gather in Jᵀα.
   Vec3 Q = platform_mass(robot) * (data.xdd - g) - f_ext;
+  Vec3 alpha;
   for (int i = 0; i < 3; ++i) {
     const Chain& ch = robot.chain[i];
     const RodInertia I(ch, data.e[i]);
-    const Vec3 a_c = 0.5 * (data.xdd + data.ddd[i] * ch.s);  // a_ci = (ẍ + d̈_i s_i)/2
-    Q.noalias() += data.Jv[i].transpose() * (ch.m_l * (a_c - g));
-    Q.noalias() += data.Jw[i].transpose() * (I * data.wd[i] + data.w[i].cross(I * data.w[i]));
+    const Vec3 x = ch.m_l * (0.5 * (data.xdd + data.ddd[i] * ch.s) - g);  // m_l (a_ci − g)
+    const Vec3 z = (I * data.wd[i] + data.w[i].cross(I * data.w[i])).cross(data.e[i]) / ch.l;
+    Q += 0.5 * x + z;
+    alpha[i] = ch.s.dot(0.5 * x - z);
   }
+  Q.noalias() += data.J.transpose() * alpha;
   // Belt force f = J⁻ᵀ Q + m_s(d̈ − g·s); motor torque τ = r f + J_m d̈ / r.
   const Vec3 fQ = data.Jinv.transpose() * Q;
   const Vec3 fe = data.Jinv.transpose() * f_ext;
@@ -72,6 +84,9 @@ void mass_matrix(const Robot& robot, Data& data) noexcept {
   data.Lambda = platform_mass(robot) * Mat3::Identity();
   for (int i = 0; i < 3; ++i) {
     const Chain& ch = robot.chain[i];
+    const Mat3 sJ = ch.s * data.J.row(i);
+    data.Jv[i] = 0.5 * (Mat3::Identity() + sJ);                            // J_vi = (E3 + s_i J_i)/2
+    data.Jw[i] = skew(data.e[i]) * (Mat3::Identity() - sJ) / ch.l;         // J_ωi = skew(e_i)(E3 − s_i J_i)/l_i
     const RodInertia I(ch, data.e[i]);
     data.Lambda.noalias() += ch.m_l * (data.Jv[i].transpose() * data.Jv[i]);
     data.Lambda.noalias() += data.Jw[i].transpose() * (I * data.Jw[i]);
@@ -88,16 +103,20 @@ void mass_matrix(const Robot& robot, Data& data) noexcept {
 void velocity_term(const Robot& robot, Data& data) noexcept {
   // With ẍ = J⁻¹(d̈ − u): a_ci = J_vi ẍ + s_i u_i/2 and ω̇_i = J_ωi ẍ − (e_i × s_i) u_i / l_i,
   // so the d̈-free part of Q is h = −Λ J⁻¹ u + Σ[m_l J_viᵀ s_i u_i/2 − J_ωiᵀ I_i (e_i × s_i) u_i/l_i
-  // + J_ωiᵀ (ω_i × I_i ω_i)], and c = R J⁻ᵀ h.
+  // + J_ωiᵀ (ω_i × I_i ω_i)], and c = R J⁻ᵀ h (link Jacobians applied as in inverse_dynamics).
   Vec3 h = -data.Lambda * (data.Jinv * data.u);
+  Vec3 alpha;
   for (int i = 0; i < 3; ++i) {
     const Chain& ch = robot.chain[i];
     const RodInertia I(ch, data.e[i]);
     const double ui = data.u[i];
-    h.noalias() += data.Jv[i].transpose() * (0.5 * ch.m_l * ui * ch.s);
-    h.noalias() += data.Jw[i].transpose() *
-                   (I * data.e[i].cross(ch.s) * (-ui / ch.l) + data.w[i].cross(I * data.w[i]));
+    const Vec3 x = (0.5 * ch.m_l * ui) * ch.s;
+    const Vec3 y = I * data.e[i].cross(ch.s) * (-ui / ch.l) + data.w[i].cross(I * data.w[i]);
+    const Vec3 z = y.cross(data.e[i]) / ch.l;
+    h += 0.5 * x + z;
+    alpha[i] = ch.s.dot(0.5 * x - z);
   }
+  h.noalias() += data.J.transpose() * alpha;
   data.c.noalias() = data.Jinv.transpose() * h;
   for (int i = 0; i < 3; ++i) data.c[i] *= robot.drive[i].r;
 }
@@ -106,7 +125,13 @@ void gravity_term(const Robot& robot, Data& data) noexcept {
   // τ at ẋ = ẍ = 0: Q_g = −(m_p + m_load) g − Σ m_l J_viᵀ g, G = R (J⁻ᵀ Q_g − m_s g·s).
   const Vec3& g = robot.g;
   Vec3 Qg = -platform_mass(robot) * g;
-  for (int i = 0; i < 3; ++i) Qg.noalias() -= data.Jv[i].transpose() * (robot.chain[i].m_l * g);
+  Vec3 alpha;
+  for (int i = 0; i < 3; ++i) {
+    const double ml = robot.chain[i].m_l;
+    Qg -= 0.5 * ml * g;
+    alpha[i] = -0.5 * ml * robot.chain[i].s.dot(g);
+  }
+  Qg.noalias() += data.J.transpose() * alpha;
   const Vec3 f = data.Jinv.transpose() * Qg;
   for (int i = 0; i < 3; ++i) {
     const Chain& ch = robot.chain[i];

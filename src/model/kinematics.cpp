@@ -7,12 +7,6 @@ namespace {
 
 bool finite(const Vec3& v) noexcept { return v.allFinite(); }
 
-Mat3 skew(const Vec3& v) noexcept {
-  Mat3 m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
 // Link unit vectors and transmission e_i·s_i for P and d already in data.
 void link_directions(const Robot& robot, Data& data) noexcept {
   for (int i = 0; i < 3; ++i) {
@@ -101,12 +95,6 @@ Status jacobian(const Robot& robot, Data& data) noexcept {
   for (int i = 0; i < 3; ++i) {
     if (data.es[i] < data.es[worst]) worst = i;
     data.J.row(i) = data.Jx.row(i) / data.es[i];
-  }
-  for (int i = 0; i < 3; ++i) {
-    const Chain& ch = robot.chain[i];
-    const Mat3 sJ = ch.s * data.J.row(i);
-    data.Jv[i] = 0.5 * (Mat3::Identity() + sJ);                           // J_vi = (E3 + s_i J_i)/2
-    data.Jw[i] = skew(data.e[i]) * (Mat3::Identity() - sJ) / ch.l;        // J_ωi = skew(e_i)(E3 − s_i J_i)/l_i
   }
   data.margins.min_transmission = data.es[worst];
   data.margins.min_transmission_chain = worst;

@@ -1,6 +1,7 @@
 // Kinematics against finite differences of the closed-form IK and against FK.
 #include <gtest/gtest.h>
 
+#include "lindelta/dynamics.hpp"
 #include "lindelta/kinematics.hpp"
 #include "paths.hpp"
 
@@ -70,6 +71,7 @@ TEST_P(AlongPath, LinkJacobiansMapPlatformVelocity) {
   for (double t = 0.0; t <= path.duration; t += 0.25) {
     const TrajectoryPoint pt = sample(path, t);
     ASSERT_EQ(kinematics(robot, data, pt.p, pt.v, pt.a), Status::Ok);
+    mass_matrix(robot, data);  // fills the link Jacobians
     for (int i = 0; i < 3; ++i) {
       const Vec3 v_c = 0.5 * (pt.v + data.dd[i] * robot.chain[i].s);
       EXPECT_LT((data.Jv[i] * pt.v - v_c).norm(), 1e-14);
