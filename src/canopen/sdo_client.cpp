@@ -27,9 +27,8 @@ void SdoClient::prepare(std::uint8_t cs, std::size_t n, const std::uint8_t* byte
   pending_ = true;
 }
 
-bool SdoClient::start_upload(std::uint16_t index, std::uint8_t sub, can::Nanos now, can::Nanos timeout) noexcept {
-  if (state_ == SdoState::Busy) return false;
-  op_ = Op::Upload;
+void SdoClient::begin(Op op, std::uint16_t index, std::uint8_t sub, can::Nanos now, can::Nanos timeout) noexcept {
+  op_ = op;
   state_ = SdoState::Busy;
   index_ = index;
   sub_ = sub;
@@ -40,6 +39,11 @@ bool SdoClient::start_upload(std::uint16_t index, std::uint8_t sub, can::Nanos n
   size_known_ = false;
   timeout_ = timeout;
   deadline_ = now + timeout;
+}
+
+bool SdoClient::start_upload(std::uint16_t index, std::uint8_t sub, can::Nanos now, can::Nanos timeout) noexcept {
+  if (state_ == SdoState::Busy) return false;
+  begin(Op::Upload, index, sub, now, timeout);
   prepare(0x40, 0, nullptr, true);
   return true;
 }
@@ -47,20 +51,10 @@ bool SdoClient::start_upload(std::uint16_t index, std::uint8_t sub, can::Nanos n
 bool SdoClient::start_download(std::uint16_t index, std::uint8_t sub, std::span<const std::uint8_t> data,
                                can::Nanos now, can::Nanos timeout) noexcept {
   if (state_ == SdoState::Busy || data.size() > capacity || data.empty()) return false;
-  op_ = Op::Download;
-  state_ = SdoState::Busy;
-  index_ = index;
-  sub_ = sub;
-  toggle_ = false;
-  server_abort_ = false;
-  abort_code_ = 0;
+  begin(Op::Download, index, sub, now, timeout);
   std::memcpy(buf_.data(), data.data(), data.size());
-  len_ = data.size();
-  pos_ = 0;
-  expected_ = len_;
+  len_ = expected_ = data.size();
   size_known_ = true;
-  timeout_ = timeout;
-  deadline_ = now + timeout;
   if (len_ <= 4) {
     // Expedited: e = 1, s = 1, n = bytes not holding data.
     prepare(static_cast<std::uint8_t>(0x23 | (4 - len_) << 2), len_, buf_.data(), true);

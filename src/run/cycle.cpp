@@ -105,8 +105,6 @@ const CycleState& CycleController::step(can::Nanos now, double t, std::int64_t l
       case Command::Idle:
         break;
       case Command::Enable:
-        dr.request_enable();
-        break;
       case Command::Move:
         dr.request_enable();
         break;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "lindelta/config/load.hpp"
+#include "../support/model_checks.hpp"
 #include "lindelta/dynamics.hpp"
 #include "lindelta/kinematics.hpp"
 #include "lindelta/trajectory.hpp"
@@ -123,79 +124,32 @@ TEST(Urdf, PerChainValuesAreHonoured) {
 }
 
 TEST(Urdf, TiltedRailKeepsForwardOfInverseKinematics) {
-  const Robot robot = tilted_robot().robot;
-  Data data;
-  int n = 0;
-  double worst = 0;
-  for (double x = -0.12; x <= 0.12; x += 0.02)
-    for (double y = -0.12; y <= 0.12; y += 0.02)
-      for (double z = -1.05; z <= -0.80; z += 0.025) {
-        const Vec3 P(x, y, z);
-        if (inverse_kinematics(robot, data, P) != Status::Ok) continue;
-        const Vec3 d = data.d;
-        ASSERT_EQ(forward_kinematics(robot, data, d), Status::Ok) << P.transpose();
-        worst = std::max(worst, (data.P - P).norm());
-        ++n;
-      }
-  std::printf("FK(IK(P)) on the tilted robot: %d points, worst |P' - P| = %.3g m\n", n, worst);
-  EXPECT_GT(n, 1000);  // most of the grid is in the workspace
-  EXPECT_LT(worst, 1e-9);
+  const test::RoundTrip r = test::fk_round_trip(tilted_robot().robot, Vec3(-0.12, -0.12, -1.05), Vec3(0.12, 0.12, -0.80), 0.02);
+  std::printf("FK(IK(P)) on the tilted robot: %d points, worst |P' - P| = %.3g m\n", r.points, r.worst);
+  EXPECT_TRUE(r.ok);
+  EXPECT_GT(r.points, 1000);  // most of the grid is in the workspace
+  EXPECT_LT(r.worst, 1e-9);
 }
 
 TEST(Urdf, TiltedRailKeepsPowerBalance) {
   const Robot robot = tilted_robot().robot;
   const SpiralPath path = *paper_trajectory("spiral");
-  Data data;
-  auto energy = [&](double t) {
-    const TrajectoryPoint q = sample(path, t);
-    EXPECT_EQ(kinematics(robot, data, q.p, q.v, q.a), Status::Ok);
-    return kinetic_energy(robot, data) + potential_energy(robot, data);
-  };
-  const double h = 1e-4;
-  double worst = 0, scale = 0;
-  for (double t = 0.05; t < path.duration - 0.05; t += 0.05) {
-    const TrajectoryPoint q = sample(path, t);
-    ASSERT_EQ(inverse_dynamics(robot, data, q.p, q.v, q.a), Status::Ok) << t;
-    double power = 0;
-    for (int i = 0; i < 3; ++i) power += data.tau[i] * data.dd[i] / robot.drive[i].r;
-    const double dE = (energy(t + h) - energy(t - h)) / (2 * h);
-    worst = std::max(worst, std::abs(power - dE));
-    scale = std::max(scale, std::abs(power));
-  }
-  std::printf("power balance on the tilted robot: max |P_motor| = %.3g W, worst residual = %.3g W\n",
-              scale, worst);
-  EXPECT_GT(scale, 0.5);  // a path that does real work [W]
-  EXPECT_LT(worst, 1e-5 * scale);
+  const test::PowerCheck c = test::power_balance(robot, robot, path, 1e-4, 0.05, 0.05, path.duration - 0.05);
+  std::printf("power balance on the tilted robot: max |P_motor| = %.3g W, worst residual = %.3g W\n", c.peak, c.worst);
+  EXPECT_TRUE(c.ok);
+  EXPECT_GT(c.peak, 0.5);  // a path that does real work [W]
+  EXPECT_LT(c.worst, 1e-5 * c.peak);
 }
 
 // Power balance is no tautology: a model that ignored the loaded chain-2
 // values (here: the reference robot's torques on the tilted machine) breaks it.
 TEST(Urdf, PowerBalanceDetectsAWrongModel) {
   const Robot robot = tilted_robot().robot;
-  const Robot wrong = [] {
-    Robot r = reference_robot();
-    r.m_load = 0.1;
-    return r;
-  }();
-  const SpiralPath path = *paper_trajectory("spiral");
-  Data data, dw;
-  double worst = 0;
-  const double h = 1e-4;
-  for (double t = 0.1; t < 1.9; t += 0.1) {
-    const TrajectoryPoint q = sample(path, t);
-    ASSERT_EQ(inverse_dynamics(wrong, dw, q.p, q.v, q.a), Status::Ok);
-    ASSERT_EQ(kinematics(robot, data, q.p, q.v, q.a), Status::Ok);
-    double power = 0;
-    for (int i = 0; i < 3; ++i) power += dw.tau[i] * data.dd[i] / robot.drive[i].r;
-    auto E = [&](double s) {
-      const TrajectoryPoint p = sample(path, s);
-      kinematics(robot, data, p.p, p.v, p.a);
-      return kinetic_energy(robot, data) + potential_energy(robot, data);
-    };
-    worst = std::max(worst, std::abs(power - (E(t + h) - E(t - h)) / (2 * h)));
-  }
-  std::printf("power residual of the wrong model: %.3g W\n", worst);
-  EXPECT_GT(worst, 1e-2);
+  Robot wrong = reference_robot();
+  wrong.m_load = 0.1;
+  const test::PowerCheck c = test::power_balance(wrong, robot, *paper_trajectory("spiral"), 1e-4, 0.1, 0.1, 1.9);
+  std::printf("power residual of the wrong model: %.3g W\n", c.worst);
+  EXPECT_GT(c.worst, 1e-2);
 }
 
 // The loader silences urdfdom only while it parses: a program's own

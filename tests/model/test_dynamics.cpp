@@ -7,6 +7,7 @@
 #include "lindelta/dynamics.hpp"
 #include "lindelta/kinematics.hpp"
 #include "lindelta/torque_sample.hpp"
+#include "../support/model_checks.hpp"
 #include "paths.hpp"
 
 using namespace lindelta;
@@ -119,25 +120,10 @@ TEST(Dynamics, GravityIsTheTorqueAtRestAndVelocityTermIsQuadratic) {
 
 // Σ τ_i θ̇_i = d/dt (T + V): the power the motors put in is the energy the bodies gain.
 void expect_power_balance(const Robot& robot, const SpiralPath& path) {
-  Data data, ahead, behind;
-  auto energy = [&](Data& d, double t) {
-    const TrajectoryPoint pt = sample(path, t);
-    EXPECT_EQ(kinematics(robot, d, pt.p, pt.v, pt.a), Status::Ok);
-    return kinetic_energy(robot, d) + potential_energy(robot, d);
-  };
-  const double h = 1e-5;
-  double worst = 0, peak_power = 0;
-  for (double t = 0.02; t < path.duration - 0.02; t += 0.02) {
-    const TrajectoryPoint pt = sample(path, t);
-    ASSERT_EQ(inverse_dynamics(robot, data, pt.p, pt.v, pt.a), Status::Ok);
-    double power = 0;
-    for (int i = 0; i < 3; ++i) power += data.tau[i] * data.dd[i] / robot.drive[i].r;
-    const double dEdt = (energy(ahead, t + h) - energy(behind, t - h)) / (2 * h);
-    worst = std::max(worst, std::abs(power - dEdt));
-    peak_power = std::max(peak_power, std::abs(power));
-  }
-  EXPECT_GT(peak_power, 1.0);            // W: the check is not vacuous
-  EXPECT_LT(worst, 1e-6 * peak_power);   // difference truncation ~1e-9 W
+  const test::PowerCheck c = test::power_balance(robot, robot, path, 1e-5, 0.02, 0.02, path.duration - 0.02);
+  EXPECT_TRUE(c.ok);
+  EXPECT_GT(c.peak, 1.0);             // W: the check is not vacuous
+  EXPECT_LT(c.worst, 1e-6 * c.peak);  // difference truncation ~1e-9 W
 }
 
 TEST(Dynamics, PowerBalanceAlongTheSpiral) {

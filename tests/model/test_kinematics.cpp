@@ -3,6 +3,7 @@
 
 #include "lindelta/dynamics.hpp"
 #include "lindelta/kinematics.hpp"
+#include "../support/model_checks.hpp"
 #include "paths.hpp"
 
 using namespace lindelta;
@@ -89,22 +90,10 @@ INSTANTIATE_TEST_SUITE_P(PaperPaths, AlongPath, ::testing::ValuesIn(test::kPaths
                          });
 
 TEST(ForwardKinematics, InvertsInverseKinematicsOverTheWorkspace) {
-  const Robot robot = reference_robot();
-  Data data, back;
-  int checked = 0;
-  double worst = 0;
-  for (double x = -0.25; x <= 0.25001; x += 0.05)
-    for (double y = -0.25; y <= 0.25001; y += 0.05)
-      for (double z = -1.10; z <= -0.70001; z += 0.05) {
-        const Vec3 P(x, y, z);
-        if (inverse_kinematics(robot, data, P) != Status::Ok) continue;
-        ASSERT_EQ(forward_kinematics(robot, back, data.d), Status::Ok) << P.transpose();
-        worst = std::max(worst, (back.P - P).norm());
-        for (int i = 0; i < 3; ++i) EXPECT_LT((back.e[i] - data.e[i]).norm(), 1e-11);
-        ++checked;
-      }
-  EXPECT_GT(checked, 500);  // the grid really covers the workspace
-  EXPECT_LT(worst, 1e-12);
+  const test::RoundTrip r = test::fk_round_trip(reference_robot(), Vec3(-0.25, -0.25, -1.10), Vec3(0.25, 0.25, -0.70), 0.05);
+  EXPECT_TRUE(r.ok);
+  EXPECT_GT(r.points, 500);  // the grid really covers the workspace
+  EXPECT_LT(r.worst, 1e-12);
 }
 
 TEST(ForwardKinematics, RejectsSliderPositionsNoPoseSatisfies) {

@@ -57,6 +57,7 @@ class SdoClient {
 
  private:
   enum class Op : std::uint8_t { None, Upload, Download };
+  void begin(Op op, std::uint16_t index, std::uint8_t sub, can::Nanos now, can::Nanos timeout) noexcept;
   void send_abort(std::uint32_t code) noexcept;
   void fail(std::uint32_t code, bool by_server) noexcept;
   void next_download_segment() noexcept;
