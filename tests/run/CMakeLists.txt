@@ -1,8 +1,11 @@
 lindelta_add_test(test_run
   SOURCES test_run.cpp test_run_faults.cpp
   LIBS lindelta::run)
-lindelta_add_test(test_run_alloc
-  SOURCES test_run_alloc.cpp ../support/count_allocations.cpp
-  LIBS lindelta::run
-  LABELS nosan)
-target_compile_definitions(test_run_alloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+# Replacing malloc does not mix with the sanitizers' allocator: not built there.
+if(NOT LINDELTA_SANITIZE)
+  lindelta_add_test(test_run_alloc
+    SOURCES test_run_alloc.cpp ../support/count_allocations.cpp
+    LIBS lindelta::run
+    LABELS nosan)
+  target_compile_definitions(test_run_alloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+endif()
