@@ -2,11 +2,18 @@
 # The main job on the simulated robot: set up, build, then run the paper's
 # load-x test (0.1 kg along X) in CSP with torque feedforward at 1 kHz, and
 # write out/load-x/{run.csv,report.txt,report.json,torque.png}.
-# Extra arguments go to `lindelta_ctrl run` (e.g. --trajectory load-y --mode cst).
+# Arguments go to `lindelta_ctrl run` and replace the defaults, e.g.
+#   tools/run.sh --trajectory load-y --mode cst --out out/load-y-cst
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 "$root/tools/setup.sh"
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc)" --target lindelta_ctrl
-exec ./build/apps/lindelta_ctrl/lindelta_ctrl run --trajectory load-x --out out/load-x "$@"
+args=("$@")
+has() { local a; for a in "${args[@]}"; do [ "$a" = "$1" ] && return 0; done; return 1; }
+trajectory=load-x
+for ((i = 0; i < ${#args[@]}; i++)); do [ "${args[i]}" = --trajectory ] && trajectory=${args[i + 1]:-load-x}; done
+has --trajectory || args=(--trajectory "$trajectory" "${args[@]}")
+has --out || args=(--out "out/$trajectory" "${args[@]}")
+exec ./build/apps/lindelta_ctrl/lindelta_ctrl run "${args[@]}"

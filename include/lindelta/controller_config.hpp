@@ -40,6 +40,7 @@ struct BusConfig {
   double boot_timeout = 5.0;        // [s] waiting for boot-up after NMT reset
   double heartbeat_period = 0.05;   // [s] producer time written to each drive's 0x1017
   double heartbeat_timeout = 0.15;  // [s] master's consumer time per node
+  int pdo_timeout_cycles = 3;       // SYNCs without a drive's TPDO before it counts as lost
 };
 
 // The simulated robot: how "measured" differs from "theoretical".

@@ -81,6 +81,7 @@ MasterConfig make_master_config(const ControllerConfig& c, const Robot& robot) {
   m.mode = c.mode;
   m.cycle_rate = c.cycle_rate;
   m.bus = c.bus;
+  m.pdo_timeout_cycles = c.bus.pdo_timeout_cycles;
   for (int i = 0; i < 3; ++i) m.axes.push_back({c.axis[i], robot.drive[i].r});
   return m;
 }

@@ -115,7 +115,7 @@ Setup parse(const YAML::Node& root, const std::string& file) {
   }
 
   const Map b = top.map("bus", {"interface", "bitrate", "sdo_timeout", "boot_timeout",
-                                "heartbeat_period", "heartbeat_timeout"});
+                                "heartbeat_period", "heartbeat_timeout", "pdo_timeout_cycles"});
   cfg.bus.interface = b.string("interface");
   if (cfg.bus.interface.empty() || cfg.bus.interface.size() > 15 ||
       cfg.bus.interface.find_first_of("/ \t:") != std::string::npos)
@@ -137,6 +137,8 @@ Setup parse(const YAML::Node& root, const std::string& file) {
     if (std::abs(v - std::round(v)) > 1e-6)
       b.fail(k, "must be a whole number of milliseconds (got " + num(v / 1000.0) + " s)");
   }
+  cfg.bus.pdo_timeout_cycles =
+      static_cast<int>(b.integer_or("pdo_timeout_cycles", 1, 1000, cfg.bus.pdo_timeout_cycles));
   if (!(cfg.bus.heartbeat_timeout > cfg.bus.heartbeat_period))
     b.fail("heartbeat_timeout", "must exceed heartbeat_period " + num(cfg.bus.heartbeat_period) +
                                     " s, or every drive times out (got " +

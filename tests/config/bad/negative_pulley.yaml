@@ -65,6 +65,7 @@ bus:
   boot_timeout: 5.0          # [s] waiting for boot-up after an NMT reset
   heartbeat_period: 0.05     # [s] producer time written to each drive's 0x1017 (whole ms)
   heartbeat_timeout: 0.15    # [s] master's consumer time per node (> heartbeat_period)
+  pdo_timeout_cycles: 3      # SYNC cycles without a drive's TPDO before the run stops (optional)
 
 # The simulated robot (--bus sim): how the "measured" plant differs from the model.
 # Optional; absent keys keep these defaults.
