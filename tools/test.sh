@@ -27,7 +27,7 @@ if [ -x tools/vcan/run-tests.sh ]; then
 fi
 
 stage "build (AddressSanitizer + UndefinedBehaviorSanitizer)"
-cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DLINDELTA_SANITIZE=ON \
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLINDELTA_SANITIZE=ON \
   -DLINDELTA_BUILD_BENCH=OFF >/dev/null
 cmake --build build-asan -j"$jobs"
 stage "tests (ASan + UBSan)"
