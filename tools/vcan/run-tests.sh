@@ -91,7 +91,15 @@ exec 9> "$build/vcan-vm/lock"
 flock 9
 set +e
 mapfile -t guest < "$build/vcan-vm/guest"
-"$here/run-in-guest.sh" --guest "${guest[0]}" "${guest[1]}" --rw "$build" --run-dir "$build/vcan-vm/run" \
+# The guest gives the chroot fresh /tmp and /run: a source tree there (a CI
+# clone, say) would vanish, and the tests read their scripts and config from it.
+exports=()
+source_dir=$(sed -n 's/^CMAKE_HOME_DIRECTORY:INTERNAL=//p' "$build/CMakeCache.txt" 2>/dev/null)
+case "$source_dir" in
+  /tmp/*|/run/*) exports+=(--rw "$source_dir") ;;
+esac
+exports+=(--rw "$build")
+"$here/run-in-guest.sh" --guest "${guest[0]}" "${guest[1]}" "${exports[@]}" --run-dir "$build/vcan-vm/run" \
   -- "${ctest_cmd[@]}"
 rc=$?
 set -e
