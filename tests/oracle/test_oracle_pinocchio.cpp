@@ -142,34 +142,25 @@ TEST(OraclePinocchio, AgreesAlongPaperTrajectories) {
   }
 }
 
-TEST(OraclePinocchio, AgreesAtRandomStates) {
-  const Robot robot = reference_robot();
+// n random reachable states of `robot`, through both spellings of the tree.
+void expect_agreement_at_random_states(const Robot& robot, int n, const std::string& label) {
   for (const Joints joints : {Joints::Elementary, Joints::Compact}) {
     PinocchioDelta pin(robot, joints);
     RandomStates states;
     Worst worst;
-    for (int k = 0; k < 200; ++k) {
+    for (int k = 0; k < n; ++k) {
       Vec3 P, xd, xdd;
       ASSERT_TRUE(states.next(robot, P, xd, xdd));
-      compare(robot, pin, P, xd, xdd, worst, "random state " + std::to_string(k) + ", " + spelled(joints));
+      compare(robot, pin, P, xd, xdd, worst, label + " state " + std::to_string(k) + ", " + spelled(joints));
     }
-    worst.print(std::string("random (200), ") + spelled(joints));
+    worst.print(label + " (" + std::to_string(n) + "), " + spelled(joints));
   }
 }
 
+TEST(OraclePinocchio, AgreesAtRandomStates) { expect_agreement_at_random_states(reference_robot(), 200, "random"); }
+
 TEST(OraclePinocchio, AgreesOnAnAsymmetricRobot) {
-  const Robot robot = asymmetric_robot();
-  for (const Joints joints : {Joints::Elementary, Joints::Compact}) {
-    PinocchioDelta pin(robot, joints);
-    RandomStates states;
-    Worst worst;
-    for (int k = 0; k < 100; ++k) {
-      Vec3 P, xd, xdd;
-      ASSERT_TRUE(states.next(robot, P, xd, xdd));
-      compare(robot, pin, P, xd, xdd, worst, "asymmetric state " + std::to_string(k) + ", " + spelled(joints));
-    }
-    worst.print(std::string("asymmetric (100), ") + spelled(joints));
-  }
+  expect_agreement_at_random_states(asymmetric_robot(), 100, "asymmetric");
 }
 
 // The oracle's M (CRBA on the tree, projected on the closure null space) is the
