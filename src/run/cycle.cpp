@@ -73,8 +73,8 @@ const CycleState& CycleController::step(can::Nanos now, double t, std::int64_t l
 
   const bool moving = cmd_ == Command::Move && motion_ != nullptr;
   TorqueSample at_meas, target;
-  rec.t = t - period_;
   const double tm = t - period_;  // the instant the TPDO describes
+  rec.t = tm;
   rec.phase = moving ? (tm < 0 ? Phase::Hold : tm < motion_->t_path() ? Phase::Approach
                         : tm < motion_->t_stop() ? Phase::Path : tm <= motion_->t_end() ? Phase::Stop : Phase::Halt)
                      : (cmd_ == Command::QuickStop ? Phase::Fault : Phase::Hold);
@@ -93,31 +93,15 @@ const CycleState& CycleController::step(can::Nanos now, double t, std::int64_t l
     const Status ms = joint_state(robot_, meas_data_, rec.d, estimator_.velocity());
     if (ms != Status::Ok) {
       char text[96];
-      std::snprintf(text, sizeof text, "measured state: %s%s", to_string(ms).data(),
-                    meas_data_.chain >= 0 ? (meas_data_.chain == 0 ? " (chain 1)" : meas_data_.chain == 1 ? " (chain 2)" : " (chain 3)") : "");
+      if (meas_data_.chain >= 0)
+        std::snprintf(text, sizeof text, "measured state: %s (chain %d)", to_string(ms).data(), meas_data_.chain + 1);
+      else
+        std::snprintf(text, sizeof text, "measured state: %s", to_string(ms).data());
       fault(text);
     }
   }
 
-  for (int i = 0; i < 3; ++i) {
-    canopen::DriveProxy& dr = master_.drive(i);
-    switch (cmd_) {
-      case Command::Idle:
-        break;
-      case Command::Enable:
-      case Command::Move:
-        dr.request_enable();
-        break;
-      case Command::Disable:
-        dr.request_disable();
-        break;
-      case Command::QuickStop:
-        dr.request_quick_stop();
-        break;
-    }
-  }
-
-  if (cmd_ == Command::Move && motion_ != nullptr && !st_.fault) {
+  if (moving && !st_.fault) {
     bool clamped = false;
     if (cfg_.mode == DriveMode::Csp) {
       // The drive interpolates to its target over the coming period.
@@ -145,8 +129,23 @@ const CycleState& CycleController::step(can::Nanos now, double t, std::int64_t l
     }
     clamped_ += clamped;
   }
-  if (st_.fault) {
-    for (int i = 0; i < 3; ++i) master_.drive(i).request_quick_stop();
+  // Goals last: a fault found above has turned the command into QuickStop.
+  for (int i = 0; i < 3; ++i) {
+    canopen::DriveProxy& dr = master_.drive(i);
+    switch (cmd_) {
+      case Command::Idle:
+        break;
+      case Command::Enable:
+      case Command::Move:
+        dr.request_enable();
+        break;
+      case Command::Disable:
+        dr.request_disable();
+        break;
+      case Command::QuickStop:
+        dr.request_quick_stop();
+        break;
+    }
   }
 
   master_.write(now);  // RPDOs, then SYNC
