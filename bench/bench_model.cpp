@@ -1,9 +1,9 @@
 // Per-call cost of the model functions, and of one control cycle's model work.
 #include <benchmark/benchmark.h>
 
-#include "lindelta/dynamics.hpp"
-#include "lindelta/kinematics.hpp"
-#include "lindelta/trajectory.hpp"
+#include "lindelta/model/dynamics.hpp"
+#include "lindelta/model/kinematics.hpp"
+#include "lindelta/trajectory/paper_trajectory.hpp"
 
 namespace {
 using namespace lindelta;
@@ -97,7 +97,7 @@ void BM_ControlCycleModel(benchmark::State& state) {
   for (auto _ : state) {
     const auto& pt = f.at(k++);
     benchmark::DoNotOptimize(inverse_dynamics(f.robot, ref, pt.p, pt.v, pt.a));
-    benchmark::DoNotOptimize(joint_state(f.robot, meas, ref.d, ref.dd));
+    benchmark::DoNotOptimize(joint_state(f.robot, meas, ref.d, ref.d_dot));
     joint_terms(f.robot, meas);
     benchmark::DoNotOptimize(meas.M);
     benchmark::DoNotOptimize(meas.c);

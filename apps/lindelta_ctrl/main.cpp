@@ -10,7 +10,7 @@
 #include <filesystem>
 
 #include "lindelta/config/load.hpp"
-#include "lindelta/plan.hpp"
+#include "lindelta/trajectory/plan.hpp"
 #include "lindelta/run/run.hpp"
 
 namespace {

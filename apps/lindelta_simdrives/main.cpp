@@ -25,7 +25,7 @@
 #include "lindelta/can/bus_log.hpp"
 #include "lindelta/can/socketcan_bus.hpp"
 #include "lindelta/config/load.hpp"
-#include "lindelta/kinematics.hpp"
+#include "lindelta/model/kinematics.hpp"
 #include "lindelta/sim/drive.hpp"
 #include "lindelta/sim/drive_bank.hpp"
 #include "lindelta/sim/drive_runner.hpp"

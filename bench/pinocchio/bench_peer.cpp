@@ -10,9 +10,9 @@
 #include <cstdlib>
 #include <vector>
 
-#include "lindelta/dynamics.hpp"
-#include "lindelta/robot.hpp"
-#include "lindelta/trajectory.hpp"
+#include "lindelta/model/dynamics.hpp"
+#include "lindelta/model/robot.hpp"
+#include "lindelta/trajectory/paper_trajectory.hpp"
 #include "naive_dynamics.hpp"
 #include "pinocchio_delta.hpp"
 

@@ -4,7 +4,7 @@
 #pragma once
 #include <Eigen/Core>
 
-#include "lindelta/robot.hpp"
+#include "lindelta/model/robot.hpp"
 
 namespace lindelta::naive {
 

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "lindelta/config/load.hpp"
-#include "lindelta/kinematics.hpp"
+#include "lindelta/model/kinematics.hpp"
 #include "read_text.hpp"
 #include "urdf_lint.hpp"
 #include "urdf_model.hpp"

@@ -4,7 +4,7 @@
 #include <string>
 #include <string_view>
 
-#include "lindelta/robot.hpp"
+#include "lindelta/model/robot.hpp"
 
 namespace lindelta::config_detail {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "lindelta/types.hpp"
+#include "lindelta/model/types.hpp"
 
 namespace lindelta::config_detail {
 

@@ -1,10 +1,10 @@
-#include "lindelta/control_law.hpp"
+#include "lindelta/control/control_law.hpp"
 
 #include <cmath>
 #include <numbers>
 
-#include "lindelta/dynamics.hpp"
-#include "lindelta/kinematics.hpp"
+#include "lindelta/model/dynamics.hpp"
+#include "lindelta/model/kinematics.hpp"
 
 namespace lindelta {
 
@@ -16,17 +16,17 @@ bool clamp_torque(Vec3& tau, const Vec3& tau_max) noexcept {
 }
 
 Status computed_torque(const Robot& robot, Data& data, const TorqueSample& ref, const Vec3& d,
-                       const Vec3& dd, const ControlGains& gains, const Vec3& tau_max, Vec3& tau,
+                       const Vec3& d_dot, const ControlGains& gains, const Vec3& tau_max, Vec3& tau,
                        bool* clamped) noexcept {
   tau.setZero();
-  const Status st = joint_state(robot, data, d, dd);
+  const Status st = joint_state(robot, data, d, d_dot);
   // Out of travel or a small margin is a reason to stop the motion, not to
   // stop controlling: the law needs only a state (d, ḋ) with a finite J⁻¹.
   if (st == Status::NonFinite || st == Status::Inconsistent || !data.Jinv.allFinite()) return st;
   joint_terms(robot, data);
-  const Vec3 e = ref.d - d, edot = ref.dd - dd;
-  const Vec3 v = ref.ddd + gains.kd.cwiseProduct(edot) + gains.kp.cwiseProduct(e);
-  tau = data.M * v + data.c + data.G + friction_torque(robot, dd);
+  const Vec3 e = ref.d - d, edot = ref.d_dot - d_dot;
+  const Vec3 v = ref.d_ddot + gains.kd.cwiseProduct(edot) + gains.kp.cwiseProduct(e);
+  tau = data.M * v + data.c + data.G + friction_torque(robot, d_dot);
   const bool c = clamp_torque(tau, tau_max);
   if (clamped) *clamped = c;
   return st;
@@ -49,9 +49,9 @@ VelocityEstimator::VelocityEstimator(double dt, double bandwidth_hz) noexcept : 
   gamma_ = 0.5 * x * x * x;
 }
 
-void VelocityEstimator::reset(const Vec3& d, const Vec3& dd) noexcept {
+void VelocityEstimator::reset(const Vec3& d, const Vec3& d_dot) noexcept {
   d_ = d;
-  v_ = dd;
+  v_ = d_dot;
   a_.setZero();
 }
 

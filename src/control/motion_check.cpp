@@ -1,10 +1,10 @@
-#include "lindelta/motion_check.hpp"
+#include "lindelta/control/motion_check.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
 
-#include "lindelta/torque_sample.hpp"
+#include "lindelta/trajectory/torque_sample.hpp"
 
 namespace lindelta {
 
@@ -45,12 +45,12 @@ std::optional<MotionViolation> check_range(const Robot& robot, const Motion& mot
     }
     for (int i = 0; i < 3; ++i) {
       v.chain = i;
-      if (std::abs(s.dd[i]) > limits.max_velocity) {
-        v.what = fmt::format("slider speed {:.3f} m/s > limit {} m/s", std::abs(s.dd[i]), limits.max_velocity);
+      if (std::abs(s.d_dot[i]) > limits.max_velocity) {
+        v.what = fmt::format("slider speed {:.3f} m/s > limit {} m/s", std::abs(s.d_dot[i]), limits.max_velocity);
         return v;
       }
-      if (std::abs(s.ddd[i]) > limits.max_acceleration) {
-        v.what = fmt::format("slider acceleration {:.2f} m/s² > limit {} m/s²", std::abs(s.ddd[i]),
+      if (std::abs(s.d_ddot[i]) > limits.max_acceleration) {
+        v.what = fmt::format("slider acceleration {:.2f} m/s² > limit {} m/s²", std::abs(s.d_ddot[i]),
                              limits.max_acceleration);
         return v;
       }

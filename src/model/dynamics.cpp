@@ -1,8 +1,8 @@
-#include "lindelta/dynamics.hpp"
+#include "lindelta/model/dynamics.hpp"
 
 #include <cmath>
 
-#include "lindelta/kinematics.hpp"
+#include "lindelta/model/kinematics.hpp"
 
 namespace lindelta {
 namespace {
@@ -27,11 +27,11 @@ Mat3 skew(const Vec3& v) noexcept {
 
 }  // namespace
 
-Vec3 friction_torque(const Robot& robot, const Vec3& dd) noexcept {
+Vec3 friction_torque(const Robot& robot, const Vec3& d_dot) noexcept {
   Vec3 tau;
   for (int i = 0; i < 3; ++i) {
     const Drive& dr = robot.drive[i];
-    const double theta_dot = dd[i] / dr.r;
+    const double theta_dot = d_dot[i] / dr.r;
     // τ_f = F_c sign(θ̇) + F_v θ̇, sign smoothed over |θ̇| ≲ w_c.
     tau[i] = (dr.F_c != 0.0 ? dr.F_c * std::tanh(theta_dot / dr.w_c) : 0.0) + dr.F_v * theta_dot;
   }
@@ -46,12 +46,12 @@ Status inverse_dynamics(const Robot& robot, Data& data, const Vec3& f_ext) noexc
   // Q = (m_p + m_load)(ẍ − g) − f_e + Σ [m_l J_viᵀ (a_ci − g) + J_ωiᵀ (I_i ω̇_i + ω_i × I_i ω_i)],
   // with the link Jacobians applied as J_viᵀ x = (x + J_iᵀ (s_i·x))/2 and
   // J_ωiᵀ y = (z − J_iᵀ (s_i·z))/l_i, z = y × e_i: the J_iᵀ parts gather in Jᵀα.
-  Vec3 Q = platform_mass(robot) * (data.xdd - g) - f_ext;
+  Vec3 Q = platform_mass(robot) * (data.P_ddot - g) - f_ext;
   Vec3 alpha;
   for (int i = 0; i < 3; ++i) {
     const Chain& ch = robot.chain[i];
     const RodInertia I(ch, data.e[i]);
-    const Vec3 x = ch.m_l * (0.5 * (data.xdd + data.ddd[i] * ch.s) - g);  // m_l (a_ci − g)
+    const Vec3 x = ch.m_l * (0.5 * (data.P_ddot + data.d_ddot[i] * ch.s) - g);  // m_l (a_ci − g)
     const Vec3 z = (I * data.wd[i] + data.w[i].cross(I * data.w[i])).cross(data.e[i]) / ch.l;
     Q += 0.5 * x + z;
     alpha[i] = ch.s.dot(0.5 * x - z);
@@ -60,21 +60,21 @@ Status inverse_dynamics(const Robot& robot, Data& data, const Vec3& f_ext) noexc
   // Belt force f = J⁻ᵀ Q + m_s(d̈ − g·s); motor torque τ = r f + J_m d̈ / r.
   const Vec3 fQ = data.Jinv.transpose() * Q;
   const Vec3 fe = data.Jinv.transpose() * f_ext;
-  data.tau_friction = friction_torque(robot, data.dd);
+  data.tau_friction = friction_torque(robot, data.d_dot);
   for (int i = 0; i < 3; ++i) {
     const Chain& ch = robot.chain[i];
     const Drive& dr = robot.drive[i];
-    const double f = fQ[i] + ch.m_s * (data.ddd[i] - g.dot(ch.s));
-    data.tau[i] = dr.r * f + dr.J_m * data.ddd[i] / dr.r + data.tau_friction[i];
+    const double f = fQ[i] + ch.m_s * (data.d_ddot[i] - g.dot(ch.s));
+    data.tau[i] = dr.r * f + dr.J_m * data.d_ddot[i] / dr.r + data.tau_friction[i];
     data.tau_external[i] = -dr.r * fe[i];
   }
   if (!data.tau.allFinite()) return Status::Singular;
   return Status::Ok;
 }
 
-Status inverse_dynamics(const Robot& robot, Data& data, const Vec3& P, const Vec3& xd,
-                        const Vec3& xdd, const Vec3& f_ext) noexcept {
-  const Status st = kinematics(robot, data, P, xd, xdd);
+Status inverse_dynamics(const Robot& robot, Data& data, const Vec3& P, const Vec3& P_dot,
+                        const Vec3& P_ddot, const Vec3& f_ext) noexcept {
+  const Status st = kinematics(robot, data, P, P_dot, P_ddot);
   if (st != Status::Ok) return st;
   return inverse_dynamics(robot, data, f_ext);
 }
@@ -145,27 +145,27 @@ void joint_terms(const Robot& robot, Data& data) noexcept {
   gravity_term(robot, data);
 }
 
-Status forward_dynamics(const Robot& robot, Data& data, const Vec3& d, const Vec3& dd, const Vec3& tau,
-                        Vec3& ddd) noexcept {
-  ddd.setZero();
+Status forward_dynamics(const Robot& robot, Data& data, const Vec3& d, const Vec3& d_dot, const Vec3& tau,
+                        Vec3& d_ddot) noexcept {
+  d_ddot.setZero();
   if (!tau.allFinite()) return Status::NonFinite;
-  const Status st = joint_state(robot, data, d, dd);
+  const Status st = joint_state(robot, data, d, d_dot);
   // Physics goes on through rail ends and small margins; only a pose that
   // does not exist (or a non-invertible J) stops it.
   if (st == Status::NonFinite || st == Status::Inconsistent || !data.Jinv.allFinite()) return st;
   joint_terms(robot, data);
-  ddd = data.M.partialPivLu().solve(tau - data.c - data.G - friction_torque(robot, dd));
-  return ddd.allFinite() ? Status::Ok : Status::Singular;
+  d_ddot = data.M.partialPivLu().solve(tau - data.c - data.G - friction_torque(robot, d_dot));
+  return d_ddot.allFinite() ? Status::Ok : Status::Singular;
 }
 
 double kinetic_energy(const Robot& robot, const Data& data) noexcept {
-  double T = 0.5 * platform_mass(robot) * data.xd.squaredNorm();
+  double T = 0.5 * platform_mass(robot) * data.P_dot.squaredNorm();
   for (int i = 0; i < 3; ++i) {
     const Chain& ch = robot.chain[i];
     const Drive& dr = robot.drive[i];
-    const Vec3 v_c = 0.5 * (data.xd + data.dd[i] * ch.s);
-    const double theta_dot = data.dd[i] / dr.r;
-    T += 0.5 * ch.m_s * data.dd[i] * data.dd[i] + 0.5 * ch.m_l * v_c.squaredNorm() +
+    const Vec3 v_c = 0.5 * (data.P_dot + data.d_dot[i] * ch.s);
+    const double theta_dot = data.d_dot[i] / dr.r;
+    T += 0.5 * ch.m_s * data.d_dot[i] * data.d_dot[i] + 0.5 * ch.m_l * v_c.squaredNorm() +
          0.5 * data.w[i].dot(RodInertia(ch, data.e[i]) * data.w[i]) + 0.5 * dr.J_m * theta_dot * theta_dot;
   }
   return T;

@@ -1,4 +1,4 @@
-#include "lindelta/kinematics.hpp"
+#include "lindelta/model/kinematics.hpp"
 
 #include <cmath>
 
@@ -114,47 +114,47 @@ Status jacobian(const Robot& robot, Data& data) noexcept {
   return Status::Ok;
 }
 
-Status velocity(const Robot& robot, Data& data, const Vec3& xd) noexcept {
+Status velocity(const Robot& robot, Data& data, const Vec3& P_dot) noexcept {
   data.chain = -1;
-  if (!finite(xd)) return Status::NonFinite;
-  data.xd = xd;
-  data.dd = data.J * xd;  // ḋ = J ẋ
+  if (!finite(P_dot)) return Status::NonFinite;
+  data.P_dot = P_dot;
+  data.d_dot = data.J * P_dot;  // ḋ = J ẋ
   for (int i = 0; i < 3; ++i) {
     const Chain& ch = robot.chain[i];
-    const Vec3 rel = xd - data.dd[i] * ch.s;           // l_i ė_i
+    const Vec3 rel = P_dot - data.d_dot[i] * ch.s;           // l_i ė_i
     data.w[i] = data.e[i].cross(rel) / ch.l;           // ω_i = e_i × (ẋ − ḋ_i s_i)/l_i
     data.u[i] = rel.squaredNorm() / (ch.l * data.es[i]);  // u_i = |ẋ − ḋ_i s_i|²/(l_i e_i·s_i)
   }
   return Status::Ok;
 }
 
-Status acceleration(const Robot& robot, Data& data, const Vec3& xdd) noexcept {
+Status acceleration(const Robot& robot, Data& data, const Vec3& P_ddot) noexcept {
   data.chain = -1;
-  if (!finite(xdd)) return Status::NonFinite;
-  data.xdd = xdd;
-  data.ddd = data.J * xdd + data.u;  // d̈ = J ẍ + u
+  if (!finite(P_ddot)) return Status::NonFinite;
+  data.P_ddot = P_ddot;
+  data.d_ddot = data.J * P_ddot + data.u;  // d̈ = J ẍ + u
   for (int i = 0; i < 3; ++i) {
     const Chain& ch = robot.chain[i];
-    data.wd[i] = data.e[i].cross(xdd - data.ddd[i] * ch.s) / ch.l;  // ω̇_i
+    data.wd[i] = data.e[i].cross(P_ddot - data.d_ddot[i] * ch.s) / ch.l;  // ω̇_i
   }
   return Status::Ok;
 }
 
-Status kinematics(const Robot& robot, Data& data, const Vec3& P, const Vec3& xd,
-                  const Vec3& xdd) noexcept {
-  if (!finite(xd) || !finite(xdd)) {
+Status kinematics(const Robot& robot, Data& data, const Vec3& P, const Vec3& P_dot,
+                  const Vec3& P_ddot) noexcept {
+  if (!finite(P_dot) || !finite(P_ddot)) {
     data.chain = -1;
     return Status::NonFinite;
   }
   Status st = inverse_kinematics(robot, data, P);
   if (st != Status::Ok) return st;
   if ((st = jacobian(robot, data)) != Status::Ok) return st;
-  velocity(robot, data, xd);
-  return acceleration(robot, data, xdd);
+  velocity(robot, data, P_dot);
+  return acceleration(robot, data, P_ddot);
 }
 
-Status joint_state(const Robot& robot, Data& data, const Vec3& d, const Vec3& dd) noexcept {
-  if (!finite(dd)) {
+Status joint_state(const Robot& robot, Data& data, const Vec3& d, const Vec3& d_dot) noexcept {
+  if (!finite(d_dot)) {
     data.chain = -1;
     return Status::NonFinite;
   }
@@ -165,8 +165,8 @@ Status joint_state(const Robot& robot, Data& data, const Vec3& d, const Vec3& dd
   const int fk_chain = data.chain;
   const Status jac = jacobian(robot, data);
   if (!data.Jinv.allFinite()) return Status::Singular;
-  velocity(robot, data, data.Jinv * dd);  // ẋ = J⁻¹ ḋ
-  data.dd = dd;                           // exact, not re-multiplied
+  velocity(robot, data, data.Jinv * d_dot);  // ẋ = J⁻¹ ḋ
+  data.d_dot = d_dot;                           // exact, not re-multiplied
   if (fk != Status::Ok) {
     data.chain = fk_chain;
     return fk;

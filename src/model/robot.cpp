@@ -1,4 +1,4 @@
-#include "lindelta/robot.hpp"
+#include "lindelta/model/robot.hpp"
 
 #include <cmath>
 #include <numbers>

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "lindelta/dynamics.hpp"
-#include "lindelta/kinematics.hpp"
+#include "lindelta/model/dynamics.hpp"
+#include "lindelta/model/kinematics.hpp"
 
 namespace lindelta::run {
 

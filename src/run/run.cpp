@@ -9,8 +9,8 @@
 #include <stdexcept>
 
 #include "lindelta/can/socketcan_bus.hpp"
-#include "lindelta/kinematics.hpp"
-#include "lindelta/motion_check.hpp"
+#include "lindelta/model/kinematics.hpp"
+#include "lindelta/control/motion_check.hpp"
 #include "lindelta/rt/latency_histogram.hpp"
 #include "lindelta/rt/periodic.hpp"
 #include "lindelta/rt/realtime.hpp"

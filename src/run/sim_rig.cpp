@@ -5,7 +5,7 @@
 #include <chrono>
 #include <stdexcept>
 
-#include "lindelta/kinematics.hpp"
+#include "lindelta/model/kinematics.hpp"
 
 namespace lindelta::run {
 

@@ -1,8 +1,8 @@
 #include "lindelta/sim/plant.hpp"
 
-#include "lindelta/dynamics.hpp"
+#include "lindelta/model/dynamics.hpp"
 #include "lindelta/sim/drive_bank.hpp"
-#include "lindelta/kinematics.hpp"
+#include "lindelta/model/kinematics.hpp"
 
 namespace lindelta::sim {
 

@@ -1,4 +1,4 @@
-#include "lindelta/motion.hpp"
+#include "lindelta/trajectory/motion.hpp"
 
 #include <algorithm>
 

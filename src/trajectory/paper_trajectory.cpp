@@ -1,6 +1,6 @@
 #include <cmath>
 
-#include "lindelta/trajectory.hpp"
+#include "lindelta/trajectory/paper_trajectory.hpp"
 
 namespace lindelta {
 

@@ -1,4 +1,4 @@
-#include "lindelta/plan.hpp"
+#include "lindelta/trajectory/plan.hpp"
 
 #include <fmt/format.h>
 #include <fmt/os.h>
@@ -45,7 +45,7 @@ void write_plan_csv(const std::string& file, const std::vector<TorqueSample>& sa
     out.print("{}\n", plan_csv_header);
     const auto v = [](const Vec3& x) { return fmt::format("{:.17g},{:.17g},{:.17g}", x[0], x[1], x[2]); };
     for (const TorqueSample& s : samples) {
-      out.print("{:.17g},{},{},{},{},{},{},{},{}\n", s.ref.t, v(s.ref.p), v(s.d), v(s.dd), v(s.ddd), v(s.tau),
+      out.print("{:.17g},{},{},{},{},{},{},{},{}\n", s.ref.t, v(s.ref.p), v(s.d), v(s.d_dot), v(s.d_ddot), v(s.tau),
                 v(s.tau_inertia), v(s.tau_velocity), v(s.tau_gravity));
     }
     out.close();

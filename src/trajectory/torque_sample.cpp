@@ -1,6 +1,6 @@
-#include "lindelta/torque_sample.hpp"
+#include "lindelta/trajectory/torque_sample.hpp"
 
-#include "lindelta/dynamics.hpp"
+#include "lindelta/model/dynamics.hpp"
 
 namespace lindelta {
 
@@ -10,10 +10,10 @@ Status evaluate(const Robot& robot, Data& data, const TrajectoryPoint& pt, Torqu
   if (st != Status::Ok) return st;
   joint_terms(robot, data);
   out.d = data.d;
-  out.dd = data.dd;
-  out.ddd = data.ddd;
+  out.d_dot = data.d_dot;
+  out.d_ddot = data.d_ddot;
   out.tau = data.tau;
-  out.tau_inertia = data.M * data.ddd;
+  out.tau_inertia = data.M * data.d_ddot;
   out.tau_velocity = data.c;
   out.tau_gravity = data.G;
   return Status::Ok;

@@ -12,9 +12,9 @@
 
 #include "lindelta/config/load.hpp"
 #include "../support/model_checks.hpp"
-#include "lindelta/dynamics.hpp"
-#include "lindelta/kinematics.hpp"
-#include "lindelta/trajectory.hpp"
+#include "lindelta/model/dynamics.hpp"
+#include "lindelta/model/kinematics.hpp"
+#include "lindelta/trajectory/paper_trajectory.hpp"
 
 using namespace lindelta;
 

@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-#include "lindelta/control_law.hpp"
-#include "lindelta/dynamics.hpp"
-#include "lindelta/kinematics.hpp"
+#include "lindelta/control/control_law.hpp"
+#include "lindelta/model/dynamics.hpp"
+#include "lindelta/model/kinematics.hpp"
 
 using namespace lindelta;
 
@@ -25,7 +25,7 @@ TEST(ComputedTorque, OnTheReferenceItIsTheModelTorque) {
   for (double t = 0; t < 2.0; t += 0.13) {
     const TorqueSample ref = reference_at(robot, t);
     Vec3 tau;
-    ASSERT_EQ(computed_torque(robot, data, ref, ref.d, ref.dd, gains, Vec3::Constant(10), tau), Status::Ok);
+    ASSERT_EQ(computed_torque(robot, data, ref, ref.d, ref.d_dot, gains, Vec3::Constant(10), tau), Status::Ok);
     EXPECT_LT((tau - ref.tau).norm(), 1e-12);
   }
 }
@@ -38,12 +38,12 @@ TEST(ComputedTorque, ErrorResponseIsMTimesTheGains) {
   gains.kd = Vec3(100, 110, 120);
   const TorqueSample ref = reference_at(robot, 0.8);
   const Vec3 e(1e-4, -2e-4, 5e-5), edot(1e-3, 2e-3, -1e-3);
-  const Vec3 d = ref.d - e, dd = ref.dd - edot;  // the robot lags the reference
+  const Vec3 d = ref.d - e, dd = ref.d_dot - edot;  // the robot lags the reference
   Vec3 tau;
   ASSERT_EQ(computed_torque(robot, data, ref, d, dd, gains, Vec3::Constant(10), tau), Status::Ok);
   ASSERT_EQ(joint_state(robot, at_d, d, dd), Status::Ok);
   joint_terms(robot, at_d);
-  const Vec3 expected = at_d.M * (ref.ddd + gains.kd.cwiseProduct(edot) + gains.kp.cwiseProduct(e)) + at_d.c + at_d.G;
+  const Vec3 expected = at_d.M * (ref.d_ddot + gains.kd.cwiseProduct(edot) + gains.kp.cwiseProduct(e)) + at_d.c + at_d.G;
   EXPECT_LT((tau - expected).norm(), 1e-12);
   EXPECT_GT((tau - ref.tau).norm(), 0.05);  // and the correction is not negligible
 }
@@ -54,17 +54,17 @@ TEST(ComputedTorque, ClampsAndReportsBadMeasurements) {
   const TorqueSample ref = reference_at(robot, 0.5);
   Vec3 tau;
   bool clamped = false;
-  ASSERT_EQ(computed_torque(robot, data, ref, ref.d - Vec3::Constant(0.05), ref.dd, ControlGains{},
+  ASSERT_EQ(computed_torque(robot, data, ref, ref.d - Vec3::Constant(0.05), ref.d_dot, ControlGains{},
                             Vec3::Constant(0.5), tau, &clamped), Status::Ok);
   EXPECT_TRUE(clamped);
   EXPECT_LE(tau.cwiseAbs().maxCoeff(), 0.5);
   const Vec3 nan = Vec3::Constant(std::nan(""));
-  EXPECT_EQ(computed_torque(robot, data, ref, nan, ref.dd, ControlGains{}, Vec3::Constant(1), tau),
+  EXPECT_EQ(computed_torque(robot, data, ref, nan, ref.d_dot, ControlGains{}, Vec3::Constant(1), tau),
             Status::NonFinite);
   EXPECT_EQ(tau, Vec3::Zero());
   Robot long_rails = robot;
   for (auto& ch : long_rails.chain) ch.d_max = 3;
-  EXPECT_EQ(computed_torque(long_rails, data, ref, Vec3(0.3, 2.0, 2.0), ref.dd, ControlGains{},
+  EXPECT_EQ(computed_torque(long_rails, data, ref, Vec3(0.3, 2.0, 2.0), ref.d_dot, ControlGains{},
                             Vec3::Constant(1), tau), Status::Inconsistent);
   EXPECT_EQ(tau, Vec3::Zero());
 }

@@ -1,8 +1,8 @@
 // The commanded motion: quintic joins, limits checked before anything moves.
 #include <gtest/gtest.h>
 
-#include "lindelta/motion_check.hpp"
-#include "lindelta/torque_sample.hpp"
+#include "lindelta/control/motion_check.hpp"
+#include "lindelta/trajectory/torque_sample.hpp"
 
 using namespace lindelta;
 

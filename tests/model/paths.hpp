@@ -3,8 +3,8 @@
 #include <array>
 #include <string_view>
 
-#include "lindelta/robot.hpp"
-#include "lindelta/trajectory.hpp"
+#include "lindelta/model/robot.hpp"
+#include "lindelta/trajectory/paper_trajectory.hpp"
 
 namespace lindelta::test {
 

@@ -4,9 +4,9 @@
 #include <gtest/gtest.h>
 
 #include "../support/count_allocations.hpp"
-#include "lindelta/dynamics.hpp"
-#include "lindelta/kinematics.hpp"
-#include "lindelta/torque_sample.hpp"
+#include "lindelta/model/dynamics.hpp"
+#include "lindelta/model/kinematics.hpp"
+#include "lindelta/trajectory/torque_sample.hpp"
 
 using namespace lindelta;
 
@@ -37,7 +37,7 @@ TEST(Allocation, ModelCycleAllocatesNothing) {
     ok += acceleration(robot, data, pt.a) == Status::Ok;
     ok += inverse_dynamics(robot, data) == Status::Ok;
     joint_terms(robot, data);
-    ok += joint_state(robot, measured, data.d, data.dd) == Status::Ok;  // FK of the "measured" state
+    ok += joint_state(robot, measured, data.d, data.d_dot) == Status::Ok;  // FK of the "measured" state
     joint_terms(robot, measured);
     ok += evaluate(robot, data, pt, s) == Status::Ok;
     checksum += data.tau.sum() + data.M.trace() + data.c.sum() + data.G.sum() + measured.M.trace();

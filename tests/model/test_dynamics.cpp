@@ -4,9 +4,9 @@
 #include <cmath>
 #include <random>
 
-#include "lindelta/dynamics.hpp"
-#include "lindelta/kinematics.hpp"
-#include "lindelta/torque_sample.hpp"
+#include "lindelta/model/dynamics.hpp"
+#include "lindelta/model/kinematics.hpp"
+#include "lindelta/trajectory/torque_sample.hpp"
 #include "../support/model_checks.hpp"
 #include "paths.hpp"
 
@@ -74,7 +74,7 @@ TEST(Dynamics, JointSpaceSplitReproducesTheCartesianTorque) {
     for (const State& s : random_states(robot, 200, 2)) {
       ASSERT_EQ(inverse_dynamics(robot, data, s.P, s.v, s.a), Status::Ok);
       joint_terms(robot, data);
-      const Vec3 split = data.M * data.ddd + data.c + data.G;
+      const Vec3 split = data.M * data.d_ddot + data.c + data.G;
       EXPECT_LT((split - data.tau).norm(), 1e-12 * (1.0 + data.tau.norm()));
     }
   }
@@ -92,7 +92,7 @@ TEST(Dynamics, TorqueIsAffineInSliderAccelerationWithSlopeM) {
     const Mat3 M = data.M, Jinv = data.Jinv;
     const Vec3 u = data.u, ddd = Vec3(n(rng), n(rng), n(rng)), delta = Vec3(n(rng), n(rng), n(rng));
     ASSERT_EQ(inverse_dynamics(robot, data, s.P, s.v, Jinv * (ddd - u)), Status::Ok);
-    ASSERT_LT((data.ddd - ddd).norm(), 1e-10);
+    ASSERT_LT((data.d_ddot - ddd).norm(), 1e-10);
     const Vec3 tau0 = data.tau;
     ASSERT_EQ(inverse_dynamics(robot, data, s.P, s.v, Jinv * (ddd + delta - u)), Status::Ok);
     EXPECT_LT((data.tau - tau0 - M * delta).norm(), 1e-12 * (M * delta).norm());
@@ -213,7 +213,7 @@ TEST(Dynamics, FrictionOpposesMotionAndIsOffByDefault) {
   EXPECT_EQ(tf[2], 0.0);
   Data data;
   ASSERT_EQ(inverse_dynamics(robot, data, Vec3(0, 0, -0.9), Vec3(0, 0, -0.2), Vec3::Zero()), Status::Ok);
-  EXPECT_LT((data.tau_friction - friction_torque(robot, data.dd)).norm(), 1e-15);
+  EXPECT_LT((data.tau_friction - friction_torque(robot, data.d_dot)).norm(), 1e-15);
 }
 
 }  // namespace

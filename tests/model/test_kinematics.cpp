@@ -1,8 +1,8 @@
 // Kinematics against finite differences of the closed-form IK and against FK.
 #include <gtest/gtest.h>
 
-#include "lindelta/dynamics.hpp"
-#include "lindelta/kinematics.hpp"
+#include "lindelta/model/dynamics.hpp"
+#include "lindelta/model/kinematics.hpp"
 #include "../support/model_checks.hpp"
 #include "paths.hpp"
 
@@ -31,8 +31,8 @@ TEST_P(AlongPath, SliderVelocityAndAccelerationMatchFiniteDifferences) {
     const Vec3 v_fd = (ik(robot, sample(path, t + hv).p) - ik(robot, sample(path, t - hv).p)) / (2 * hv);
     const Vec3 a_fd = (ik(robot, sample(path, t + ha).p) - 2 * ik(robot, pt.p) +
                        ik(robot, sample(path, t - ha).p)) / (ha * ha);
-    worst_v = std::max(worst_v, (data.dd - v_fd).cwiseAbs().maxCoeff());
-    worst_a = std::max(worst_a, (data.ddd - a_fd).cwiseAbs().maxCoeff());
+    worst_v = std::max(worst_v, (data.d_dot - v_fd).cwiseAbs().maxCoeff());
+    worst_a = std::max(worst_a, (data.d_ddot - a_fd).cwiseAbs().maxCoeff());
     peak_u = std::max(peak_u, data.u.cwiseAbs().maxCoeff());
   }
   EXPECT_LT(worst_v, 1e-7);  // m/s; truncation error of the difference is ~1e-9
@@ -74,7 +74,7 @@ TEST_P(AlongPath, LinkJacobiansMapPlatformVelocity) {
     ASSERT_EQ(kinematics(robot, data, pt.p, pt.v, pt.a), Status::Ok);
     mass_matrix(robot, data);  // fills the link Jacobians
     for (int i = 0; i < 3; ++i) {
-      const Vec3 v_c = 0.5 * (pt.v + data.dd[i] * robot.chain[i].s);
+      const Vec3 v_c = 0.5 * (pt.v + data.d_dot[i] * robot.chain[i].s);
       EXPECT_LT((data.Jv[i] * pt.v - v_c).norm(), 1e-14);
       EXPECT_LT((data.Jw[i] * pt.v - data.w[i]).norm(), 1e-13);
     }

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "lindelta/dynamics.hpp"
-#include "lindelta/kinematics.hpp"
+#include "lindelta/model/dynamics.hpp"
+#include "lindelta/model/kinematics.hpp"
 
 using namespace lindelta;
 

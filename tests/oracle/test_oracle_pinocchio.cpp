@@ -11,10 +11,10 @@
 #include <stdexcept>
 #include <string>
 
-#include "lindelta/dynamics.hpp"
-#include "lindelta/kinematics.hpp"
-#include "lindelta/robot.hpp"
-#include "lindelta/trajectory.hpp"
+#include "lindelta/model/dynamics.hpp"
+#include "lindelta/model/kinematics.hpp"
+#include "lindelta/model/robot.hpp"
+#include "lindelta/trajectory/paper_trajectory.hpp"
 #include "naive_dynamics.hpp"
 #include "pinocchio_delta.hpp"
 
@@ -59,8 +59,8 @@ void compare(const Robot& robot, PinocchioDelta& pin, const Vec3& P, const Vec3&
   ASSERT_TRUE(pin.inverse_dynamics(P, xd, xdd, tau_fast));
   EXPECT_LT(rel_err(tau_fast, tau), kTol) << "the benchmark's route " << tau_fast.transpose();
   EXPECT_LT(rel_err(pin.slider_acceleration(), ddd), kTol);
-  const double ed = std::max({rel_err(data.d, pin.slider_position()), rel_err(data.dd, pin.slider_velocity()),
-                              rel_err(data.ddd, ddd)});
+  const double ed = std::max({rel_err(data.d, pin.slider_position()), rel_err(data.d_dot, pin.slider_velocity()),
+                              rel_err(data.d_ddot, ddd)});
   const Mat3 M = pin.mass_matrix();
   pin.set_gravity(Vec3::Zero());
   const Vec3 G_free = pin.torque(Vec3::Zero(), Vec3::Zero());  // must be 0

@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "lindelta/dynamics.hpp"
-#include "lindelta/kinematics.hpp"
-#include "lindelta/trajectory.hpp"
+#include "lindelta/model/dynamics.hpp"
+#include "lindelta/model/kinematics.hpp"
+#include "lindelta/trajectory/paper_trajectory.hpp"
 
 namespace lindelta::test {
 
@@ -34,7 +34,7 @@ inline PowerCheck power_balance(const Robot& model, const Robot& physics, const 
     c.ok = c.ok && inverse_dynamics(model, data, q.p, q.v, q.a) == Status::Ok;
     c.ok = c.ok && kinematics(physics, real, q.p, q.v, q.a) == Status::Ok;
     double power = 0;
-    for (int i = 0; i < 3; ++i) power += data.tau[i] * real.dd[i] / physics.drive[i].r;
+    for (int i = 0; i < 3; ++i) power += data.tau[i] * real.d_dot[i] / physics.drive[i].r;
     const double dEdt = (energy(ahead, t + h) - energy(behind, t - h)) / (2 * h);
     c.worst = std::max(c.worst, std::abs(power - dEdt));
     c.peak = std::max(c.peak, std::abs(power));

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "lindelta/config/load.hpp"
-#include "lindelta/motion_check.hpp"
+#include "lindelta/control/motion_check.hpp"
 #include "lindelta/run/cycle.hpp"
 #include "lindelta/run/sim_rig.hpp"
 

@@ -24,8 +24,8 @@
 #include "lindelta/canopen/drive_proxy.hpp"
 #include "lindelta/canopen/pdo.hpp"
 #include "lindelta/canopen/sdo_client.hpp"
-#include "lindelta/controller_config.hpp"
-#include "lindelta/robot.hpp"
+#include "lindelta/config/controller_config.hpp"
+#include "lindelta/model/robot.hpp"
 
 namespace lindelta::canopen {
 

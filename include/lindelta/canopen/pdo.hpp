@@ -5,7 +5,7 @@
 #include <array>
 #include <cstdint>
 
-#include "lindelta/controller_config.hpp"
+#include "lindelta/config/controller_config.hpp"
 
 namespace lindelta::canopen {
 

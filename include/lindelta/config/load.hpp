@@ -8,8 +8,8 @@
 #include <string_view>
 
 #include "lindelta/config/error.hpp"
-#include "lindelta/controller_config.hpp"
-#include "lindelta/robot.hpp"
+#include "lindelta/config/controller_config.hpp"
+#include "lindelta/model/robot.hpp"
 
 namespace lindelta {
 

@@ -15,12 +15,12 @@
 #include <cstdint>
 
 #include "lindelta/canopen/master.hpp"
-#include "lindelta/control_law.hpp"
-#include "lindelta/controller_config.hpp"
-#include "lindelta/motion.hpp"
-#include "lindelta/robot.hpp"
+#include "lindelta/control/control_law.hpp"
+#include "lindelta/config/controller_config.hpp"
+#include "lindelta/trajectory/motion.hpp"
+#include "lindelta/model/robot.hpp"
 #include "lindelta/run/record.hpp"
-#include "lindelta/torque_sample.hpp"
+#include "lindelta/trajectory/torque_sample.hpp"
 
 namespace lindelta::run {
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "lindelta/rt/spsc_ring.hpp"
-#include "lindelta/types.hpp"
+#include "lindelta/model/types.hpp"
 
 namespace lindelta::run {
 

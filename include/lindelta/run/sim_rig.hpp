@@ -6,8 +6,8 @@
 #include <memory>
 
 #include "lindelta/can/inproc_bus.hpp"
-#include "lindelta/controller_config.hpp"
-#include "lindelta/robot.hpp"
+#include "lindelta/config/controller_config.hpp"
+#include "lindelta/model/robot.hpp"
 #include "lindelta/sim/drive_bank.hpp"
 #include "lindelta/sim/plant.hpp"
 

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "lindelta/can/inproc_bus.hpp"
-#include "lindelta/controller_config.hpp"
-#include "lindelta/robot.hpp"
+#include "lindelta/config/controller_config.hpp"
+#include "lindelta/model/robot.hpp"
 #include "lindelta/sim/drive.hpp"
 
 namespace lindelta::sim {

@@ -10,9 +10,9 @@
 #include <random>
 #include <vector>
 
-#include "lindelta/controller_config.hpp"
-#include "lindelta/data.hpp"
-#include "lindelta/robot.hpp"
+#include "lindelta/config/controller_config.hpp"
+#include "lindelta/model/data.hpp"
+#include "lindelta/model/robot.hpp"
 #include "lindelta/sim/drive.hpp"
 
 namespace lindelta::sim {

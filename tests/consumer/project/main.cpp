@@ -2,9 +2,9 @@
 // and transitive dependencies come with `lindelta::lindelta`.
 #include <cstdio>
 
-#include "lindelta/dynamics.hpp"
-#include "lindelta/kinematics.hpp"
-#include "lindelta/trajectory.hpp"
+#include "lindelta/model/dynamics.hpp"
+#include "lindelta/model/kinematics.hpp"
+#include "lindelta/trajectory/paper_trajectory.hpp"
 
 int main() {
   using namespace lindelta;

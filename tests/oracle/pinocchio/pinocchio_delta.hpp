@@ -14,7 +14,7 @@
 #pragma once
 #include <memory>
 
-#include "lindelta/robot.hpp"
+#include "lindelta/model/robot.hpp"
 
 namespace lindelta::oracle {
 

@@ -1,8 +1,8 @@
 // Closed-form kinematics (MODEL.md §2). All functions are noexcept, allocate
 // nothing and write only into `data`; each step builds on the previous ones.
 #pragma once
-#include "lindelta/data.hpp"
-#include "lindelta/robot.hpp"
+#include "lindelta/model/data.hpp"
+#include "lindelta/model/robot.hpp"
 
 namespace lindelta {
 
@@ -20,19 +20,19 @@ Status forward_kinematics(const Robot& robot, Data& data, const Vec3& d) noexcep
 Status jacobian(const Robot& robot, Data& data) noexcept;
 
 // ẋ → ḋ = J ẋ, ω_i, u_i (needs jacobian).
-Status velocity(const Robot& robot, Data& data, const Vec3& xd) noexcept;
+Status velocity(const Robot& robot, Data& data, const Vec3& P_dot) noexcept;
 
 // ẍ → d̈ = J ẍ + u, ω̇_i (needs velocity).
-Status acceleration(const Robot& robot, Data& data, const Vec3& xdd) noexcept;
+Status acceleration(const Robot& robot, Data& data, const Vec3& P_ddot) noexcept;
 
 // IK + jacobian + velocity + acceleration.
-Status kinematics(const Robot& robot, Data& data, const Vec3& P, const Vec3& xd,
-                  const Vec3& xdd) noexcept;
+Status kinematics(const Robot& robot, Data& data, const Vec3& P, const Vec3& P_dot,
+                  const Vec3& P_ddot) noexcept;
 
 // Joint-space state (d, ḋ), e.g. measured: FK + jacobian + ẋ = J⁻¹ ḋ + velocity.
 // OutOfTravel and Singular are reported with the state still filled (if J⁻¹
 // exists); NonFinite and Inconsistent leave it unusable.
-Status joint_state(const Robot& robot, Data& data, const Vec3& d, const Vec3& dd) noexcept;
+Status joint_state(const Robot& robot, Data& data, const Vec3& d, const Vec3& d_dot) noexcept;
 
 
 }  // namespace lindelta

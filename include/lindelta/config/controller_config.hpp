@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-#include "lindelta/types.hpp"
+#include "lindelta/model/types.hpp"
 
 namespace lindelta {
 

@@ -1,9 +1,9 @@
 // The two control laws of a cycle (noexcept, allocation-free).
 #pragma once
-#include "lindelta/controller_config.hpp"
-#include "lindelta/data.hpp"
-#include "lindelta/robot.hpp"
-#include "lindelta/torque_sample.hpp"
+#include "lindelta/config/controller_config.hpp"
+#include "lindelta/model/data.hpp"
+#include "lindelta/model/robot.hpp"
+#include "lindelta/trajectory/torque_sample.hpp"
 
 namespace lindelta {
 
@@ -14,7 +14,7 @@ bool clamp_torque(Vec3& tau, const Vec3& tau_max) noexcept;
 // from the measured d, ḋ (FK through `data`), clamped to ±tau_max.
 // On a non-Ok status (e.g. the measured state is inconsistent) `tau` is left zero.
 Status computed_torque(const Robot& robot, Data& data, const TorqueSample& ref, const Vec3& d,
-                       const Vec3& dd, const ControlGains& gains, const Vec3& tau_max, Vec3& tau,
+                       const Vec3& d_dot, const ControlGains& gains, const Vec3& tau_max, Vec3& tau,
                        bool* clamped = nullptr) noexcept;
 
 // CSP: the drive follows d_ref with its own loop; the model adds the feedforward
@@ -27,7 +27,7 @@ Vec3 csp_feedforward(const TorqueSample& ref, const Vec3& tau_max, bool* clamped
 class VelocityEstimator {
  public:
   VelocityEstimator(double dt, double bandwidth_hz) noexcept;  // bandwidth capped for stability
-  void reset(const Vec3& d, const Vec3& dd = Vec3::Zero()) noexcept;
+  void reset(const Vec3& d, const Vec3& d_dot = Vec3::Zero()) noexcept;
   void update(const Vec3& d_measured) noexcept;
   const Vec3& position() const noexcept { return d_; }
   const Vec3& velocity() const noexcept { return v_; }

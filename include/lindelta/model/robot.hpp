@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-#include "lindelta/types.hpp"
+#include "lindelta/model/types.hpp"
 
 namespace lindelta {
 

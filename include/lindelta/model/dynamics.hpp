@@ -1,7 +1,7 @@
 // Inverse dynamics by virtual work (MODEL.md §3). noexcept, allocation-free.
 #pragma once
-#include "lindelta/data.hpp"
-#include "lindelta/robot.hpp"
+#include "lindelta/model/data.hpp"
+#include "lindelta/model/robot.hpp"
 
 namespace lindelta {
 
@@ -11,8 +11,8 @@ namespace lindelta {
 Status inverse_dynamics(const Robot& robot, Data& data, const Vec3& f_ext = Vec3::Zero()) noexcept;
 
 // Convenience: kinematics(P, ẋ, ẍ) then inverse_dynamics.
-Status inverse_dynamics(const Robot& robot, Data& data, const Vec3& P, const Vec3& xd,
-                        const Vec3& xdd, const Vec3& f_ext = Vec3::Zero()) noexcept;
+Status inverse_dynamics(const Robot& robot, Data& data, const Vec3& P, const Vec3& P_dot,
+                        const Vec3& P_ddot, const Vec3& f_ext = Vec3::Zero()) noexcept;
 
 // Joint-space terms at the configuration and velocity in `data` (after
 // jacobian and velocity): τ = M(d) d̈ + c(d, ḋ) + G(d) (+ friction, external).
@@ -23,11 +23,11 @@ void joint_terms(const Robot& robot, Data& data) noexcept;    // all three
 
 // Forward dynamics in slider coordinates: d̈ = M(d)⁻¹ (τ − c(d, ḋ) − G(d) − τ_f(ḋ))
 // for motor torques τ (joint_state + joint_terms at (d, ḋ) through `data`).
-Status forward_dynamics(const Robot& robot, Data& data, const Vec3& d, const Vec3& dd, const Vec3& tau,
-                        Vec3& ddd) noexcept;
+Status forward_dynamics(const Robot& robot, Data& data, const Vec3& d, const Vec3& d_dot, const Vec3& tau,
+                        Vec3& d_ddot) noexcept;
 
 // Friction torque for joint velocities ḋ (zero when the drives have none).
-Vec3 friction_torque(const Robot& robot, const Vec3& dd) noexcept;
+Vec3 friction_torque(const Robot& robot, const Vec3& d_dot) noexcept;
 
 // Energies of all bodies at the state in `data` (after velocity): for power checks.
 double kinetic_energy(const Robot& robot, const Data& data) noexcept;

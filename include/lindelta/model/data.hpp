@@ -4,7 +4,7 @@
 #include <array>
 #include <limits>
 
-#include "lindelta/types.hpp"
+#include "lindelta/model/types.hpp"
 
 namespace lindelta {
 
@@ -26,12 +26,12 @@ struct Data {
   Margins margins;
 
   // Velocity (velocity).
-  Vec3 xd = Vec3::Zero(), dd = Vec3::Zero();
+  Vec3 P_dot = Vec3::Zero(), d_dot = Vec3::Zero();
   std::array<Vec3, 3> w{};  // link angular velocities
   Vec3 u = Vec3::Zero();    // centripetal part of d̈: d̈ = J ẍ + u
 
   // Acceleration (acceleration).
-  Vec3 xdd = Vec3::Zero(), ddd = Vec3::Zero();
+  Vec3 P_ddot = Vec3::Zero(), d_ddot = Vec3::Zero();
   std::array<Vec3, 3> wd{};  // link angular accelerations
 
   // Dynamics (inverse_dynamics, joint_terms).

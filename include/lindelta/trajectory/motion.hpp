@@ -5,7 +5,7 @@
 #pragma once
 #include <array>
 
-#include "lindelta/trajectory.hpp"
+#include "lindelta/trajectory/paper_trajectory.hpp"
 
 namespace lindelta {
 

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "lindelta/robot.hpp"
-#include "lindelta/torque_sample.hpp"
+#include "lindelta/model/robot.hpp"
+#include "lindelta/trajectory/torque_sample.hpp"
 
 namespace lindelta {
 

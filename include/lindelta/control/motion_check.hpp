@@ -6,9 +6,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "lindelta/controller_config.hpp"
-#include "lindelta/motion.hpp"
-#include "lindelta/robot.hpp"
+#include "lindelta/config/controller_config.hpp"
+#include "lindelta/trajectory/motion.hpp"
+#include "lindelta/model/robot.hpp"
 
 namespace lindelta {
 

@@ -3,7 +3,7 @@
 #include <optional>
 #include <string_view>
 
-#include "lindelta/types.hpp"
+#include "lindelta/model/types.hpp"
 
 namespace lindelta {
 
