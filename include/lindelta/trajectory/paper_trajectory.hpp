@@ -4,13 +4,9 @@
 #include <string_view>
 
 #include "lindelta/model/types.hpp"
+#include "lindelta/trajectory/point.hpp"
 
 namespace lindelta {
-
-struct TrajectoryPoint {
-  double t = 0;
-  Vec3 p = Vec3::Zero(), v = Vec3::Zero(), a = Vec3::Zero();
-};
 
 // The paper's family: P(t) = c + (ρ_x t cos ωt, ρ_y t sin ωt, v_z t), t ∈ [0, duration].
 struct SpiralPath {

@@ -1,0 +1,28 @@
+// A platform trajectory: the position, velocity and acceleration of P at any
+// time t in [0, duration()], and the payload it carries if it names one. The
+// paper's paths, the moves and anything a user writes implement it; the motion
+// check, the cycle and the run take any of them.
+//
+// sample() runs in the fixed-rate loop: noexcept, allocation-free, lock-free.
+// Outside [0, duration()] it returns the nearest end state (at rest only if the
+// trajectory starts or ends at rest).
+#pragma once
+#include <optional>
+#include <string_view>
+
+#include "lindelta/trajectory/point.hpp"
+
+namespace lindelta {
+
+class Trajectory {
+ public:
+  virtual ~Trajectory() = default;
+  virtual double duration() const noexcept = 0;                  // [s]
+  virtual TrajectoryPoint sample(double t) const noexcept = 0;    // pt.t = t
+  // [kg] the payload this trajectory is defined for (the paper's load tests:
+  // 0.1 kg), nullopt if it names none (then the config's robot.payload holds).
+  virtual std::optional<double> payload() const noexcept { return std::nullopt; }
+  virtual std::string_view name() const noexcept { return "trajectory"; }
+};
+
+}  // namespace lindelta
