@@ -28,11 +28,11 @@ MasterConfig config(DriveMode mode) {
   c.mode = mode;
   c.bus.heartbeat_period = 0;  // start() then needs no heartbeat
   for (int i = 0; i < 3; ++i) {
-    AxisSetup a;
-    a.axis.node_id = i + 1;
-    a.axis.counts_per_rev = 131072;
-    a.axis.rated_torque = 1.27;
-    a.axis.max_torque = 3;
+    AxisConfig a;
+    a.node_id = i + 1;
+    a.counts_per_rev = 131072;
+    a.rated_torque = 1.27;
+    a.max_torque = 3;
     a.pulley_radius = 0.02;
     c.axes.push_back(a);
   }

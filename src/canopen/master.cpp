@@ -65,7 +65,6 @@ const char* object_name(std::uint16_t i) noexcept {
 }
 
 const char* mode_name(DriveMode m) noexcept { return m == DriveMode::Csp ? "CSP (8)" : "CST (10)"; }
-std::int8_t mode_value(DriveMode m) noexcept { return m == DriveMode::Csp ? mode_csp : mode_cst; }
 
 std::string mapping_text(const PdoMapping& m) {
   std::string s;
@@ -76,56 +75,23 @@ std::string mapping_text(const PdoMapping& m) {
 
 }  // namespace
 
-MasterConfig make_master_config(const ControllerConfig& c, const Robot& robot) {
-  MasterConfig m;
-  m.mode = c.mode;
-  m.cycle_rate = c.cycle_rate;
-  m.bus = c.bus;
-  m.pdo_timeout_cycles = c.bus.pdo_timeout_cycles;
-  for (int i = 0; i < 3; ++i) m.axes.push_back({c.axis[i], robot.drive[i].r});
-  return m;
-}
-
 Master::Master(can::Bus& bus, MasterConfig config) : bus_(bus), cfg_(std::move(config)) {
-  auto bad = [](const std::string& what) { throw std::invalid_argument("CANopen master: " + what); };
-  if (!(cfg_.cycle_rate > 0 && std::isfinite(cfg_.cycle_rate))) bad(format("cycle_rate %g Hz must be > 0", cfg_.cycle_rate));
-  if (cfg_.axes.empty() || cfg_.axes.size() > 127) bad(format("%zu axes (need 1..127)", cfg_.axes.size()));
-  if (!(cfg_.bus.sdo_timeout > 0)) bad(format("bus.sdo_timeout %g s must be > 0", cfg_.bus.sdo_timeout));
-  if (!(cfg_.bus.boot_timeout > 0)) bad(format("bus.boot_timeout %g s must be > 0", cfg_.bus.boot_timeout));
-  if (!(cfg_.bus.heartbeat_period >= 0 && cfg_.bus.heartbeat_period <= 65.535))
-    bad(format("bus.heartbeat_period %g s must be in [0, 65.535]", cfg_.bus.heartbeat_period));
-  if (cfg_.bus.heartbeat_period > 0 && !(cfg_.bus.heartbeat_timeout > cfg_.bus.heartbeat_period))
-    bad(format("bus.heartbeat_timeout %g s must exceed the heartbeat period %g s", cfg_.bus.heartbeat_timeout,
-               cfg_.bus.heartbeat_period));
-  if (!(cfg_.bus.bitrate > 0)) bad(format("bus.bitrate %d must be > 0", cfg_.bus.bitrate));
-  if (cfg_.master_node < 1 || cfg_.master_node > 127) bad(format("master_node %d must be 1..127", cfg_.master_node));
+  validate(cfg_);
   period_ = 1.0 / cfg_.cycle_rate;
   drives_.resize(cfg_.axes.size());
   by_node_.fill(-1);
   for (std::size_t i = 0; i < cfg_.axes.size(); ++i) {
-    const AxisSetup& a = cfg_.axes[i];
-    const std::string where = format("axis %zu (node %d): ", i, a.axis.node_id);
-    if (a.axis.node_id < 1 || a.axis.node_id > 127) bad(where + "node id must be 1..127");
-    if (by_node_[a.axis.node_id] >= 0) bad(where + "node id used twice");
-    if (cfg_.produce_heartbeat && a.axis.node_id == cfg_.master_node)
-      bad(where + format("node id is the master's own (master_node %d)", cfg_.master_node));
-    if (!(a.axis.counts_per_rev > 0)) bad(where + "counts_per_rev must be > 0");
-    if (!(a.pulley_radius > 0)) bad(where + "pulley radius must be > 0");
-    if (a.axis.polarity != 1 && a.axis.polarity != -1) bad(where + "polarity must be +1 or -1");
-    if (!(a.axis.rated_torque >= 0) || !(a.axis.max_torque >= 0)) bad(where + "rated and max torque must be >= 0");
-    if (!std::isfinite(a.axis.home_offset)) bad(where + "home offset must be finite");
-    by_node_[a.axis.node_id] = static_cast<std::int8_t>(i);
+    const AxisConfig& a = cfg_.axes[i];
+    by_node_[a.node_id] = static_cast<std::int8_t>(i);
     DriveProxy& d = drives_[i];
-    d.node_ = a.axis.node_id;
+    d.node_ = a.node_id;
     d.mode_ = cfg_.mode;
-    d.scale_ = {a.axis.counts_per_rev, a.pulley_radius, a.axis.polarity, a.axis.home_offset, a.axis.rated_torque};
-    d.max_torque_ = a.axis.max_torque > 0 ? a.axis.max_torque : std::numeric_limits<double>::infinity();
+    d.scale_ = {a.counts_per_rev, a.pulley_radius, a.polarity, a.home_offset, a.rated_torque};
+    d.max_torque_ = a.max_torque > 0 ? a.max_torque : std::numeric_limits<double>::infinity();
     d.velocity_pdo_ = cfg_.velocity_pdo;
     d.not_following_limit_ = std::max(1, cfg_.not_following_cycles);
-    d.pdo_timeout_limit_ = std::max(1, cfg_.pdo_timeout_cycles);
+    d.pdo_timeout_limit_ = std::max(1, cfg_.bus.pdo_timeout_cycles);
     const double hb = a.heartbeat_timeout > 0 ? a.heartbeat_timeout : cfg_.bus.heartbeat_timeout;
-    if (cfg_.bus.heartbeat_period > 0 && !(hb > cfg_.bus.heartbeat_period))
-      bad(where + format("heartbeat timeout %g s must exceed the heartbeat period %g s", hb, cfg_.bus.heartbeat_period));
     d.hb_timeout_ = cfg_.bus.heartbeat_period > 0 ? seconds(hb) : can::Nanos{0};
     d.reset_timeout_ = seconds(cfg_.fault_reset_timeout);
   }
@@ -134,10 +100,11 @@ Master::Master(can::Bus& bus, MasterConfig config) : bus_(bus), cfg_(std::move(c
   layout.tpdo_bytes = {default_tpdo().bytes(), cfg_.velocity_pdo ? velocity_tpdo().bytes() : 0, 0, 0};
   budget_ = bus_budget(layout, static_cast<int>(drives_.size()), cfg_.cycle_rate, cfg_.bus.bitrate);
   if (!budget_.fits())
-    bad(format("bus budget: %zu drives%s at %g Hz need %d bits per cycle worst case, %.0f %% of %d bit/s "
-               "(lower the cycle rate%s)",
-               drives_.size(), cfg_.velocity_pdo ? " with a velocity TPDO" : "", cfg_.cycle_rate, budget_.bits_worst,
-               budget_.load_worst * 100, cfg_.bus.bitrate, cfg_.velocity_pdo ? " or drop the velocity TPDO" : ""));
+    throw std::invalid_argument(format(
+        "CANopen master: bus budget: %zu drives%s at %g Hz need %d bits per cycle worst case, %.0f %% of %d bit/s "
+        "(lower the cycle rate%s)",
+        drives_.size(), cfg_.velocity_pdo ? " with a velocity TPDO" : "", cfg_.cycle_rate, budget_.bits_worst,
+        budget_.load_worst * 100, cfg_.bus.bitrate, cfg_.velocity_pdo ? " or drop the velocity TPDO" : ""));
 }
 
 DriveProxy* Master::find(int node) noexcept {
@@ -414,7 +381,7 @@ void Master::configure_drive(DriveProxy& d) {
                                     mode_name(cfg_.mode), modes));
   const std::uint32_t rated_mnm = sdo_read_u32(n, od::rated_torque, 0);
   const double rated = rated_mnm / 1000.0;
-  const AxisConfig& ax = cfg_.axes[by_node_[n]].axis;
+  const AxisConfig& ax = cfg_.axes[by_node_[n]];
   if (rated_mnm == 0) throw std::runtime_error(format("node %d: 0x6076 motor rated torque is 0", n));
   if (ax.rated_torque > 0 && std::fabs(rated - ax.rated_torque) > cfg_.rated_torque_tolerance * ax.rated_torque)
     throw std::runtime_error(format("node %d: 0x6076 motor rated torque is %.3f N·m but the configuration says %.3f N·m",

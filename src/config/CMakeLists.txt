@@ -1,6 +1,6 @@
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
 lindelta_add_layer(config
-  SOURCES error.cpp read_text.cpp urdf_lint.cpp urdf_loader.cpp yaml_reader.cpp setup_loader.cpp
-  DEPS lindelta::model
+  SOURCES error.cpp read_text.cpp urdf_lint.cpp urdf_loader.cpp yaml_reader.cpp setup_loader.cpp controller_config.cpp
+  DEPS lindelta::model lindelta::control lindelta::canopen lindelta::sim
   PRIVATE_DEPS urdfdom::urdfdom_model yaml-cpp)

@@ -25,9 +25,10 @@ using config_detail::Range;
 constexpr std::size_t kMaxYamlBytes = 1u << 20;
 
 // Axis fields that go to Robot::drive[i] and ControllerConfig::axis[i].
-void read_axis(const Map& a, Drive& drive, AxisConfig& axis) {
+void read_axis(const Map& a, Drive& drive, canopen::AxisConfig& axis) {
   axis.node_id = static_cast<int>(a.integer("node_id", 1, 127));
   drive.r = a.number("pulley_radius", positive(1.0));
+  axis.pulley_radius = drive.r;
   const Map in = a.map("inertia", {"rotor", "coupling", "pulley"});
   // Summed in this order so the reference values reproduce J_m bit for bit.
   drive.J_m = in.number("rotor", non_negative(1.0)) + in.number("coupling", non_negative(1.0)) +
@@ -147,7 +148,7 @@ Setup parse(const YAML::Node& root, const std::string& file) {
   if (top.has("sim")) {
     const Map s = top.map("sim", {"mass_mismatch", "friction", "friction_coulomb",
                                   "friction_viscous", "torque_noise", "substeps", "seed"});
-    SimConfig& sim = cfg.sim;
+    sim::PlantConfig& sim = cfg.sim;
     sim.mass_mismatch = s.number_or("mass_mismatch", Range{-1, 1, true, false}, sim.mass_mismatch);
     sim.friction = s.boolean_or("friction", sim.friction);
     sim.friction_coulomb = s.number_or("friction_coulomb", non_negative(100), sim.friction_coulomb);

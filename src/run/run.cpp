@@ -97,7 +97,7 @@ RunResult run(const Setup& setup, const RunOptions& opt) {
   }
   can::Bus& bus = rig ? rig->master_bus() : *socket;
 
-  canopen::Master master(bus, canopen::make_master_config(cfg, robot));
+  canopen::Master master(bus, master_config(cfg));
   const canopen::BusBudget& b = master.budget();
   rep.bus_budget = fmt::format("{} frames, {} bits nominal / {} worst per cycle = {:.1f} % / {:.1f} % of {} bit/s at {} Hz",
                                b.frames, b.bits_nominal, b.bits_worst, 100 * b.load_nominal, 100 * b.load_worst,

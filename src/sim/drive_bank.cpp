@@ -4,10 +4,10 @@
 
 namespace lindelta::sim {
 
-std::vector<DriveParams> drive_params(const ControllerConfig& c, const Robot& robot) {
+std::vector<DriveParams> drive_params(std::span<const canopen::AxisConfig> axes, const Robot& robot) {
   std::vector<DriveParams> out;
-  for (int i = 0; i < 3; ++i) {
-    const AxisConfig& ax = c.axis[i];
+  for (std::size_t i = 0; i < axes.size() && i < robot.drive.size(); ++i) {
+    const canopen::AxisConfig& ax = axes[i];
     const Drive& dr = robot.drive[i];
     DriveParams p;
     p.node = static_cast<std::uint8_t>(ax.node_id);

@@ -6,7 +6,7 @@
 
 namespace lindelta::sim {
 
-Robot plant_robot(const Robot& model, const SimConfig& sim) {
+Robot plant_robot(const Robot& model, const PlantConfig& sim) {
   Robot r = model;
   const double k = 1.0 + sim.mass_mismatch;
   r.m_p *= k;
@@ -25,8 +25,9 @@ Robot plant_robot(const Robot& model, const SimConfig& sim) {
   return r;
 }
 
-std::vector<DriveParams> robot_drive_params(const ControllerConfig& c, const Robot& robot, const Vec3& d) {
-  std::vector<DriveParams> params = drive_params(c, robot);
+std::vector<DriveParams> robot_drive_params(const std::array<canopen::AxisConfig, 3>& axes, const Robot& robot,
+                                           const Vec3& d) {
+  std::vector<DriveParams> params = drive_params(axes, robot);
   Data data;
   joint_state(robot, data, d, Vec3::Zero());
   mass_matrix(robot, data);
@@ -34,14 +35,14 @@ std::vector<DriveParams> robot_drive_params(const ControllerConfig& c, const Rob
   return params;
 }
 
-RobotPlant::RobotPlant(const Robot& model, const SimConfig& sim, const std::array<AxisConfig, 3>& axes)
+RobotPlant::RobotPlant(const Robot& model, const PlantConfig& sim, const std::array<canopen::AxisConfig, 3>& axes)
     : robot_(plant_robot(model, sim)), sim_(sim), axes_(axes), rng_(sim.seed) {
-  if (sim_.substeps < 1) sim_.substeps = 1;
+  validate(sim_);
 }
 
 void RobotPlant::feedback(std::array<SimDrive*, 3>& drives, const Vec3& torque) noexcept {
   for (int i = 0; i < 3; ++i) {
-    const AxisConfig& ax = axes_[i];
+    const canopen::AxisConfig& ax = axes_[i];
     const double r = robot_.drive[i].r;
     // Motor side: θ = polarity·(d − home)/r; torque in the motor's own sign.
     const double measured = ax.polarity * torque[i] + (sim_.torque_noise > 0 ? sim_.torque_noise * noise_(rng_) : 0.0);

@@ -39,6 +39,7 @@ void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
 void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
 
 using namespace lindelta;
+using lindelta::canopen::DriveMode;
 using lindelta::test::Rig;
 using lindelta::test::rig_config;
 

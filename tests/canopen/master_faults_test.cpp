@@ -321,7 +321,7 @@ TEST(MasterFaults, ConfigurationErrorsNameTheField) {
   can::InProcBus hub;
   auto& ep = hub.endpoint("m");
   auto cfg = rig_config(DriveMode::Csp);
-  cfg.axes[2].axis.node_id = 1;
+  cfg.axes[2].node_id = 1;
   try {
     Master m(ep, cfg);
     FAIL();

@@ -11,18 +11,18 @@
 
 namespace lindelta::test {
 
-inline canopen::MasterConfig rig_config(DriveMode mode, int drives = 3) {
+inline canopen::MasterConfig rig_config(canopen::DriveMode mode, int drives = 3) {
   canopen::MasterConfig c;
   c.mode = mode;
   c.cycle_rate = 1000;
   for (int i = 0; i < drives; ++i) {
-    canopen::AxisSetup a;
-    a.axis.node_id = i + 1;
-    a.axis.counts_per_rev = 131072;
-    a.axis.polarity = i == 1 ? -1 : 1;
-    a.axis.home_offset = 0.01 * i;
-    a.axis.rated_torque = 1.27;
-    a.axis.max_torque = 3.0;
+    canopen::AxisConfig a;
+    a.node_id = i + 1;
+    a.counts_per_rev = 131072;
+    a.polarity = i == 1 ? -1 : 1;
+    a.home_offset = 0.01 * i;
+    a.rated_torque = 1.27;
+    a.max_torque = 3.0;
     a.pulley_radius = 0.02;
     c.axes.push_back(a);
   }
@@ -48,7 +48,7 @@ struct Rig {
   explicit Rig(canopen::MasterConfig cfg, std::vector<sim::DriveParams> params = {})
       : master_ep(hub.endpoint("master")), sniffer(hub.endpoint("sniffer")) {
     if (params.empty())
-      for (const auto& a : cfg.axes) params.push_back(rig_drive(a.axis.node_id));
+      for (const auto& a : cfg.axes) params.push_back(rig_drive(a.node_id));
     for (const auto& p : params) {
       drive_ep.push_back(&hub.endpoint("drive" + std::to_string(p.node)));
       drives.push_back(std::make_unique<sim::SimDrive>(*drive_ep.back(), p));

@@ -180,7 +180,7 @@ TEST(Setup, OptionalSectionsFallBackToDefaults) {
   y = kept;
   y = replaced(y, "  position: [0.30, 0.90]", "");
   const lindelta::Setup s = parse_setup(y, kYaml);
-  const SimConfig sim;
+  const sim::PlantConfig sim;
   EXPECT_EQ(s.config.sim.substeps, sim.substeps);
   EXPECT_EQ(s.config.sim.mass_mismatch, sim.mass_mismatch);
   for (int i = 0; i < 3; ++i) {

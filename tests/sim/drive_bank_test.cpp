@@ -6,21 +6,23 @@
 
 using namespace lindelta;
 
-TEST(DriveBank, BringsUpAgainstTheMasterFromTheControllerConfig) {
-  ControllerConfig c;
+TEST(DriveBank, BringsUpAgainstTheMasterFromItsAxisConfig) {
+  canopen::MasterConfig c;
+  c.axes.resize(3);
   Robot robot;
   for (int i = 0; i < 3; ++i) {
-    c.axis[i] = {i + 4, 65536, 1, 0.0, 0.64, 1.9};
+    c.axes[i] = {.node_id = i + 4, .counts_per_rev = 65536, .pulley_radius = 0.015, .polarity = 1, .home_offset = 0.0,
+                 .rated_torque = 0.64, .max_torque = 1.9};
     robot.drive[i].r = 0.015;
     robot.drive[i].J_m = 1.2e-4;
   }
   can::InProcBus hub;
   auto& ep = hub.endpoint("master");
-  sim::DriveBank bank(hub, sim::drive_params(c, robot));
+  sim::DriveBank bank(hub, sim::drive_params(c.axes, robot));
   ASSERT_EQ(bank.size(), 3u);
   EXPECT_EQ(bank[1].node(), 5);
   bank.power_on();
-  canopen::Master m(ep, canopen::make_master_config(c, robot));
+  canopen::Master m(ep, c);
   ASSERT_NO_THROW(m.configure());
   ASSERT_NO_THROW(m.start());
   for (std::size_t i = 0; i < 3; ++i) m.drive(i).request_enable();

@@ -33,7 +33,7 @@ struct SimCycleFixture {
     T = 1.0 / setup.config.cycle_rate;
     const Vec3 start(0, 0, start_z);
     rig = std::make_unique<run::SimRig>(setup.robot, setup.config, start);
-    master = std::make_unique<canopen::Master>(rig->master_bus(), canopen::make_master_config(setup.config, setup.robot));
+    master = std::make_unique<canopen::Master>(rig->master_bus(), master_config(setup.config));
     master->configure();
     master->start();
     logger = std::make_unique<run::RecordLogger>(csv, 1 << 16, keep_rows);

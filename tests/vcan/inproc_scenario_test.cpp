@@ -2,6 +2,7 @@
 #include "scenario.hpp"
 
 using namespace lindelta;
+using lindelta::canopen::DriveMode;
 
 namespace {
 

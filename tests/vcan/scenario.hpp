@@ -17,6 +17,8 @@
 
 namespace lindelta::test {
 
+using canopen::DriveMode;
+
 class Env {
  public:
   virtual ~Env() = default;

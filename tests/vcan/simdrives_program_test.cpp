@@ -33,11 +33,11 @@ TEST(Vcan, SimdrivesProgramAgainstTheMaster) {
   }
   std::this_thread::sleep_for(300ms);  // let it open its socket
   const lindelta::Setup setup = load_setup(yaml);
-  auto cfg = canopen::make_master_config(setup.config, setup.robot);
+  auto cfg = master_config(setup.config);
   cfg.mode = DriveMode::Csp;
   cfg.bus.sdo_timeout = 2.0;
   cfg.bus.heartbeat_timeout = 2.0;
-  cfg.pdo_timeout_cycles = 1000;
+  cfg.bus.pdo_timeout_cycles = 1000;
   canopen::Master m(bus, cfg);
   std::string error;
   try {

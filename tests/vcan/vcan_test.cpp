@@ -10,6 +10,7 @@
 #include "scenario.hpp"
 
 using namespace lindelta;
+using lindelta::canopen::DriveMode;
 using namespace std::chrono_literals;
 
 namespace {
@@ -45,7 +46,7 @@ class VcanEnv : public test::Env {
     // Timing inside an emulated guest is meaningless: generous timeouts, protocol checks only.
     c.bus.heartbeat_timeout = 2.0;
     c.bus.sdo_timeout = 2.0;
-    c.pdo_timeout_cycles = 1000;
+    c.bus.pdo_timeout_cycles = 1000;
     return c;
   }
 
@@ -92,7 +93,7 @@ TEST(Vcan, Cst1000Cycles) {
 TEST(Vcan, NodeThatNeverBootsOnARealBus) {
   can::SocketCanBus master(iface());
   auto cfg = test::rig_config(DriveMode::Csp, 1);
-  cfg.axes[0].axis.node_id = 42;  // nobody answers to node 42
+  cfg.axes[0].node_id = 42;  // nobody answers to node 42
   cfg.bus.boot_timeout = 0.3;
   canopen::Master m(master, cfg);
   try {

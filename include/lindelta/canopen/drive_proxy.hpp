@@ -12,7 +12,7 @@
 #include "lindelta/canopen/emcy.hpp"
 #include "lindelta/canopen/objects.hpp"
 #include "lindelta/canopen/units.hpp"
-#include "lindelta/config/controller_config.hpp"
+#include "lindelta/canopen/drive_mode.hpp"
 
 namespace lindelta::canopen {
 

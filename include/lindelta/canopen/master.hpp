@@ -24,37 +24,9 @@
 #include "lindelta/canopen/drive_proxy.hpp"
 #include "lindelta/canopen/pdo.hpp"
 #include "lindelta/canopen/sdo_client.hpp"
-#include "lindelta/config/controller_config.hpp"
-#include "lindelta/model/robot.hpp"
+#include "lindelta/canopen/master_config.hpp"
 
 namespace lindelta::canopen {
-
-struct AxisSetup {
-  AxisConfig axis;
-  double pulley_radius = 0;      // Robot::drive[i].r [m]
-  double heartbeat_timeout = 0;  // [s] this node's consumer time; 0: bus.heartbeat_timeout
-};
-
-struct MasterConfig {
-  DriveMode mode = DriveMode::Csp;
-  double cycle_rate = 1000.0;  // [Hz]
-  BusConfig bus;
-  std::vector<AxisSetup> axes;
-  bool velocity_pdo = false;          // TPDO2 with 0x606C; refused if the bus budget does not fit
-  int not_following_cycles = 3;       // bit 12 clear this long while enabled -> not_following
-  int pdo_timeout_cycles = 3;         // no TPDO this long while running -> pdo_timeout
-  double fault_reset_timeout = 0.5;   // [s]
-  double mode_timeout = 1.0;          // [s] for 0x6061 to confirm the mode
-  double rated_torque_tolerance = 0.01;  // relative difference allowed between 0x6076 and the config
-  // The master's own heartbeat (every bus.heartbeat_period, from write()), and each
-  // drive's consumer 0x1016 set to watch it with bus.heartbeat_timeout: a drive
-  // whose controller dies faults instead of holding the last setpoint.
-  bool produce_heartbeat = true;
-  int master_node = 127;  // the master's node id for its heartbeat (not a drive's)
-};
-
-// The master's configuration from the controller's (three axes, pulley radii from the robot).
-MasterConfig make_master_config(const ControllerConfig& c, const Robot& robot);
 
 struct MasterStats {
   std::uint64_t cycles = 0;
@@ -71,7 +43,7 @@ struct MasterStats {
 
 class Master {
  public:
-  // Validates the configuration (throws std::invalid_argument naming the field).
+  // Validates the configuration (validate(): throws std::invalid_argument naming the field).
   Master(can::Bus& bus, MasterConfig config);
 
   void configure();

@@ -5,7 +5,7 @@
 #include <array>
 #include <cstdint>
 
-#include "lindelta/config/controller_config.hpp"
+#include "lindelta/canopen/drive_mode.hpp"
 
 namespace lindelta::canopen {
 

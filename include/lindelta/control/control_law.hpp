@@ -1,6 +1,6 @@
 // The two control laws of a cycle (noexcept, allocation-free).
 #pragma once
-#include "lindelta/config/controller_config.hpp"
+#include "lindelta/control/gains.hpp"
 #include "lindelta/model/data.hpp"
 #include "lindelta/model/robot.hpp"
 #include "lindelta/trajectory/torque_sample.hpp"

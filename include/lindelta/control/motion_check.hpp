@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "lindelta/config/controller_config.hpp"
+#include "lindelta/control/limits.hpp"
 #include "lindelta/trajectory/motion.hpp"
 #include "lindelta/model/robot.hpp"
 

@@ -9,13 +9,16 @@
 #include <vector>
 
 #include "lindelta/can/inproc_bus.hpp"
-#include "lindelta/config/controller_config.hpp"
+#include <span>
+
+#include "lindelta/canopen/master_config.hpp"
 #include "lindelta/model/robot.hpp"
 #include "lindelta/sim/drive.hpp"
 
 namespace lindelta::sim {
 
-std::vector<DriveParams> drive_params(const ControllerConfig& c, const Robot& robot);
+// Axis i of `axes` is the drive of robot.drive[i].
+std::vector<DriveParams> drive_params(std::span<const canopen::AxisConfig> axes, const Robot& robot);
 
 class DriveBank {
  public:

@@ -1,7 +1,7 @@
 // The simulated robot: the forward dynamics of the same model, M d̈ = τ − c − G − τ_f,
 // driven by three simulated drives' torques and integrated (RK4, torque held over
 // each substep) at a finer step than the control cycle. Its parameters may differ
-// from the controller's model (SimConfig: mass mismatch, friction, torque-sensor
+// from the controller's model (PlantConfig: mass mismatch, friction, torque-sensor
 // noise), so that "measured" is not simply "theoretical". A motor's holding
 // brake is on (the slider locked) unless its drive is enabled or stopping.
 // Everything after construction is noexcept and allocation-free.
@@ -10,24 +10,26 @@
 #include <random>
 #include <vector>
 
-#include "lindelta/config/controller_config.hpp"
+#include "lindelta/canopen/master_config.hpp"
 #include "lindelta/model/data.hpp"
 #include "lindelta/model/robot.hpp"
 #include "lindelta/sim/drive.hpp"
+#include "lindelta/sim/plant_config.hpp"
 
 namespace lindelta::sim {
 
-// The plant's own robot: the model's with SimConfig's mismatch and friction applied.
-Robot plant_robot(const Robot& model, const SimConfig& sim);
+// The plant's own robot: the model's with PlantConfig's mismatch and friction applied.
+Robot plant_robot(const Robot& model, const PlantConfig& sim);
 
 // drive_params() for drives that move this robot: each CSP loop is tuned to the
 // inertia it really sees, M_ii · r at slider positions d (θ = d / r), as a real
 // drive's auto-tuning would.
-std::vector<DriveParams> robot_drive_params(const ControllerConfig& c, const Robot& robot, const Vec3& d);
+std::vector<DriveParams> robot_drive_params(const std::array<canopen::AxisConfig, 3>& axes, const Robot& robot,
+                                           const Vec3& d);
 
 class RobotPlant {
  public:
-  RobotPlant(const Robot& model, const SimConfig& sim, const std::array<AxisConfig, 3>& axes);
+  RobotPlant(const Robot& model, const PlantConfig& sim, const std::array<canopen::AxisConfig, 3>& axes);
 
   // At rest at slider positions d; the drives' encoders are set to match.
   void reset(const Vec3& d, std::array<SimDrive*, 3> drives) noexcept;
@@ -46,8 +48,8 @@ class RobotPlant {
   void feedback(std::array<SimDrive*, 3>& drives, const Vec3& torque) noexcept;
 
   Robot robot_;
-  SimConfig sim_;
-  std::array<AxisConfig, 3> axes_;
+  PlantConfig sim_;
+  std::array<canopen::AxisConfig, 3> axes_;
   Data data_;
   Vec3 d_ = Vec3::Zero(), dd_ = Vec3::Zero(), tau_ = Vec3::Zero();
   Eigen::Array<bool, 3, 1> braked_ = Eigen::Array<bool, 3, 1>::Constant(true);

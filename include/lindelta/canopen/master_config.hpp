@@ -1,0 +1,56 @@
+// What the CANopen master needs to know: the bus, the cycle, and per drive its
+// node id and the units at this edge (encoder, pulley, polarity, home offset,
+// torque). Plain data; validate() is the master's own check (the config loader
+// checks the YAML with file and line before this).
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "lindelta/canopen/drive_mode.hpp"
+
+namespace lindelta::canopen {
+
+// One servo axis at the CANopen edge (SI inside lindelta, drive units only here).
+struct AxisConfig {
+  int node_id = 0;              // CANopen node id, 1..127
+  double counts_per_rev = 0;    // encoder counts per motor revolution
+  double pulley_radius = 0;     // r [m]: slider metres per motor radian
+  int polarity = 1;             // +1: +counts moves the slider along +s_i; -1: reversed
+  double home_offset = 0;       // slider position d [m] at encoder count 0
+  double rated_torque = 0;      // [N·m], expected 0x6076 of the drive (0: accept the drive's)
+  double max_torque = 0;        // [N·m], commanded torque is clamped to this (0: no clamp)
+  double heartbeat_timeout = 0; // [s] this node's consumer time; 0: BusConfig::heartbeat_timeout
+};
+
+struct BusConfig {
+  std::string interface = "vcan0";  // SocketCAN interface for --bus other than sim
+  int bitrate = 1000000;            // [bit/s], for the bus budget
+  double sdo_timeout = 0.5;         // [s] per SDO request; real drives answer late
+  double boot_timeout = 5.0;        // [s] waiting for boot-up after NMT reset
+  double heartbeat_period = 0.05;   // [s] producer time written to each drive's 0x1017
+  double heartbeat_timeout = 0.15;  // [s] master's consumer time per node
+  int pdo_timeout_cycles = 3;       // SYNCs without a drive's TPDO before it counts as lost
+};
+
+struct MasterConfig {
+  DriveMode mode = DriveMode::Csp;
+  double cycle_rate = 1000.0;  // [Hz]
+  BusConfig bus;
+  std::vector<AxisConfig> axes;
+  bool velocity_pdo = false;          // TPDO2 with 0x606C; refused if the bus budget does not fit
+  int not_following_cycles = 3;       // bit 12 clear this long while enabled -> not_following
+  double fault_reset_timeout = 0.5;   // [s]
+  double mode_timeout = 1.0;          // [s] for 0x6061 to confirm the mode
+  double rated_torque_tolerance = 0.01;  // relative difference allowed between 0x6076 and the config
+  // The master's own heartbeat (every bus.heartbeat_period, from write()), and each
+  // drive's consumer 0x1016 set to watch it with bus.heartbeat_timeout: a drive
+  // whose controller dies faults instead of holding the last setpoint.
+  bool produce_heartbeat = true;
+  int master_node = 127;  // the master's node id for its heartbeat (not a drive's)
+};
+
+// Throws std::invalid_argument naming the field ("axis 2 (node 3): counts_per_rev must be > 0").
+void validate(const MasterConfig& config);
+
+}  // namespace lindelta::canopen

@@ -1,0 +1,19 @@
+// The simulated robot: how its "measured" behaviour differs from the model's.
+#pragma once
+
+namespace lindelta::sim {
+
+struct PlantConfig {
+  double mass_mismatch = 0.0;    // relative error of the plant's masses vs the model (0.05 = +5 %), > -1
+  bool friction = false;         // plant uses the friction below even when the model has none
+  double friction_coulomb = 0.0; // [N·m] plant friction when `friction` is on
+  double friction_viscous = 0.0; // [N·m·s/rad]
+  double torque_noise = 0.0;     // [N·m] standard deviation of the torque sensor
+  int substeps = 10;             // plant integration steps per control cycle
+  unsigned seed = 1;
+};
+
+// Throws std::invalid_argument naming the field.
+void validate(const PlantConfig& config);
+
+}  // namespace lindelta::sim
