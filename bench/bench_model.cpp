@@ -13,7 +13,7 @@ struct Fixture {
   SpiralPath path = *paper_trajectory("load-x");
   std::vector<TrajectoryPoint> pts;
   Fixture() {
-    robot.m_load = path.payload;
+    robot.m_load = *path.payload();
     for (int k = 0; k <= 2000; ++k) pts.push_back(sample(path, k * 1e-3));
   }
   const TrajectoryPoint& at(std::size_t k) const { return pts[k % pts.size()]; }

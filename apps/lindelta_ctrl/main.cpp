@@ -24,10 +24,11 @@ SpiralPath trajectory_or_throw(const std::string& name) {
 
 int plan(const std::string& config_path, const std::string& name, double rate, double duration_opt,
          const std::string& out) {
-  const SpiralPath path = trajectory_or_throw(name);
+  SpiralPath path = trajectory_or_throw(name);
   Setup setup = load_setup(config_path);
-  setup.robot.m_load = path.payload;  // the paper's paths name their payload
-  const double duration = duration_opt >= 0 ? duration_opt : path.duration;
+  setup.robot.m_load = *path.payload();  // the paper's paths name their payload
+  const double duration = duration_opt >= 0 ? duration_opt : path.duration();
+  path.T = duration;
   std::vector<TorqueSample> samples;
   if (auto err = plan_path(setup.robot, path, rate, duration, samples)) {
     fmt::print(stderr, "lindelta_ctrl plan: trajectory '{}' fails at {}\n", name, err->message());
@@ -35,7 +36,7 @@ int plan(const std::string& config_path, const std::string& name, double rate, d
   }
   write_plan_csv(out, samples);
   fmt::print("plan: {} samples of '{}' at {} Hz over {} s (payload {} kg, robot '{}') -> {}\n",
-             samples.size(), name, rate, duration, path.payload, setup.robot.name, out);
+             samples.size(), name, rate, duration, *path.payload(), setup.robot.name, out);
   fmt::print("{}", format_summary(summarize(samples)));
   return 0;
 }

@@ -26,7 +26,7 @@ struct Samples {
   Samples() {
     const SpiralPath path = *paper_trajectory("spiral");
     for (int k = 0; k < 200; ++k) {
-      pts.push_back(sample(path, path.duration * k / 199.0));
+      pts.push_back(sample(path, path.duration() * k / 199.0));
       p.emplace_back(pts.back().p), v.emplace_back(pts.back().v), a.emplace_back(pts.back().a);
     }
   }

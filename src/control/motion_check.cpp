@@ -15,11 +15,12 @@ std::string MotionViolation::message() const {
 
 namespace {
 
-const char* segment_of(const Motion& m, double t) {
-  return t < m.t_entry() ? "approach" : t < m.t_path() ? "entry" : (t < m.t_stop() ? "path" : "stop");
+std::string segment_of(const Trajectory& m, double t) {
+  std::string part = m.part(t);
+  return part.empty() ? std::string(m.name()) : part;
 }
 
-std::optional<MotionViolation> check_range(const Robot& robot, const Motion& motion, double rate,
+std::optional<MotionViolation> check_range(const Robot& robot, const Trajectory& motion, double rate,
                                            const MotionLimits& limits, const Vec3& tau_max, double t0,
                                            double t1, bool include_end = false) {
   // The samples k / rate in [t0, t1) (or [t0, t1]), the same grid the run uses.
@@ -30,8 +31,12 @@ std::optional<MotionViolation> check_range(const Robot& robot, const Motion& mot
                               : static_cast<long>(std::ceil(t1 * rate - 1e-9));
   for (long k = k0; k < k1; ++k) {
     const double t = static_cast<double>(k) / rate;
-    const Status st = evaluate(robot, data, sample(motion, t), s);
-    MotionViolation v{t, data.chain, "", segment_of(motion, t)};
+    const Status st = evaluate(robot, data, motion.sample(t), s);
+    MotionViolation v{t, data.chain, "", ""};
+    const auto fail = [&] {
+      v.segment = segment_of(motion, t);
+      return v;
+    };
     if (st != Status::Ok) {
       v.what = std::string(to_string(st));
       if (st == Status::OutOfTravel && data.chain >= 0)
@@ -41,22 +46,22 @@ std::optional<MotionViolation> check_range(const Robot& robot, const Motion& mot
         v.what += fmt::format(" (min e·s = {:.3f}, limit {}; |det Jx| = {:.4f}, limit {})",
                               data.margins.min_transmission, robot.singular.min_transmission,
                               data.margins.det_Jx, robot.singular.min_det_Jx);
-      return v;
+      return fail();
     }
     for (int i = 0; i < 3; ++i) {
       v.chain = i;
       if (std::abs(s.d_dot[i]) > limits.max_velocity) {
         v.what = fmt::format("slider speed {:.3f} m/s > limit {} m/s", std::abs(s.d_dot[i]), limits.max_velocity);
-        return v;
+        return fail();
       }
       if (std::abs(s.d_ddot[i]) > limits.max_acceleration) {
         v.what = fmt::format("slider acceleration {:.2f} m/s² > limit {} m/s²", std::abs(s.d_ddot[i]),
                              limits.max_acceleration);
-        return v;
+        return fail();
       }
       if (std::abs(s.tau[i]) > tau_max[i]) {
         v.what = fmt::format("motor torque {:.3f} N·m > limit {} N·m", std::abs(s.tau[i]), tau_max[i]);
-        return v;
+        return fail();
       }
     }
   }
@@ -65,29 +70,33 @@ std::optional<MotionViolation> check_range(const Robot& robot, const Motion& mot
 
 }  // namespace
 
-std::optional<MotionViolation> check_motion(const Robot& robot, const Motion& motion, double rate,
+std::optional<MotionViolation> check_motion(const Robot& robot, const Trajectory& motion, double rate,
                                             const MotionLimits& limits, const Vec3& tau_max) {
-  return check_range(robot, motion, rate, limits, tau_max, 0.0, motion.t_end(), true);
+  return check_range(robot, motion, rate, limits, tau_max, 0.0, motion.duration(), true);
 }
 
-Motion plan_motion(const Robot& robot, const Vec3& start, const SpiralPath& path, double duration,
+Motion plan_motion(const Robot& robot, const Vec3& start, std::shared_ptr<const Trajectory> path, double duration,
                    double rate, const MotionLimits& limits, const Vec3& tau_max) {
   if (!start.allFinite()) throw MotionError({0, -1, "start pose is not finite", "approach"});
+  if (!path) throw std::invalid_argument("plan_motion: no path");
+  if (duration < 0) duration = path->duration();
   Motion m;
-  m.path = path;
+  m.path = std::move(path);
   m.path_duration = duration;
-  const TrajectoryPoint first = sample(path, 0.0), last = sample(path, duration);
+  const TrajectoryPoint first = m.path->sample(0.0), last = m.path->sample(duration);
   // Enter the path from rest over 0.5 s (longer if the path starts fast), so
-  // the approach itself is a plain rest-to-rest move.
-  const double T_entry = std::max(0.5, 2.0 * first.v.norm() / 0.5);
+  // the approach itself is a plain rest-to-rest move. A path that starts at
+  // rest is entered directly.
+  const bool starts_at_rest = first.v.norm() + first.a.norm() < 1e-12;
+  const double T_entry = starts_at_rest ? 0.0 : std::max(0.5, 2.0 * first.v.norm() / 0.5);
   m.entry = make_entry(first, T_entry);
   TrajectoryPoint rest, entry_point;
   rest.p = start;
   entry_point.p = m.entry.c[0];
   // A rest-to-rest quintic peaks at 1.875× its mean speed; if a limit is still
-  // exceeded, take longer.
+  // exceeded, take longer. None is needed if the path begins where the robot is.
   const double dist = (entry_point.p - start).norm();
-  double T = std::max(0.5, 1.875 * dist / limits.approach_speed);
+  double T = dist < 1e-9 ? 0.0 : std::max(0.5, 1.875 * dist / limits.approach_speed);
   std::optional<MotionViolation> v;
   for (int attempt = 0; attempt < 6; ++attempt, T *= 1.5) {
     m.approach = make_quintic(rest, entry_point, T);
@@ -100,7 +109,14 @@ Motion plan_motion(const Robot& robot, const Vec3& start, const SpiralPath& path
   if (v) throw MotionError(*v);
   v = check_range(robot, m, rate, limits, tau_max, m.t_path(), m.t_stop());
   if (v) throw MotionError(*v);
-  // The shortest stop that respects every limit (longer stops travel further).
+  // The shortest stop that respects every limit (longer stops travel further);
+  // none for a path that ends at rest.
+  if (last.v.norm() + last.a.norm() < 1e-12) {
+    m.stop = make_stop(last, 0.0);
+    v = check_range(robot, m, rate, limits, tau_max, m.t_stop(), m.t_end(), true);
+    if (v) throw MotionError(*v);
+    return m;
+  }
   for (double Ts = 0.1; Ts <= 2.0 + 1e-9; Ts += 0.05) {
     m.stop = make_stop(last, Ts);
     v = check_range(robot, m, rate, limits, tau_max, m.t_stop(), m.t_end(), true);

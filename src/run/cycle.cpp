@@ -36,9 +36,24 @@ void CycleController::fault(const char* reason) noexcept {
   cmd_ = Command::QuickStop;
 }
 
+void CycleController::set_motion(const Trajectory* motion, PathSpan span) noexcept {
+  motion_ = motion;
+  if (!motion) return;
+  t_end_ = motion->duration();
+  path_begin_ = span.begin;
+  path_end_ = std::min(span.end, t_end_);
+}
+
+void CycleController::set_motion(const Motion* motion) noexcept {
+  if (motion)
+    set_motion(static_cast<const Trajectory*>(motion), PathSpan{motion->t_path(), motion->t_stop()});
+  else
+    set_motion(static_cast<const Trajectory*>(nullptr));
+}
+
 bool CycleController::evaluate_at(double t, TorqueSample& out) noexcept {
   if (!motion_) return false;
-  return evaluate(robot_, ref_data_, sample(*motion_, std::clamp(t, 0.0, motion_->t_end())), out) == Status::Ok;
+  return evaluate(robot_, ref_data_, motion_->sample(std::clamp(t, 0.0, t_end_)), out) == Status::Ok;
 }
 
 const CycleState& CycleController::step(can::Nanos now, double t, std::int64_t latency_ns) noexcept {
@@ -75,8 +90,8 @@ const CycleState& CycleController::step(can::Nanos now, double t, std::int64_t l
   TorqueSample at_meas, target;
   const double tm = t - period_;  // the instant the TPDO describes
   rec.t = tm;
-  rec.phase = moving ? (tm < 0 ? Phase::Hold : tm < motion_->t_path() ? Phase::Approach
-                        : tm < motion_->t_stop() ? Phase::Path : tm <= motion_->t_end() ? Phase::Stop : Phase::Halt)
+  rec.phase = moving ? (tm < 0 ? Phase::Hold : tm < path_begin_ ? Phase::Approach
+                        : tm < path_end_ ? Phase::Path : tm <= t_end_ ? Phase::Stop : Phase::Halt)
                      : (cmd_ == Command::QuickStop ? Phase::Fault : Phase::Hold);
   if (moving && !st_.fault) {
     // For the record: the reference at the sampling instant, and the model

@@ -68,13 +68,14 @@ struct Loop {
 RunResult run(const Setup& setup, const RunOptions& opt) {
   const auto path_opt = paper_trajectory(opt.trajectory);
   if (!path_opt) throw std::invalid_argument(fmt::format("unknown trajectory '{}' (known: spiral, load-x, load-y)", opt.trajectory));
-  const SpiralPath path = *path_opt;
+  SpiralPath path = *path_opt;
   Robot robot = setup.robot;
-  robot.m_load = path.payload;
+  robot.m_load = *path.payload();
   ControllerConfig cfg = setup.config;
   if (opt.mode) cfg.mode = *opt.mode;
   const double period = 1.0 / cfg.cycle_rate;
-  const double duration = opt.duration >= 0 ? opt.duration : path.duration;
+  const double duration = opt.duration >= 0 ? opt.duration : path.duration();
+  path.T = duration;
   const auto say = [&](const std::string& s) {
     if (opt.info) opt.info(s);
   };

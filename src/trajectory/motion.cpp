@@ -7,6 +7,11 @@ namespace lindelta {
 Quintic make_quintic(const TrajectoryPoint& from, const TrajectoryPoint& to, double T) noexcept {
   // Boundary conditions p, v, a at 0 and T; closed form of the 6×6 solve.
   Quintic q;
+  if (!(T > 0)) {  // nothing to ramp: hold `to`
+    for (Vec3& c : q.c) c.setZero();
+    q.c[0] = to.p;
+    return q;
+  }
   q.T = T;
   const double T2 = T * T, T3 = T2 * T, T4 = T3 * T, T5 = T4 * T;
   const Vec3 dp = to.p - from.p;
@@ -42,19 +47,35 @@ Quintic make_entry(const TrajectoryPoint& start, double T) noexcept {
   return make_quintic(rest, start, T);
 }
 
-TrajectoryPoint sample(const Motion& m, double t) noexcept {
+TrajectoryPoint Motion::sample(double t) const noexcept {
   TrajectoryPoint pt;
-  if (t < m.t_entry()) {
-    pt = sample(m.approach, t);
-  } else if (t < m.t_path()) {
-    pt = sample(m.entry, t - m.t_entry());
-  } else if (t < m.t_stop()) {
-    pt = sample(m.path, t - m.t_path());
+  if (t < t_entry()) {
+    pt = lindelta::sample(approach, t);
+  } else if (t < t_path()) {
+    pt = lindelta::sample(entry, t - t_entry());
+  } else if (t < t_stop() && path) {
+    pt = path->sample(t - t_path());
   } else {
-    pt = sample(m.stop, t - m.t_stop());
+    pt = lindelta::sample(stop, t - t_stop());
   }
   pt.t = t;
   return pt;
+}
+
+TrajectoryPoint sample(const Motion& m, double t) noexcept { return m.sample(t); }
+
+std::optional<double> Motion::payload() const noexcept { return path ? path->payload() : std::nullopt; }
+
+std::string_view Motion::name() const noexcept { return path ? path->name() : std::string_view("motion"); }
+
+std::string Motion::part(double t) const {
+  if (t < t_entry()) return "approach";
+  if (t < t_path()) return "entry";
+  if (t < t_stop() || !(stop.T > 0)) {
+    const std::string inner = path ? path->part(std::min(t - t_path(), path_duration)) : std::string();
+    return inner.empty() ? "path" : "path: " + inner;
+  }
+  return "stop";
 }
 
 }  // namespace lindelta

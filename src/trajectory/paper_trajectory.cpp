@@ -1,6 +1,7 @@
-#include <cmath>
-
 #include "lindelta/trajectory/paper_trajectory.hpp"
+
+#include <algorithm>
+#include <cmath>
 
 namespace lindelta {
 
@@ -15,25 +16,31 @@ TrajectoryPoint sample(const SpiralPath& path, double t) noexcept {
   return pt;
 }
 
+TrajectoryPoint SpiralPath::sample(double t) const noexcept {
+  TrajectoryPoint pt = lindelta::sample(*this, std::clamp(t, 0.0, T));
+  pt.t = t;
+  return pt;
+}
+
 std::optional<SpiralPath> paper_trajectory(std::string_view name) noexcept {
   SpiralPath p;
   p.omega = 10.0;
-  p.duration = 2.0;
+  p.T = 2.0;
   if (name == "spiral") {  // paper eq. 53, Fig. 5, 8, 9
-    p.name = "spiral";
+    p.id = "spiral";
     p.centre = Vec3(0, 0, -0.900);
     p.rho_x = p.rho_y = -0.040;
     p.v_z = -0.040;
   } else if (name == "load-x") {  // load test, Fig. 12a/13a
-    p.name = "load-x";
+    p.id = "load-x";
     p.centre = Vec3(0, 0, -0.980);
     p.rho_x = -0.100;
-    p.payload = 0.1;
+    p.load = 0.1;
   } else if (name == "load-y") {  // load test, Fig. 12b/13b
-    p.name = "load-y";
+    p.id = "load-y";
     p.centre = Vec3(0, 0, -0.980);
     p.rho_y = -0.100;
-    p.payload = 0.1;
+    p.load = 0.1;
   } else {
     return std::nullopt;
   }

@@ -15,7 +15,7 @@ std::string PlanError::message() const {
   return fmt::format("t = {:.6g} s: {}", t, to_string(status));
 }
 
-std::optional<PlanError> plan_path(const Robot& robot, const SpiralPath& path, double rate,
+std::optional<PlanError> plan_path(const Robot& robot, const Trajectory& path, double rate,
                                    double duration, std::vector<TorqueSample>& out) {
   if (!(rate > 0) || !std::isfinite(rate)) throw std::invalid_argument(fmt::format("rate must be > 0 Hz (got {})", rate));
   if (!(duration >= 0) || !std::isfinite(duration))
@@ -27,7 +27,7 @@ std::optional<PlanError> plan_path(const Robot& robot, const SpiralPath& path, d
   TorqueSample s;
   for (long k = 0; k <= n; ++k) {
     const double t = static_cast<double>(k) / rate;
-    const Status st = evaluate(robot, data, sample(path, t), s);
+    const Status st = evaluate(robot, data, path.sample(t), s);
     if (st != Status::Ok) return PlanError{t, data.chain, st};
     out.push_back(s);
   }

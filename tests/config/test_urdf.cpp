@@ -134,7 +134,7 @@ TEST(Urdf, TiltedRailKeepsForwardOfInverseKinematics) {
 TEST(Urdf, TiltedRailKeepsPowerBalance) {
   const Robot robot = tilted_robot().robot;
   const SpiralPath path = *paper_trajectory("spiral");
-  const test::PowerCheck c = test::power_balance(robot, robot, path, 1e-4, 0.05, 0.05, path.duration - 0.05);
+  const test::PowerCheck c = test::power_balance(robot, robot, path, 1e-4, 0.05, 0.05, path.duration() - 0.05);
   std::printf("power balance on the tilted robot: max |P_motor| = %.3g W, worst residual = %.3g W\n", c.peak, c.worst);
   EXPECT_TRUE(c.ok);
   EXPECT_GT(c.peak, 0.5);  // a path that does real work [W]

@@ -32,11 +32,11 @@ class PlannedMotion : public ::testing::TestWithParam<const char*> {};
 TEST_P(PlannedMotion, StartsAndEndsAtRestAndJoinsThePathSmoothly) {
   const SpiralPath path = *paper_trajectory(GetParam());
   Robot robot = reference_robot();
-  robot.m_load = path.payload;
+  robot.m_load = *path.payload();
   const MotionLimits limits;
   const Vec3 tau_max = Vec3::Constant(1.91);
   const Vec3 home(0.02, -0.01, -0.90);
-  const Motion m = plan_motion(robot, home, path, path.duration, 1000.0, limits, tau_max);
+  const Motion m = plan_motion(robot, home, path, path.duration(), 1000.0, limits, tau_max);
   EXPECT_FALSE(check_motion(robot, m, 1000.0, limits, tau_max));
   const TrajectoryPoint start = sample(m, 0.0), end = sample(m, m.t_end());
   EXPECT_LT((start.p - home).norm(), 1e-14);
@@ -49,7 +49,7 @@ TEST_P(PlannedMotion, StartsAndEndsAtRestAndJoinsThePathSmoothly) {
     EXPECT_LT((after.a - before.a).norm(), 1e-5);
   }
   // The path part is the paper's path itself, time-shifted.
-  for (double t = 0; t < path.duration; t += 0.1)
+  for (double t = 0; t < path.duration(); t += 0.1)
     EXPECT_LT((sample(m, m.t_path() + t).p - sample(path, t).p).norm(), 1e-12);
 }
 
@@ -60,7 +60,7 @@ TEST(PlanMotion, RefusesAPathThatLeavesTheWorkspaceNamingTimeAndChain) {
   wide.rho_x = -0.4;  // sweeps out to 0.8 m: past what the links reach
   const Robot robot = reference_robot();
   try {
-    plan_motion(robot, Vec3(0, 0, -0.98), wide, wide.duration, 1000.0, MotionLimits{}, Vec3::Constant(100));
+    plan_motion(robot, Vec3(0, 0, -0.98), wide, wide.duration(), 1000.0, MotionLimits{}, Vec3::Constant(100));
     FAIL() << "a path out of the workspace was accepted";
   } catch (const MotionError& e) {
     EXPECT_EQ(e.violation.segment, "path");
@@ -75,9 +75,9 @@ TEST(PlanMotion, RefusesAPathThatLeavesTheWorkspaceNamingTimeAndChain) {
 TEST(PlanMotion, RefusesAPathOverTheTorqueLimitNamingTheLimit) {
   const SpiralPath path = *paper_trajectory("load-x");
   Robot robot = reference_robot();
-  robot.m_load = path.payload;
+  robot.m_load = *path.payload();
   try {
-    plan_motion(robot, Vec3(0, 0, -0.98), path, path.duration, 1000.0, MotionLimits{}, Vec3::Constant(0.8));
+    plan_motion(robot, Vec3(0, 0, -0.98), path, path.duration(), 1000.0, MotionLimits{}, Vec3::Constant(0.8));
     FAIL() << "a path needing 1.3 N·m was accepted with a 0.8 N·m limit";
   } catch (const MotionError& e) {
     const std::string msg = e.what();
@@ -92,10 +92,85 @@ TEST(PlanMotion, RefusesASliderSpeedOverTheLimit) {
   MotionLimits slow;
   slow.max_velocity = 0.5;  // load-y needs 0.71 m/s
   try {
-    plan_motion(reference_robot(), Vec3(0, 0, -0.98), path, path.duration, 1000.0, slow, Vec3::Constant(5));
+    plan_motion(reference_robot(), Vec3(0, 0, -0.98), path, path.duration(), 1000.0, slow, Vec3::Constant(5));
     FAIL();
   } catch (const MotionError& e) {
     EXPECT_NE(std::string(e.what()).find("slider speed"), std::string::npos) << e.what();
+  }
+}
+
+TEST(TrajectoryInterface, ThePaperPathsThroughItAreTheirFormula) {
+  for (const char* name : {"spiral", "load-x", "load-y"}) {
+    const SpiralPath path = *paper_trajectory(name);
+    const Trajectory& tr = path;
+    EXPECT_EQ(tr.name(), name);
+    EXPECT_EQ(tr.duration(), 2.0);
+    EXPECT_EQ(*tr.payload(), std::string_view(name) == "spiral" ? 0.0 : 0.1);
+    for (double t = 0; t <= 2.0; t += 0.01) {
+      const TrajectoryPoint a = tr.sample(t), b = sample(path, t);
+      EXPECT_EQ(a.t, t);
+      EXPECT_EQ(a.p, b.p);
+      EXPECT_EQ(a.v, b.v);
+      EXPECT_EQ(a.a, b.a);
+    }
+    // Outside [0, T]: the nearest end state (the formula itself goes on).
+    EXPECT_EQ(tr.sample(2.5).p, sample(path, 2.0).p);
+    EXPECT_EQ(tr.sample(-1.0).v, sample(path, 0.0).v);
+    EXPECT_NE(sample(path, 2.5).p, sample(path, 2.0).p);
+  }
+}
+
+// A trajectory a user writes: a rest-to-rest quintic line with two named parts.
+class UserLine final : public Trajectory {
+ public:
+  UserLine(const Vec3& a, const Vec3& b, double T) {
+    TrajectoryPoint from, to;
+    from.p = a;
+    to.p = b;
+    q_ = make_quintic(from, to, T);
+  }
+  double duration() const noexcept override { return q_.T; }
+  TrajectoryPoint sample(double t) const noexcept override { return lindelta::sample(q_, t); }
+  std::string_view name() const noexcept override { return "user line"; }
+  std::string part(double t) const override { return t < q_.T / 2 ? "first half" : "second half"; }
+
+ private:
+  Quintic q_;
+};
+
+TEST(PlanMotion, TakesAnyTrajectoryAndSkipsRampsItDoesNotNeed) {
+  const Robot robot = reference_robot();
+  const Vec3 a(0.0, 0.0, -0.90), b(0.1, 0.05, -0.95);
+  const UserLine line(a, b, 0.8);
+  // Starting where the line starts, at rest: the motion is the line itself.
+  const Motion m = plan_motion(robot, a, line, -1, 1000.0, MotionLimits{}, Vec3::Constant(1.91));
+  EXPECT_EQ(m.approach.T, 0.0);
+  EXPECT_EQ(m.entry.T, 0.0);
+  EXPECT_EQ(m.stop.T, 0.0);
+  EXPECT_EQ(m.duration(), 0.8);
+  EXPECT_EQ(m.name(), "user line");
+  for (double t = 0; t <= 0.8; t += 0.05) EXPECT_LT((m.sample(t).p - line.sample(t).p).norm(), 1e-15);
+  EXPECT_FALSE(check_motion(robot, m, 1000.0, MotionLimits{}, Vec3::Constant(1.91)));
+  EXPECT_FALSE(check_motion(robot, line, 1000.0, MotionLimits{}, Vec3::Constant(1.91)));
+  // From elsewhere: an approach to its start, still no entry ramp or stop.
+  const Motion m2 = plan_motion(robot, Vec3(-0.05, 0, -0.88), line, -1, 1000.0, MotionLimits{}, Vec3::Constant(1.91));
+  EXPECT_GT(m2.approach.T, 0.5);
+  EXPECT_EQ(m2.entry.T, 0.0);
+  EXPECT_LT((m2.sample(m2.t_path() + 0.3).p - line.sample(0.3).p).norm(), 1e-15);
+  EXPECT_EQ(m2.part(0.1), "approach");
+  EXPECT_EQ(m2.part(m2.t_path() + 0.7), "path: second half");
+}
+
+TEST(PlanMotion, NamesThePartOfAPathThatFails) {
+  const Robot robot = reference_robot();
+  const UserLine line(Vec3(0, 0, -0.9), Vec3(0.3, 0, -0.9), 0.1);  // 0.3 m in 0.1 s: far too fast
+  try {
+    plan_motion(robot, Vec3(0, 0, -0.9), line, -1, 1000.0, MotionLimits{}, Vec3::Constant(1.91));
+    FAIL() << "a too fast path was accepted";
+  } catch (const MotionError& e) {
+    EXPECT_EQ(e.violation.segment, "path: first half");
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("(path: first half)"), std::string::npos) << msg;
   }
 }
 

@@ -12,7 +12,7 @@ inline constexpr std::array<std::string_view, 3> kPaths{"spiral", "load-x", "loa
 
 inline Robot robot_for(const SpiralPath& path) {
   Robot robot = reference_robot();
-  robot.m_load = path.payload;
+  robot.m_load = *path.payload();
   return robot;
 }
 

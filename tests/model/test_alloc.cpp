@@ -22,7 +22,7 @@ TEST(Allocation, CounterSeesAllocations) {  // the counter itself works
 TEST(Allocation, ModelCycleAllocatesNothing) {
   const SpiralPath path = *paper_trajectory("load-x");
   Robot robot = reference_robot();
-  robot.m_load = path.payload;
+  robot.m_load = *path.payload();
   Data data, measured;
   TorqueSample s;
   double checksum = 0;

@@ -120,7 +120,7 @@ TEST(Dynamics, GravityIsTheTorqueAtRestAndVelocityTermIsQuadratic) {
 
 // Σ τ_i θ̇_i = d/dt (T + V): the power the motors put in is the energy the bodies gain.
 void expect_power_balance(const Robot& robot, const SpiralPath& path) {
-  const test::PowerCheck c = test::power_balance(robot, robot, path, 1e-5, 0.02, 0.02, path.duration - 0.02);
+  const test::PowerCheck c = test::power_balance(robot, robot, path, 1e-5, 0.02, 0.02, path.duration() - 0.02);
   EXPECT_TRUE(c.ok);
   EXPECT_GT(c.peak, 1.0);             // W: the check is not vacuous
   EXPECT_LT(c.worst, 1e-6 * c.peak);  // difference truncation ~1e-9 W
@@ -140,7 +140,7 @@ TEST(Dynamics, LoadXMotorsTwoAndThreeMirrorEachOther) {
   const Robot robot = test::robot_for(path);
   Data data;
   double worst = 0, spread = 0;
-  for (double t = 0; t <= path.duration; t += 0.001) {
+  for (double t = 0; t <= path.duration(); t += 0.001) {
     const TrajectoryPoint pt = sample(path, t);
     ASSERT_EQ(inverse_dynamics(robot, data, pt.p, pt.v, pt.a), Status::Ok);
     worst = std::max(worst, std::abs(data.tau[1] - data.tau[2]));
@@ -160,7 +160,7 @@ TEST(Dynamics, SpiralTorqueSplitMatchesThePapersFindings) {
   const int n = 2001;
   Eigen::Matrix<double, Eigen::Dynamic, 3> tau(n, 3), in(n, 3), vel(n, 3), grav(n, 3);
   for (int k = 0; k < n; ++k) {
-    ASSERT_EQ(evaluate(robot, data, sample(path, k * path.duration / (n - 1)), s), Status::Ok);
+    ASSERT_EQ(evaluate(robot, data, sample(path, k * path.duration() / (n - 1)), s), Status::Ok);
     tau.row(k) = s.tau.transpose();
     in.row(k) = s.tau_inertia.transpose();
     vel.row(k) = s.tau_velocity.transpose();

@@ -24,7 +24,7 @@ TEST_P(AlongPath, SliderVelocityAndAccelerationMatchFiniteDifferences) {
   const Robot robot = test::robot_for(path);
   Data data;
   double worst_v = 0, worst_a = 0, peak_u = 0;
-  for (double t = 0.05; t < path.duration - 0.05; t += 0.0375) {
+  for (double t = 0.05; t < path.duration() - 0.05; t += 0.0375) {
     const TrajectoryPoint pt = sample(path, t);
     ASSERT_EQ(kinematics(robot, data, pt.p, pt.v, pt.a), Status::Ok) << "t=" << t;
     const double hv = 1e-5, ha = 1e-4;
@@ -47,7 +47,7 @@ TEST_P(AlongPath, LinkAngularVelocityAndAccelerationMatchFiniteDifferences) {
   Data data, ahead, behind;
   const double h = 1e-5;
   double worst_w = 0, worst_wd = 0;
-  for (double t = 0.05; t < path.duration - 0.05; t += 0.05) {
+  for (double t = 0.05; t < path.duration() - 0.05; t += 0.05) {
     const TrajectoryPoint pt = sample(path, t), pa = sample(path, t + h), pb = sample(path, t - h);
     ASSERT_EQ(kinematics(robot, data, pt.p, pt.v, pt.a), Status::Ok);
     ASSERT_EQ(kinematics(robot, ahead, pa.p, pa.v, pa.a), Status::Ok);
@@ -69,7 +69,7 @@ TEST_P(AlongPath, LinkJacobiansMapPlatformVelocity) {
   const SpiralPath path = *paper_trajectory(GetParam());
   const Robot robot = test::robot_for(path);
   Data data;
-  for (double t = 0.0; t <= path.duration; t += 0.25) {
+  for (double t = 0.0; t <= path.duration(); t += 0.25) {
     const TrajectoryPoint pt = sample(path, t);
     ASSERT_EQ(kinematics(robot, data, pt.p, pt.v, pt.a), Status::Ok);
     mass_matrix(robot, data);  // fills the link Jacobians

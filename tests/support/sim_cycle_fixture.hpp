@@ -29,7 +29,7 @@ struct SimCycleFixture {
       : setup(load_setup(std::string(LINDELTA_SOURCE_DIR) + "/config/lindelta.yaml")),
         path(*paper_trajectory(trajectory)) {
     setup.config.mode = mode;
-    setup.robot.m_load = path.payload;
+    setup.robot.m_load = *path.payload();
     T = 1.0 / setup.config.cycle_rate;
     const Vec3 start(0, 0, start_z);
     rig = std::make_unique<run::SimRig>(setup.robot, setup.config, start);
@@ -40,7 +40,7 @@ struct SimCycleFixture {
     ctl = std::make_unique<run::CycleController>(setup.robot, setup.config, *master, logger.get());
     for (int k = 0; k < 50 && !ctl->state().feedback; ++k) tick(0);
     if (!ctl->state().feedback) throw std::runtime_error("no feedback from the simulated drives");
-    motion = plan_motion(setup.robot, start, path, path.duration, setup.config.cycle_rate, setup.config.limits,
+    motion = plan_motion(setup.robot, start, path, path.duration(), setup.config.cycle_rate, setup.config.limits,
                          ctl->torque_limit());
     ctl->set_motion(&motion);
     ctl->command(run::Command::Enable);

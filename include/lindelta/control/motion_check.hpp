@@ -1,7 +1,10 @@
-// Before anything moves: plan the approach and stop around a path and check
-// every sample of the whole commanded motion against the robot and the limits.
+// Before anything moves: plan the approach and stop around a path (any
+// Trajectory) and check every sample of the whole commanded motion against the
+// robot and the limits.
 // Set-up path (allocates, throws MotionError).
 #pragma once
+#include <concepts>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -16,7 +19,7 @@ struct MotionViolation {
   double t = 0;      // motion time [s] (0 = start of the approach)
   int chain = -1;    // 0..2, or -1
   std::string what;  // "outside rail travel", "slider speed 1.2 m/s > limit 1 m/s", ...
-  std::string segment;  // "approach", "entry", "path", "stop"
+  std::string segment;  // "approach", "entry", "path", "stop"; "path: move 2 (...)" for a path with parts
   std::string message() const;
 };
 
@@ -26,16 +29,26 @@ class MotionError : public std::runtime_error {
   MotionViolation violation;
 };
 
-// Samples the motion at `rate` and returns the first violation of reachability,
-// rail travel, singularity margins, slider speed and acceleration, or motor torque.
-std::optional<MotionViolation> check_motion(const Robot& robot, const Motion& motion, double rate,
+// Samples t = k / rate over [0, duration()] (a Motion, or any trajectory the
+// cycle is to follow) and returns the first violation of reachability, rail
+// travel, singularity margins, slider speed and acceleration, or motor torque.
+std::optional<MotionViolation> check_motion(const Robot& robot, const Trajectory& motion, double rate,
                                             const MotionLimits& limits, const Vec3& tau_max);
 
 // From rest at `start` (e.g. FK of the measured sliders) through `path` (over
-// `duration`) to rest: the approach lasts long enough for limits.approach_speed,
-// the entry ramp at least 0.5 s, and the stop is the shortest within every limit.
+// `duration`; < 0: its own) to rest: the approach lasts long enough for
+// limits.approach_speed, the entry ramp at least 0.5 s, and the stop is the
+// shortest within every limit. A path starting at rest gets no entry ramp, one
+// starting at `start` no approach, one ending at rest no stop.
 // Throws MotionError naming the time, chain and limit when no such motion exists.
-Motion plan_motion(const Robot& robot, const Vec3& start, const SpiralPath& path, double duration,
+Motion plan_motion(const Robot& robot, const Vec3& start, std::shared_ptr<const Trajectory> path, double duration,
                    double rate, const MotionLimits& limits, const Vec3& tau_max);
+
+// The same for a path held by value (copied into the motion).
+template <std::derived_from<Trajectory> Path>
+Motion plan_motion(const Robot& robot, const Vec3& start, const Path& path, double duration, double rate,
+                   const MotionLimits& limits, const Vec3& tau_max) {
+  return plan_motion(robot, start, std::make_shared<const Path>(path), duration, rate, limits, tau_max);
+}
 
 }  // namespace lindelta

@@ -13,6 +13,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <limits>
 
 #include "lindelta/canopen/master.hpp"
 #include "lindelta/control/control_law.hpp"
@@ -42,12 +43,22 @@ struct CycleState {
   bool feedback = false;      // every drive has sent a TPDO
 };
 
+// The part of the motion time the record calls Path; before it Approach, after
+// it Stop up to the trajectory's duration, then Halt.
+struct PathSpan {
+  double begin = 0, end = std::numeric_limits<double>::infinity();
+};
+
 class CycleController {
  public:
   CycleController(const Robot& model, const ControllerConfig& cfg, canopen::Master& master,
                   RecordLogger* logger);
 
-  void set_motion(const Motion* motion) noexcept { motion_ = motion; }
+  // Follows `motion` (not owned; any Trajectory: a planned Motion, a move
+  // list, a stream of moves); holds its start before t = 0 and its end after.
+  void set_motion(const Trajectory* motion, PathSpan span = {}) noexcept;
+  // A planned Motion: its path is the record's Path phase.
+  void set_motion(const Motion* motion) noexcept;
   void command(Command c) noexcept { cmd_ = c; }
   Command current_command() const noexcept { return cmd_; }
 
@@ -69,7 +80,8 @@ class CycleController {
   const ControllerConfig& cfg_;
   canopen::Master& master_;
   RecordLogger* logger_;
-  const Motion* motion_ = nullptr;
+  const Trajectory* motion_ = nullptr;
+  double path_begin_ = 0, path_end_ = 0, t_end_ = 0;
   Command cmd_ = Command::Idle;
   CycleState st_;
   double period_;

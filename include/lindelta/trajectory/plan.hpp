@@ -7,6 +7,7 @@
 
 #include "lindelta/model/robot.hpp"
 #include "lindelta/trajectory/torque_sample.hpp"
+#include "lindelta/trajectory/trajectory.hpp"
 
 namespace lindelta {
 
@@ -19,7 +20,7 @@ struct PlanError {
 
 // Samples t = k / rate for k = 0 … ⌊duration·rate⌋ (duration inclusive).
 // Returns the first failing sample, or nullopt with `out` filled.
-std::optional<PlanError> plan_path(const Robot& robot, const SpiralPath& path, double rate,
+std::optional<PlanError> plan_path(const Robot& robot, const Trajectory& path, double rate,
                                    double duration, std::vector<TorqueSample>& out);
 
 // The CSV header of the plan record (SI units, one row per sample).

@@ -8,6 +8,7 @@
 // trajectory starts or ends at rest).
 #pragma once
 #include <optional>
+#include <string>
 #include <string_view>
 
 #include "lindelta/trajectory/point.hpp"
@@ -23,6 +24,9 @@ class Trajectory {
   // 0.1 kg), nullopt if it names none (then the config's robot.payload holds).
   virtual std::optional<double> payload() const noexcept { return std::nullopt; }
   virtual std::string_view name() const noexcept { return "trajectory"; }
+  // For messages (set-up path, may allocate): which part of the trajectory is
+  // at time t, e.g. "move 3 (to [0.1, 0, -0.9])"; empty if it has no parts.
+  virtual std::string part(double /*t*/) const { return {}; }
 };
 
 }  // namespace lindelta
