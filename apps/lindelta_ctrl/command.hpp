@@ -1,0 +1,25 @@
+// lindelta_ctrl's subcommands: each file adds one to the CLI11 app and, when it
+// is the one given, sets the action main() runs. Argument parsing and wiring
+// only; the work is in the library.
+#pragma once
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+namespace lindelta_ctrl {
+
+struct Globals {
+  std::string config_path;  // --config, default lindelta::default_config_path
+};
+
+using Action = std::function<int()>;
+
+void add_plan_command(CLI::App& app, Globals& g, Action& action);
+void add_run_command(CLI::App& app, Globals& g, Action& action);
+void add_plot_command(CLI::App& app, Globals& g, Action& action);
+
+// Draws DIR/torque.png from DIR/run.csv; 0 on success.
+int draw_torque_plot(const std::string& dir);
+
+}  // namespace lindelta_ctrl

@@ -1,0 +1,71 @@
+// lindelta_ctrl run: move the robot along a trajectory and record the load test.
+#include <fmt/format.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <stdexcept>
+
+#include "command.hpp"
+#include "lindelta/config/load.hpp"
+#include "lindelta/run/run.hpp"
+
+namespace lindelta_ctrl {
+namespace {
+
+using namespace lindelta;
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+struct RunArgs {
+  run::RunOptions opt;
+  std::string mode;
+  bool no_plot = false, no_pace = false, no_rt = false;
+};
+
+int run_cmd(const Globals& g, RunArgs a) {
+  run::RunOptions& opt = a.opt;
+  if (!a.mode.empty()) opt.mode = a.mode == "csp" ? DriveMode::Csp : DriveMode::Cst;
+  if (a.no_pace && opt.bus != "sim") throw std::invalid_argument("--no-pace is only for --bus sim");
+  opt.pace = !a.no_pace;
+  opt.realtime = !a.no_rt;
+  const Setup setup = load_setup(g.config_path);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  opt.stop = &g_stop;
+  opt.info = [](const std::string& s) { fmt::print("{}\n", s); };
+  const run::RunResult r = run::run(setup, opt);
+  fmt::print("{}", run::format_report(r.report));
+  fmt::print("record: {}/run.csv ({} rows), {}/report.txt, {}/report.json\n", opt.out_dir, r.rows.size(), opt.out_dir,
+             opt.out_dir);
+  if (!a.no_plot && !r.rows.empty()) draw_torque_plot(opt.out_dir);
+  if (!r.completed) {
+    fmt::print(stderr, "lindelta_ctrl run: {}\n", r.error);
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app, Globals& g, Action& action) {
+  auto* sub = app.add_subcommand("run", "move the robot along a trajectory and record the load test");
+  auto a = std::make_shared<RunArgs>();
+  run::RunOptions& o = a->opt;
+  sub->add_option("--trajectory", o.trajectory, "spiral | load-x | load-y")->capture_default_str();
+  sub->add_option("--mode", a->mode, "csp | cst (default: the config's)")->check(CLI::IsMember({"csp", "cst"}));
+  sub->add_option("--bus", o.bus, "sim, or a SocketCAN interface (vcan0, can0)")->capture_default_str();
+  sub->add_option("--out", o.out_dir, "output folder (run.csv, report.txt, report.json, torque.png)")->capture_default_str();
+  sub->add_option("--duration", o.duration, "path duration [s] (default: the trajectory's)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--dwell", o.dwell, "hold the final pose this long before disabling [s]")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--config", g.config_path, "controller config (YAML)");
+  sub->add_flag("--no-plot", a->no_plot, "do not draw torque.png");
+  sub->add_flag("--no-pace", a->no_pace, "sim only: run cycles back to back instead of at the cycle rate");
+  sub->add_flag("--no-realtime", a->no_rt, "skip mlockall and SCHED_FIFO");
+  sub->callback([&g, &action, a] { action = [&g, a] { return run_cmd(g, *a); }; });
+}
+
+}  // namespace lindelta_ctrl
