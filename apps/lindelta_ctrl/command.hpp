@@ -19,6 +19,9 @@ void add_plan_command(CLI::App& app, Globals& g, Action& action);
 void add_run_command(CLI::App& app, Globals& g, Action& action);
 void add_plot_command(CLI::App& app, Globals& g, Action& action);
 
+// A message as one line (newlines become "; "), for stderr.
+std::string one_line(std::string s);
+
 // Draws DIR/torque.png from DIR/run.csv; 0 on success.
 int draw_torque_plot(const std::string& dir);
 

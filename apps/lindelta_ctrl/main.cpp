@@ -1,4 +1,5 @@
 // lindelta_ctrl: the subcommands are in *_command.cpp, the work in the library.
+// Every way out is one line on stderr and a status of run/exit_status.hpp.
 #include <fmt/format.h>
 
 #include <cstdio>
@@ -6,21 +7,42 @@
 
 #include "command.hpp"
 #include "lindelta/config/load.hpp"
+#include "lindelta/run/exit_status.hpp"
+
+using lindelta::run::code;
+using lindelta::run::ExitStatus;
 
 int main(int argc, char** argv) {
   CLI::App app{"lindelta_ctrl: computed-torque controller for the linear delta robot"};
-  app.require_subcommand(1);
+  app.require_subcommand(0, 1);  // an unknown word is then named ("not expected: foo")
+  app.footer(lindelta::run::exit_status_table());
   lindelta_ctrl::Globals g{lindelta::default_config_path};
   app.add_option("--config", g.config_path, "controller config (YAML); it names the URDF")->capture_default_str();
   lindelta_ctrl::Action action;
   lindelta_ctrl::add_plan_command(app, g, action);
   lindelta_ctrl::add_run_command(app, g, action);
   lindelta_ctrl::add_plot_command(app, g, action);
-  CLI11_PARSE(app, argc, argv);
   try {
-    return action ? action() : 0;
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    fmt::print(stderr, "lindelta_ctrl: {} (see lindelta_ctrl --help)\n", lindelta_ctrl::one_line(e.what()));
+    return code(ExitStatus::Usage);
+  }
+  if (!action) {
+    fmt::print(stderr, "lindelta_ctrl: a subcommand is required: plan, run or plot (see lindelta_ctrl --help)\n");
+    return code(ExitStatus::Usage);
+  }
+  try {
+    return action();
+  } catch (const lindelta::run::StatusError& e) {
+    fmt::print(stderr, "lindelta_ctrl: {}\n", lindelta_ctrl::one_line(e.what()));
+    return code(e.status());
+  } catch (const lindelta::ConfigError& e) {
+    fmt::print(stderr, "lindelta_ctrl: {}\n", lindelta_ctrl::one_line(e.what()));
+    return code(ExitStatus::Config);
   } catch (const std::exception& e) {
-    fmt::print(stderr, "lindelta_ctrl: {}\n", e.what());
-    return 1;
+    fmt::print(stderr, "lindelta_ctrl: {}\n", lindelta_ctrl::one_line(e.what()));
+    return code(ExitStatus::Error);
   }
 }

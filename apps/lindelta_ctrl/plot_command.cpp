@@ -9,6 +9,12 @@
 
 namespace lindelta_ctrl {
 
+std::string one_line(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  for (std::size_t p; (p = s.find('\n')) != std::string::npos;) s.replace(p, 1, "; ");
+  return s;
+}
+
 // The plot is drawn by tools/plot_torque.py (matplotlib), found beside the
 // source tree this binary was built from, or on PATH.
 int draw_torque_plot(const std::string& dir) {

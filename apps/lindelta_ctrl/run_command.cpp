@@ -8,6 +8,7 @@
 
 #include "command.hpp"
 #include "lindelta/config/load.hpp"
+#include "lindelta/run/exit_status.hpp"
 #include "lindelta/run/run.hpp"
 
 namespace lindelta_ctrl {
@@ -35,14 +36,27 @@ int run_cmd(const Globals& g, RunArgs a) {
   std::signal(SIGTERM, on_signal);
   opt.stop = &g_stop;
   opt.info = [](const std::string& s) { fmt::print("{}\n", s); };
-  const run::RunResult r = run::run(setup, opt);
+  run::RunResult r;
+  try {
+    r = run::run(setup, opt);
+  } catch (const std::invalid_argument& e) {
+    throw run::StatusError(run::ExitStatus::Usage, e.what());
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const run::StatusError&) {
+    throw;
+  } catch (const std::exception& e) {  // before anything is enabled: the interface or the bring-up
+    throw run::StatusError(run::ExitStatus::Bus, e.what());
+  }
   fmt::print("{}", run::format_report(r.report));
   fmt::print("record: {}/run.csv ({} rows), {}/report.txt, {}/report.json\n", opt.out_dir, r.rows.size(), opt.out_dir,
              opt.out_dir);
   if (!a.no_plot && !r.rows.empty()) draw_torque_plot(opt.out_dir);
   if (!r.completed) {
     fmt::print(stderr, "lindelta_ctrl run: {}\n", r.error);
-    return 1;
+    if (!r.moved) return run::code(run::ExitStatus::Refused);
+    if (g_stop.load()) return run::code(run::ExitStatus::OperatorStop);
+    return run::code(run::ExitStatus::FaultStop);
   }
   return 0;
 }
