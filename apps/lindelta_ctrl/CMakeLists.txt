@@ -1,6 +1,6 @@
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
-add_executable(lindelta_ctrl main.cpp plan_command.cpp run_command.cpp plot_command.cpp)
+add_executable(lindelta_ctrl main.cpp options.cpp plan_command.cpp run_command.cpp plot_command.cpp)
 target_link_libraries(lindelta_ctrl PRIVATE lindelta::lindelta CLI11::CLI11 fmt::fmt lindelta_warnings)
 target_compile_definitions(lindelta_ctrl PRIVATE LINDELTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 install(TARGETS lindelta_ctrl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "options.hpp"
 #include "lindelta/config/load.hpp"
 #include "lindelta/trajectory/plan.hpp"
 
@@ -45,8 +46,8 @@ void add_plan_command(CLI::App& app, Globals& g, Action& action) {
   auto* sub = app.add_subcommand("plan", "sample a trajectory and write its model torques (CSV)");
   auto a = std::make_shared<PlanArgs>();
   sub->add_option("--trajectory", a->trajectory, "spiral | load-x | load-y")->required();
-  sub->add_option("--rate", a->rate, "sample rate [Hz]")->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_option("--duration", a->duration, "duration [s] (default: the trajectory's)")->check(CLI::NonNegativeNumber);
+  add_number(sub, "--rate", a->rate, "sample rate [Hz]", kSampleRate)->capture_default_str();
+  add_number(sub, "--duration", a->duration, "duration [s] (default: the trajectory's)", kPathDuration);
   sub->add_option("--out", a->out, "CSV file to write")->required();
   sub->add_option("--config", g.config_path, "controller config (YAML)");
   sub->callback([&g, &action, a] { action = [&g, a] { return plan(g, *a); }; });

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "command.hpp"
+#include "options.hpp"
 #include "lindelta/config/load.hpp"
 #include "lindelta/run/exit_status.hpp"
 #include "lindelta/run/run.hpp"
@@ -71,10 +72,9 @@ void add_run_command(CLI::App& app, Globals& g, Action& action) {
   sub->add_option("--mode", a->mode, "csp | cst (default: the config's)")->check(CLI::IsMember({"csp", "cst"}));
   sub->add_option("--bus", o.bus, "sim, or a SocketCAN interface (vcan0, can0)")->capture_default_str();
   sub->add_option("--out", o.out_dir, "output folder (run.csv, report.txt, report.json, torque.png)")->capture_default_str();
-  sub->add_option("--duration", o.duration, "path duration [s] (default: the trajectory's)")->check(CLI::NonNegativeNumber);
-  sub->add_option("--dwell", o.dwell, "hold the final pose this long before disabling [s]")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+  add_number(sub, "--duration", o.duration, "path duration [s] (default: the trajectory's)", kPathDuration);
+  add_number(sub, "--dwell", o.dwell, "hold the final pose this long before disabling [s]", kHoldTime)
+      ->capture_default_str();
   sub->add_option("--config", g.config_path, "controller config (YAML)");
   sub->add_flag("--no-plot", a->no_plot, "do not draw torque.png");
   sub->add_flag("--no-pace", a->no_pace, "sim only: run cycles back to back instead of at the cycle rate");

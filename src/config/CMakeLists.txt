@@ -1,6 +1,7 @@
+find_package(fmt REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
 lindelta_add_layer(config
-  SOURCES error.cpp read_text.cpp urdf_lint.cpp urdf_loader.cpp yaml_reader.cpp setup_loader.cpp controller_config.cpp
+  SOURCES error.cpp number_text.cpp read_text.cpp urdf_lint.cpp urdf_loader.cpp yaml_reader.cpp setup_loader.cpp controller_config.cpp
   DEPS lindelta::model lindelta::control lindelta::canopen lindelta::sim
-  PRIVATE_DEPS urdfdom::urdfdom_model yaml-cpp)
+  PRIVATE_DEPS urdfdom::urdfdom_model yaml-cpp fmt::fmt)

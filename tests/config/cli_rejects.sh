@@ -9,7 +9,7 @@ trap 'rm -f "$out" "$err"' EXIT
 "$prog" --config "$config" "$@" >"$out" 2>"$err"
 rc=$?
 fail() { echo "FAIL: $*"; echo "--- stdout"; cat "$out"; echo "--- stderr"; cat "$err"; exit 1; }
-[ "$rc" -ne 0 ] || fail "exit status 0"
+[ "$rc" -eq 3 ] || fail "exit status $rc, not 3 (config error)"
 [ "$rc" -lt 128 ] || fail "killed by a signal (status $rc)"
 [ "$(wc -l <"$err")" -eq 1 ] || fail "stderr is not one line"
 [ ! -s "$out" ] || fail "stdout is not empty"
