@@ -127,12 +127,12 @@ TEST(OraclePinocchio, AgreesAlongPaperTrajectories) {
       const auto path = paper_trajectory(name);
       ASSERT_TRUE(path.has_value()) << name;
       Robot robot = reference_robot();
-      robot.m_load = path->payload;
+      robot.m_load = path->payload().value_or(0.0);
       PinocchioDelta pin(robot, joints);
       Worst worst;
       constexpr int n = 50;
       for (int k = 0; k < n; ++k) {
-        const double t = path->duration * k / (n - 1);
+        const double t = path->duration() * k / (n - 1);
         const TrajectoryPoint s = sample(*path, t);
         compare(robot, pin, s.p, s.v, s.a, worst,
                 std::string(name) + " t=" + std::to_string(t) + ", " + spelled(joints));
