@@ -206,3 +206,15 @@ TEST(SimDrive, HeartbeatAtTheConfiguredPeriod) {
   }
   EXPECT_EQ(beats, 10);
 }
+
+// CiA 402 (issue 14 item 4): Enable operation in Ready to switch on takes
+// transitions 3 and 4, as one command.
+TEST(SimDrive, EnableOperationFromReadyToSwitchOnTakesThreeAndFour) {
+  Bench b;
+  ASSERT_EQ(b.d.write(0x6060, 0, 8), 0u);
+  ASSERT_EQ(b.d.write(0x6040, 0, cw::shutdown), 0u);
+  ASSERT_EQ(b.d.state(), Cia402State::ReadyToSwitchOn);
+  ASSERT_EQ(b.d.write(0x6040, 0, cw::enable_operation), 0u);
+  EXPECT_EQ(b.d.state(), Cia402State::OperationEnabled);
+  EXPECT_EQ(decode_state(b.d.statusword()), Cia402State::OperationEnabled);
+}

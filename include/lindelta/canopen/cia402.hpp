@@ -55,4 +55,37 @@ enum class Cia402Goal : std::uint8_t {
 // Fault handling (the reset edge) is the caller's: in Fault this returns 0x0000.
 std::uint16_t next_controlword(Cia402State state, Cia402Goal goal) noexcept;
 
+// ---- The device's end of the same encoding (a drive, e.g. lindelta::sim's).
+
+// The statusword bits 0-3, 5 and 6 that show state `s` (for every defined
+// state, decode_state(statusword_of(s)) == s). Bit 5 is set where the state
+// leaves it free, i.e. except in Quick stop active; the device adds bit 4
+// (voltage enabled), bit 7 and bits 8-15.
+std::uint16_t statusword_of(Cia402State s) noexcept;
+
+// A device command, decoded from a controlword (CiA 402 command coding).
+// Switch on and Disable operation share a code (0x07), as do Enable operation
+// and Switch on + enable operation (0x0F): the state tells them apart.
+enum class Cia402Command : std::uint8_t {
+  None,            // bit 7 held high without an edge, or no command coded
+  Shutdown,        // x110
+  SwitchOn,        // 0111
+  EnableOperation, // 1111
+  DisableVoltage,  // xx0x (bit 7 ignored: always honoured)
+  QuickStop,       // x01x (bit 7 ignored: always honoured)
+  FaultReset,      // bit 7 rising edge
+};
+Cia402Command decode_controlword(std::uint16_t controlword, std::uint16_t previous) noexcept;
+
+// Where a command takes a device in state `from`, with the CiA 402
+// transition numbers (first = 0: no transition; Enable operation from Ready
+// to switch on takes 3 then 4). Quick stop active returns to Operation enabled
+// (16) only if the quick stop option code allows it (5..8); Fault reset (15)
+// leaves Fault only once the device's fault condition is gone: the caller's.
+struct Cia402Transition {
+  Cia402State to = Cia402State::Unknown;
+  std::uint8_t first = 0, second = 0;
+};
+Cia402Transition device_transition(Cia402State from, Cia402Command c, bool quick_stop_may_reenable) noexcept;
+
 }  // namespace lindelta::canopen
