@@ -1,3 +1,4 @@
+find_package(fmt REQUIRED)
 lindelta_add_test(test_regressor
   SOURCES test_regressor.cpp
   LIBS lindelta::model)
@@ -9,3 +10,10 @@ if(NOT LINDELTA_SANITIZE)
     LABELS nosan)
   target_compile_definitions(test_regressor_alloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 endif()
+lindelta_add_test(test_identify_oracle
+  SOURCES test_scipy_oracle.cpp
+  LIBS lindelta::identify fmt::fmt
+  LABELS oracle)
+lindelta_add_test(test_identify
+  SOURCES test_identify.cpp
+  LIBS lindelta::identify)

@@ -1,0 +1,6 @@
+# Identification of the dynamic parameters from run logs.
+find_package(fmt REQUIRED)
+lindelta_add_layer(identify
+  SOURCES filter.cpp bounded_lsq.cpp run_log.cpp observations.cpp base_parameters.cpp identify.cpp excitation.cpp
+  DEPS lindelta::model lindelta::trajectory lindelta::control lindelta::config
+  PRIVATE_DEPS fmt::fmt)
