@@ -7,6 +7,7 @@
 
 #include "command.hpp"
 #include "lindelta/config/load.hpp"
+#include "lindelta/io/write_error.hpp"
 #include "lindelta/run/exit_status.hpp"
 
 using lindelta::run::code;
@@ -38,6 +39,12 @@ int main(int argc, char** argv) {
   } catch (const lindelta::run::StatusError& e) {
     fmt::print(stderr, "lindelta_ctrl: {}\n", lindelta_ctrl::one_line(e.what()));
     return code(e.status());
+  } catch (const lindelta::io::WriteError& e) {
+    fmt::print(stderr, "lindelta_ctrl: cannot write {}\n", lindelta_ctrl::one_line(e.what()));
+    return code(ExitStatus::WriteError);
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr, "lindelta_ctrl: out of memory\n");
+    return code(ExitStatus::Error);
   } catch (const lindelta::ConfigError& e) {
     fmt::print(stderr, "lindelta_ctrl: {}\n", lindelta_ctrl::one_line(e.what()));
     return code(ExitStatus::Config);

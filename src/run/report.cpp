@@ -1,10 +1,11 @@
 #include "lindelta/run/report.hpp"
 
 #include <fmt/format.h>
-#include <fmt/os.h>
 
 #include <cmath>
 #include <stdexcept>
+
+#include "lindelta/io/line_writer.hpp"
 
 namespace lindelta::run {
 
@@ -109,16 +110,8 @@ std::string report_json(const RunReport& r) {
 }
 
 void write_report_files(const RunReport& r, const std::string& dir) {
-  try {
-    auto txt = fmt::output_file(dir + "/report.txt");
-    txt.print("{}", format_report(r));
-    txt.close();
-    auto js = fmt::output_file(dir + "/report.json");
-    js.print("{}", report_json(r));
-    js.close();
-  } catch (const std::system_error& e) {
-    throw std::runtime_error(fmt::format("{}: cannot write the report: {}", dir, e.code().message()));
-  }
+  io::write_file(dir + "/report.txt", format_report(r));
+  io::write_file(dir + "/report.json", report_json(r));
 }
 
 }  // namespace lindelta::run

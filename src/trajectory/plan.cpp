@@ -1,12 +1,16 @@
 #include "lindelta/trajectory/plan.hpp"
 
 #include <fmt/format.h>
-#include <fmt/os.h>
+#include <sys/stat.h>
 
 #include <cerrno>
 #include <cmath>
-#include <cstring>
+#include <cstdio>
+#include <iterator>
 #include <stdexcept>
+
+#include "lindelta/io/line_writer.hpp"
+#include "lindelta/io/write_error.hpp"
 
 namespace lindelta {
 
@@ -15,23 +19,34 @@ std::string PlanError::message() const {
   return fmt::format("t = {:.6g} s: {}", t, to_string(status));
 }
 
-std::optional<PlanError> plan_path(const Robot& robot, const Trajectory& path, double rate,
-                                   double duration, std::vector<TorqueSample>& out) {
-  if (!(rate > 0) || !std::isfinite(rate)) throw std::invalid_argument(fmt::format("rate must be > 0 Hz (got {})", rate));
+std::optional<PlanError> plan_path(const Robot& robot, const Trajectory& path, double rate, double duration,
+                                   const std::function<bool(const TorqueSample&)>& sink) {
+  if (!(rate > 0) || !std::isfinite(rate)) throw std::invalid_argument(fmt::format("rate must be > 0 Hz (got {:.6g})", rate));
   if (!(duration >= 0) || !std::isfinite(duration))
-    throw std::invalid_argument(fmt::format("duration must be >= 0 s (got {})", duration));
-  const long n = static_cast<long>(std::floor(duration * rate + 1e-9));
-  out.clear();
-  out.reserve(static_cast<std::size_t>(n + 1));
+    throw std::invalid_argument(fmt::format("duration must be >= 0 s (got {:.6g})", duration));
+  const double count = std::floor(duration * rate + 1e-9);
+  if (!(count < max_plan_samples))
+    throw std::invalid_argument(fmt::format("{:.6g} s at {:.6g} Hz is {:.3g} samples: more than {:.0e}", duration,
+                                            rate, count + 1, max_plan_samples));
+  const auto n = static_cast<std::int64_t>(count);
   Data data;
   TorqueSample s;
-  for (long k = 0; k <= n; ++k) {
+  for (std::int64_t k = 0; k <= n; ++k) {
     const double t = static_cast<double>(k) / rate;
     const Status st = evaluate(robot, data, path.sample(t), s);
     if (st != Status::Ok) return PlanError{t, data.chain, st};
-    out.push_back(s);
+    if (!sink(s)) break;
   }
   return std::nullopt;
+}
+
+std::optional<PlanError> plan_path(const Robot& robot, const Trajectory& path, double rate,
+                                   double duration, std::vector<TorqueSample>& out) {
+  out.clear();
+  return plan_path(robot, path, rate, duration, [&out](const TorqueSample& s) {
+    out.push_back(s);
+    return true;
+  });
 }
 
 const char* const plan_csv_header =
@@ -39,35 +54,118 @@ const char* const plan_csv_header =
     "tau_inertia1,tau_inertia2,tau_inertia3,tau_velocity1,tau_velocity2,tau_velocity3,"
     "tau_gravity1,tau_gravity2,tau_gravity3";
 
-void write_plan_csv(const std::string& file, const std::vector<TorqueSample>& samples) {
-  try {
-    auto out = fmt::output_file(file);
-    out.print("{}\n", plan_csv_header);
-    const auto v = [](const Vec3& x) { return fmt::format("{:.17g},{:.17g},{:.17g}", x[0], x[1], x[2]); };
-    for (const TorqueSample& s : samples) {
-      out.print("{:.17g},{},{},{},{},{},{},{},{}\n", s.ref.t, v(s.ref.p), v(s.d), v(s.d_dot), v(s.d_ddot), v(s.tau),
-                v(s.tau_inertia), v(s.tau_velocity), v(s.tau_gravity));
-    }
-    out.close();
-  } catch (const std::system_error& e) {
-    throw std::runtime_error(fmt::format("{}: cannot write: {}", file, e.code().message()));
+void append_plan_row(std::string& out, const TorqueSample& s) {
+  auto it = std::back_inserter(out);
+  it = fmt::format_to(it, "{:.17g}", s.ref.t);
+  for (const Vec3* v : {&s.ref.p, &s.d, &s.d_dot, &s.d_ddot, &s.tau, &s.tau_inertia, &s.tau_velocity, &s.tau_gravity})
+    it = fmt::format_to(it, ",{:.17g},{:.17g},{:.17g}", (*v)[0], (*v)[1], (*v)[2]);
+  out += '\n';
+}
+
+namespace {
+
+// Where the rows go until they are whole: FILE.tmp for a regular file.
+struct PlanFile {
+  std::string file, target;
+  bool direct;
+  explicit PlanFile(const std::string& f) : target(f) {
+    struct stat st{};
+    direct = ::stat(f.c_str(), &st) == 0 && !S_ISREG(st.st_mode);
+    file = direct ? f : f + ".tmp";
   }
+  void commit() const {
+    if (!direct && std::rename(file.c_str(), target.c_str()) != 0) {
+      const int e = errno;
+      std::remove(file.c_str());
+      throw io::WriteError(target, e);
+    }
+  }
+  void discard() const {
+    if (!direct) std::remove(file.c_str());
+  }
+};
+
+// Runs `fill(writer, row)` and commits the file, or removes it and throws.
+template <typename Fill>
+void write_rows(const PlanFile& pf, Fill fill) {
+  std::optional<io::LineWriter> w;
+  try {
+    w.emplace(pf.file);
+  } catch (const io::WriteError& e) {
+    throw io::WriteError(pf.target, e.error_number());
+  }
+  std::string row;
+  row.reserve(1024);
+  row = plan_csv_header;
+  row += '\n';
+  w->append(row);
+  const bool keep = fill(*w, row);
+  const bool ok = w->close();
+  if (!ok) {
+    pf.discard();
+    throw io::WriteError(pf.target, w->error_number());
+  }
+  if (!keep) {
+    pf.discard();
+    return;
+  }
+  pf.commit();
+}
+
+}  // namespace
+
+PlanWritten write_plan(const Robot& robot, const Trajectory& path, double rate, double duration,
+                       const std::string& file) {
+  PlanWritten res;
+  PlanSummarizer sum;
+  const PlanFile pf(file);
+  write_rows(pf, [&](io::LineWriter& w, std::string& row) {
+    res.error = plan_path(robot, path, rate, duration, [&](const TorqueSample& s) {
+      row.clear();
+      append_plan_row(row, s);
+      sum.add(s);
+      return w.append(row);  // stop at the first write error
+    });
+    return !res.error;
+  });
+  res.samples = sum.samples();
+  res.summary = sum.result();
+  return res;
+}
+
+void write_plan_csv(const std::string& file, const std::vector<TorqueSample>& samples) {
+  write_rows(PlanFile(file), [&](io::LineWriter& w, std::string& row) {
+    for (const TorqueSample& s : samples) {
+      row.clear();
+      append_plan_row(row, s);
+      if (!w.append(row)) break;
+    }
+    return true;
+  });
+}
+
+void PlanSummarizer::add(const TorqueSample& s) noexcept {
+  peak_ = peak_.cwiseMax(s.tau.cwiseAbs());
+  in_ += s.tau_inertia.cwiseAbs();
+  vel_ += s.tau_velocity.cwiseAbs();
+  grav_ += s.tau_gravity.cwiseAbs();
+  ++n_;
+}
+
+PlanSummary PlanSummarizer::result() const noexcept {
+  PlanSummary sum;
+  sum.peak_tau = peak_;
+  const Vec3 total = (in_ + vel_ + grav_).cwiseMax(1e-300);
+  sum.share_inertia = in_.cwiseQuotient(total);
+  sum.share_velocity = vel_.cwiseQuotient(total);
+  sum.share_gravity = grav_.cwiseQuotient(total);
+  return sum;
 }
 
 PlanSummary summarize(const std::vector<TorqueSample>& samples) {
-  PlanSummary sum;
-  Vec3 in = Vec3::Zero(), vel = Vec3::Zero(), grav = Vec3::Zero();
-  for (const TorqueSample& s : samples) {
-    sum.peak_tau = sum.peak_tau.cwiseMax(s.tau.cwiseAbs());
-    in += s.tau_inertia.cwiseAbs();
-    vel += s.tau_velocity.cwiseAbs();
-    grav += s.tau_gravity.cwiseAbs();
-  }
-  const Vec3 total = (in + vel + grav).cwiseMax(1e-300);
-  sum.share_inertia = in.cwiseQuotient(total);
-  sum.share_velocity = vel.cwiseQuotient(total);
-  sum.share_gravity = grav.cwiseQuotient(total);
-  return sum;
+  PlanSummarizer s;
+  for (const TorqueSample& x : samples) s.add(x);
+  return s.result();
 }
 
 std::string format_summary(const PlanSummary& s) {

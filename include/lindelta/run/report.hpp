@@ -41,6 +41,7 @@ struct RunReport {
 
 std::string format_report(const RunReport& r);  // text
 std::string report_json(const RunReport& r);
-void write_report_files(const RunReport& r, const std::string& dir);  // report.txt, report.json
+// report.txt, report.json, each whole or not at all; throws io::WriteError naming the file.
+void write_report_files(const RunReport& r, const std::string& dir);
 
 }  // namespace lindelta::run

@@ -1,0 +1,24 @@
+// What every file lindelta writes fails with: the file and the system's words
+// for why ("out/run.csv: No space left on device"). main() turns it into one
+// line on stderr and exit status 8.
+#pragma once
+#include <stdexcept>
+#include <string>
+
+namespace lindelta::io {
+
+class WriteError : public std::runtime_error {
+ public:
+  WriteError(const std::string& path, int error_number);
+  const std::string& path() const noexcept { return path_; }
+  int error_number() const noexcept { return errno_; }
+
+ private:
+  std::string path_;
+  int errno_;
+};
+
+// "PATH: <strerror(errno)>", the text of a WriteError.
+std::string write_error_text(const std::string& path, int error_number);
+
+}  // namespace lindelta::io

@@ -1,0 +1,2 @@
+lindelta_add_layer(io
+  SOURCES line_writer.cpp)
