@@ -8,7 +8,8 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 "$root/tools/setup.sh"
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+ruckig_prefix=$(tools/ruckig/setup.sh build)  # Ruckig from PyPI, for the jerk-limited profiles
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DLINDELTA_RUCKIG_PREFIX="$ruckig_prefix" >/dev/null
 cmake --build build -j"$(nproc)" --target lindelta_ctrl
 args=("$@")
 has() { local a; for a in "${args[@]}"; do [ "$a" = "$1" ] && return 0; done; return 1; }

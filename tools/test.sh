@@ -15,7 +15,12 @@ stage "build (Release)"
 # Pinocchio (pip, cached in build/pinocchio-venv) for the oracle test and the peer
 # benchmark; if it cannot be installed those tests report SKIPPED.
 pin_prefix=$(tools/pinocchio/setup.sh build) || pin_prefix=""
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DLINDELTA_PINOCCHIO_PREFIX="$pin_prefix" >/dev/null
+# Ruckig (pip, build/ruckig-venv) is part of the library; TOPP-RA (pip,
+# build/toppra-venv) is required by its comparison test, which fails without it.
+ruckig_prefix=$(tools/ruckig/setup.sh build)
+toppra_prefix=$(tools/toppra/setup.sh build) || toppra_prefix=""
+motion_libs=(-DLINDELTA_RUCKIG_PREFIX="$ruckig_prefix" -DLINDELTA_TOPPRA_PREFIX="$toppra_prefix")
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DLINDELTA_PINOCCHIO_PREFIX="$pin_prefix" "${motion_libs[@]}" >/dev/null
 cmake --build build -j"$jobs"
 
 stage "tests (Release, host)"
@@ -28,7 +33,7 @@ fi
 
 stage "build (AddressSanitizer + UndefinedBehaviorSanitizer)"
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLINDELTA_SANITIZE=ON \
-  -DLINDELTA_BUILD_BENCH=OFF >/dev/null
+  -DLINDELTA_BUILD_BENCH=OFF "${motion_libs[@]}" >/dev/null
 cmake --build build-asan -j"$jobs"
 stage "tests (ASan + UBSan)"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
@@ -36,7 +41,8 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:ha
 
 stage "fuzz targets (libFuzzer, clang)"
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DLINDELTA_FUZZ=ON -DLINDELTA_BUILD_TESTS=OFF -DLINDELTA_BUILD_BENCH=OFF -DLINDELTA_BUILD_APPS=OFF >/dev/null
+  -DLINDELTA_FUZZ=ON -DLINDELTA_BUILD_TESTS=OFF -DLINDELTA_BUILD_BENCH=OFF -DLINDELTA_BUILD_APPS=OFF \
+  "${motion_libs[@]}" >/dev/null
 cmake --build build-fuzz -j"$jobs"
 ctest --test-dir build-fuzz -L fuzz --output-on-failure || status=1
 

@@ -18,7 +18,7 @@ namespace lindelta {
 // Per-axis quintic from one (p, v, a) state to another over [0, T]; T = 0 is
 // the state `to` held.
 struct Quintic {
-  std::array<Vec3, 6> c{};  // p(τ) = Σ c_k τ^k
+  std::array<Vec3, 6> c{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};  // p(τ) = Σ c_k τ^k
   double T = 0;
 };
 Quintic make_quintic(const TrajectoryPoint& from, const TrajectoryPoint& to, double T) noexcept;

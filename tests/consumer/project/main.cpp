@@ -1,9 +1,11 @@
-// Computes one torque with the installed library: proves headers, libraries
-// and transitive dependencies come with `lindelta::lindelta`.
+// Computes one torque and one jerk-limited profile with the installed library:
+// proves headers, libraries and transitive dependencies (Ruckig is built into
+// lindelta's trajectory layer) come with `lindelta::lindelta`.
 #include <cstdio>
 
 #include "lindelta/model/dynamics.hpp"
 #include "lindelta/model/kinematics.hpp"
+#include "lindelta/trajectory/jerk_limited.hpp"
 #include "lindelta/trajectory/paper_trajectory.hpp"
 
 int main() {
@@ -13,5 +15,7 @@ int main() {
   const TrajectoryPoint p = sample(*paper_trajectory("spiral"), 0.5);
   if (inverse_dynamics(robot, data, p.p, p.v, p.a) != Status::Ok) return 1;
   std::printf("tau = %.6f %.6f %.6f\n", data.tau[0], data.tau[1], data.tau[2]);
-  return data.tau.allFinite() ? 0 : 1;
+  const SpeedProfile jl = jerk_limited_profile(0.3, {1.0, 10.0, 500.0});
+  std::printf("jerk-limited 0.3 m: %.4f s\n", jl.duration());
+  return data.tau.allFinite() && jl.duration() > 0.3 ? 0 : 1;
 }
