@@ -9,6 +9,7 @@
 #include "command.hpp"
 #include "options.hpp"
 #include "lindelta/config/load.hpp"
+#include "lindelta/io/write_error.hpp"
 #include "lindelta/run/exit_status.hpp"
 #include "lindelta/run/run.hpp"
 
@@ -22,12 +23,14 @@ extern "C" void on_signal(int) { g_stop.store(true); }
 
 struct RunArgs {
   run::RunOptions opt;
-  std::string mode;
+  std::string mode, record = "all";
   bool no_plot = false, no_pace = false, no_rt = false;
 };
 
 int run_cmd(const Globals& g, RunArgs a) {
   run::RunOptions& opt = a.opt;
+  std::string why;
+  opt.record = *run::parse_record_choice(a.record, why);  // checked when parsed
   if (!a.mode.empty()) opt.mode = a.mode == "csp" ? DriveMode::Csp : DriveMode::Cst;
   if (a.no_pace && opt.bus != "sim") throw std::invalid_argument("--no-pace is only for --bus sim");
   opt.pace = !a.no_pace;
@@ -46,20 +49,17 @@ int run_cmd(const Globals& g, RunArgs a) {
     throw;
   } catch (const run::StatusError&) {
     throw;
+  } catch (const io::WriteError&) {
+    throw;
   } catch (const std::exception& e) {  // before anything is enabled: the interface or the bring-up
     throw run::StatusError(run::ExitStatus::Bus, e.what());
   }
   fmt::print("{}", run::format_report(r.report));
-  fmt::print("record: {}/run.csv ({} rows), {}/report.txt, {}/report.json\n", opt.out_dir, r.rows.size(), opt.out_dir,
-             opt.out_dir);
-  if (!a.no_plot && !r.rows.empty()) draw_torque_plot(opt.out_dir);
-  if (!r.completed) {
-    fmt::print(stderr, "lindelta_ctrl run: {}\n", r.error);
-    if (!r.moved) return run::code(run::ExitStatus::Refused);
-    if (g_stop.load()) return run::code(run::ExitStatus::OperatorStop);
-    return run::code(run::ExitStatus::FaultStop);
-  }
-  return 0;
+  fmt::print("record: {}/run.csv ({} rows), {}/report.txt, {}/report.json\n", opt.out_dir, r.report.rows_written,
+             opt.out_dir, opt.out_dir);
+  if (!a.no_plot && r.report.rows_written > 0 && r.status != run::ExitStatus::WriteError) draw_torque_plot(opt.out_dir);
+  if (!r.completed) fmt::print(stderr, "lindelta_ctrl run: {}\n", one_line(r.error));
+  return run::code(r.status);
 }
 
 }  // namespace
@@ -75,6 +75,15 @@ void add_run_command(CLI::App& app, Globals& g, Action& action) {
   add_number(sub, "--duration", o.duration, "path duration [s] (default: the trajectory's)", kPathDuration);
   add_number(sub, "--dwell", o.dwell, "hold the final pose this long before disabling [s]", kHoldTime)
       ->capture_default_str();
+  add_number(sub, "--payload", o.payload, "payload [kg] (default: the trajectory's, else robot.payload)", kPayload);
+  sub->add_option("--record", a->record, "what run.csv holds: all | path | every=N (the report sees every cycle)")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            std::string why;
+            return run::parse_record_choice(text, why) ? std::string() : why;
+          },
+          "all|path|every=N"));
   sub->add_option("--config", g.config_path, "controller config (YAML)");
   sub->add_flag("--no-plot", a->no_plot, "do not draw torque.png");
   sub->add_flag("--no-pace", a->no_pace, "sim only: run cycles back to back instead of at the cycle rate");

@@ -24,6 +24,11 @@ std::optional<MotionViolation> check_range(const Robot& robot, const Trajectory&
                                            const MotionLimits& limits, const Vec3& tau_max, double t0,
                                            double t1, bool include_end = false) {
   // The samples k / rate in [t0, t1) (or [t0, t1]), the same grid the run uses.
+  // Before any conversion to an integer: an absurd duration is refused, not wrapped.
+  if (!(std::isfinite(t0) && std::isfinite(t1) && std::abs(t0 * rate) < 1e10 && std::abs(t1 * rate) < 1e10))
+    return MotionViolation{t0, -1, std::string(motion.name()),
+                           fmt::format("[{:.6g}, {:.6g}] s at {:.6g} Hz is not a finite span of at most 1e10 samples",
+                                       t0, t1, rate)};
   Data data;
   TorqueSample s;
   const long k0 = static_cast<long>(std::ceil(t0 * rate - 1e-9));

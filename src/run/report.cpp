@@ -10,38 +10,9 @@
 namespace lindelta::run {
 
 TorqueComparison compare(const std::vector<CycleRecord>& rows, bool path_only) {
-  TorqueComparison c;
-  std::array<double, 3> sm{}, smm{}, sx{}, sxx{}, sxy{}, sd2{}, st2{};
-  int n = 0;
-  for (const CycleRecord& r : rows) {
-    const bool take = path_only ? r.phase == Phase::Path
-                                : (r.phase == Phase::Approach || r.phase == Phase::Path || r.phase == Phase::Stop);
-    if (!take) continue;
-    ++n;
-    for (int i = 0; i < 3; ++i) {
-      const double y = r.tau_meas[i], x = r.tau_model[i], e = y - x, te = r.d_ref[i] - r.d[i];
-      sd2[i] += e * e;
-      c.peak_diff[i] = std::max(c.peak_diff[i], std::abs(e));
-      sx[i] += x;
-      sxx[i] += x * x;
-      sm[i] += y;
-      smm[i] += y * y;
-      sxy[i] += x * y;
-      st2[i] += te * te;
-      c.peak_tracking[i] = std::max(c.peak_tracking[i], std::abs(te));
-    }
-  }
-  c.samples = n;
-  if (n == 0) return c;
-  for (int i = 0; i < 3; ++i) {
-    c.rms_diff[i] = std::sqrt(sd2[i] / n);
-    c.rms_model[i] = std::sqrt(sxx[i] / n);
-    c.rms_tracking[i] = std::sqrt(st2[i] / n);
-    const double cov = sxy[i] / n - (sx[i] / n) * (sm[i] / n);
-    const double vx = sxx[i] / n - (sx[i] / n) * (sx[i] / n), vy = smm[i] / n - (sm[i] / n) * (sm[i] / n);
-    c.correlation[i] = (vx > 0 && vy > 0) ? cov / std::sqrt(vx * vy) : 0.0;
-  }
-  return c;
+  TorqueStats st(path_only ? Span::Path : Span::Motion);
+  for (const CycleRecord& r : rows) st.add(r);
+  return st.result();
 }
 
 namespace {
@@ -80,16 +51,22 @@ std::string format_report(const RunReport& r) {
                               r.mode, r.bus, r.rate, r.outcome);
   if (!r.realtime.empty()) s += fmt::format("real-time: {}\n", r.realtime);
   if (!r.bus_budget.empty()) s += fmt::format("bus budget: {}\n", r.bus_budget);
+  s += fmt::format("payload: {} kg ({})\n", r.payload_kg, r.payload_source);
   s += table("measured vs model torque, path", r.path);
   s += table("measured vs model torque, whole motion (approach, path, stop)", r.motion);
   const CycleStats& c = r.cycles;
   s += fmt::format(
-      "cycles: {}  wake-up latency p50 {:.1f} us, p99 {:.1f} us, max {:.1f} us (mean {:.1f})\n"
+      "cycles: {}  wake-up latency p50 {:.1f} us, p99 {:.1f} us, p99.9 {:.1f} us, max {:.1f} us (mean {:.1f})\n"
       "overruns {}  ring drops {}  torque-clamped cycles {}\n"
       "bus: tx buffer full {}, tx errors {}, rx errors {}, error frames {}, unexpected {}, malformed {}\n",
-      c.cycles, c.latency_p50_us, c.latency_p99_us, c.latency_max_us, c.latency_mean_us, c.overruns, c.ring_drops,
-      c.torque_clamped, c.bus_tx_full, c.bus_tx_errors, c.bus_rx_errors, c.bus_error_frames, c.unexpected_frames,
-      c.malformed_frames);
+      c.cycles, c.latency_p50_us, c.latency_p99_us, c.latency_p999_us, c.latency_max_us, c.latency_mean_us, c.overruns,
+      c.ring_drops, c.torque_clamped, c.bus_tx_full, c.bus_tx_errors, c.bus_rx_errors, c.bus_error_frames,
+      c.unexpected_frames, c.malformed_frames);
+  s += fmt::format("run.csv: {} rows (--record {}) of {} cycles recorded", r.rows_written, r.record, r.rows_seen);
+  if (c.ring_drops) s += fmt::format(", {} rows dropped by a full ring", c.ring_drops);
+  if (r.rows_seen + c.ring_drops < c.cycles)
+    s += fmt::format(", {} cycles reading positions before enabling (not recorded)", c.cycles - r.rows_seen - c.ring_drops);
+  s += "\n";
   return s;
 }
 
@@ -98,14 +75,16 @@ std::string report_json(const RunReport& r) {
   return fmt::format(
       "{{\n  \"trajectory\": \"{}\", \"mode\": \"{}\", \"bus\": \"{}\", \"rate_hz\": {},\n"
       "  \"completed\": {}, \"outcome\": \"{}\", \"realtime\": \"{}\", \"bus_budget\": \"{}\",\n"
+      "  \"payload_kg\": {}, \"payload_source\": \"{}\", \"record\": \"{}\", \"rows_written\": {}, \"rows_seen\": {},\n"
       "  \"path\": {},\n  \"motion\": {},\n"
       "  \"cycles\": {{\"count\": {}, \"latency_p50_us\": {:.3f}, \"latency_p99_us\": {:.3f}, \"latency_max_us\": {:.3f}, "
-      "\"latency_mean_us\": {:.3f}, \"overruns\": {}, \"ring_drops\": {}, \"torque_clamped\": {}, \"bus_tx_full\": {}, "
+      "\"latency_p999_us\": {:.3f}, \"latency_mean_us\": {:.3f}, \"overruns\": {}, \"ring_drops\": {}, \"torque_clamped\": {}, \"bus_tx_full\": {}, "
       "\"bus_tx_errors\": {}, \"bus_rx_errors\": {}, \"bus_error_frames\": {}, \"unexpected_frames\": {}, "
       "\"malformed_frames\": {}}}\n}}\n",
       escape(r.trajectory), escape(r.mode), escape(r.bus), r.rate, r.completed ? "true" : "false", escape(r.outcome),
-      escape(r.realtime), escape(r.bus_budget), json_cmp(r.path), json_cmp(r.motion), c.cycles, c.latency_p50_us,
-      c.latency_p99_us, c.latency_max_us, c.latency_mean_us, c.overruns, c.ring_drops, c.torque_clamped, c.bus_tx_full,
+      escape(r.realtime), escape(r.bus_budget), r.payload_kg, escape(r.payload_source), escape(r.record), r.rows_written,
+      r.rows_seen, json_cmp(r.path), json_cmp(r.motion), c.cycles, c.latency_p50_us,
+      c.latency_p99_us, c.latency_max_us, c.latency_p999_us, c.latency_mean_us, c.overruns, c.ring_drops, c.torque_clamped, c.bus_tx_full,
       c.bus_tx_errors, c.bus_rx_errors, c.bus_error_frames, c.unexpected_frames, c.malformed_frames);
 }
 

@@ -14,7 +14,10 @@
 #include "lindelta/rt/latency_histogram.hpp"
 #include "lindelta/rt/periodic.hpp"
 #include "lindelta/rt/realtime.hpp"
+#include "lindelta/io/write_error.hpp"
 #include "lindelta/run/cycle.hpp"
+#include "lindelta/run/torque_stats.hpp"
+#include "lindelta/trajectory/payload.hpp"
 
 namespace lindelta::run {
 
@@ -24,6 +27,7 @@ const char* mode_name(DriveMode m) { return m == DriveMode::Csp ? "csp" : "cst";
 
 struct Loop {
   const RunOptions& opt;
+  const RecordLogger* logger = nullptr;  // polled every cycle: a write error stops the motion
   CycleController& ctl;
   can::Bus& bus;
   SimRig* rig;
@@ -40,8 +44,9 @@ struct Loop {
   const CycleState& cycle(double t) {
     const std::int64_t late = opt.pace ? clock.wait() : 0;
     const can::Nanos now = rig ? rig->hub().now() : bus.now();
-    if (opt.stop && opt.stop->load(std::memory_order_relaxed) && ctl.current_command() != Command::QuickStop &&
-        ctl.current_command() != Command::Idle)
+    const bool stop = (opt.stop && opt.stop->load(std::memory_order_relaxed)) || (logger && logger->failed());
+    // Only a moving (or enabling) run is stopped: the stop sequence's own Disable must stand.
+    if (stop && (ctl.current_command() == Command::Move || ctl.current_command() == Command::Enable))
       ctl.command(Command::QuickStop);
     const CycleState& st = ctl.step(now, t, late);
     if (opt.pace) latency.add(late);
@@ -70,7 +75,10 @@ RunResult run(const Setup& setup, const RunOptions& opt) {
   if (!path_opt) throw std::invalid_argument(fmt::format("unknown trajectory '{}' (known: spiral, load-x, load-y)", opt.trajectory));
   SpiralPath path = *path_opt;
   Robot robot = setup.robot;
-  robot.m_load = *path.payload();
+  const EffectivePayload payload = effective_payload(opt.payload, path, robot.m_load);
+  robot.m_load = payload.kg;
+  for (const double v : {opt.duration, opt.dwell})
+    if (!std::isfinite(v) || v > 86400) throw std::invalid_argument(fmt::format("duration or dwell {:.6g} s: must be finite and at most 86400 s", v));
   ControllerConfig cfg = setup.config;
   if (opt.mode) cfg.mode = *opt.mode;
   const double period = 1.0 / cfg.cycle_rate;
@@ -87,6 +95,10 @@ RunResult run(const Setup& setup, const RunOptions& opt) {
   rep.mode = mode_name(cfg.mode);
   rep.bus = opt.bus;
   rep.rate = cfg.cycle_rate;
+  rep.payload_kg = payload.kg;
+  rep.payload_source = payload.source;
+  rep.record = opt.record.describe();
+  say(fmt::format("payload: {} kg ({})", payload.kg, payload.source));
 
   // The bus: simulated drives and robot, or a SocketCAN interface.
   std::unique_ptr<SimRig> rig;
@@ -114,7 +126,7 @@ RunResult run(const Setup& setup, const RunOptions& opt) {
   master.start();
   say(fmt::format("{} drives configured ({}), operational", master.size(), rep.mode));
 
-  RecordLogger logger(opt.out_dir + "/run.csv", 1 << 15);
+  RecordLogger logger(opt.out_dir + "/run.csv", 1 << 15, opt.keep_rows, opt.record);
   if (opt.realtime) {
     const rt::RealtimeReport rr = rt::make_thread_realtime(80);
     rep.realtime = fmt::format("memory {}, {}", rr.memory_locked ? "locked" : "not locked",
@@ -126,21 +138,36 @@ RunResult run(const Setup& setup, const RunOptions& opt) {
 
   CycleController ctl(robot, cfg, master, &logger);
   Loop loop(opt, ctl, bus, rig.get(), period);
+  loop.logger = &logger;
   std::unique_ptr<Motion> motion;
 
   const auto finish = [&](const std::string& error) {
     if (!error.empty() && res.error.empty()) res.error = error;
     logger.finish();
+    if (logger.failed() && res.error.empty()) res.error = std::string("run.csv not written: ") + logger.error();
     res.rows = logger.rows();
     res.completed = res.error.empty();
     rep.completed = res.completed;
     rep.outcome = res.completed ? "completed" : res.error;
-    rep.path = compare(res.rows, true);
-    rep.motion = compare(res.rows, false);
+    rep.path = logger.path_stats().result();
+    rep.motion = logger.motion_stats().result();
+    rep.rows_written = logger.rows_written();
+    rep.rows_seen = logger.rows_seen();
+    if (res.completed)
+      res.status = ExitStatus::Ok;
+    else if (logger.failed())
+      res.status = ExitStatus::WriteError;
+    else if (!res.moved)
+      res.status = ExitStatus::Refused;
+    else if (opt.stop && opt.stop->load())
+      res.status = ExitStatus::OperatorStop;
+    else
+      res.status = ExitStatus::FaultStop;
     CycleStats& cs = rep.cycles;
     cs.cycles = ctl.cycles();
     cs.latency_p50_us = loop.latency.quantile_ns(0.5) * 1e-3;
     cs.latency_p99_us = loop.latency.quantile_ns(0.99) * 1e-3;
+    cs.latency_p999_us = loop.latency.quantile_ns(0.999) * 1e-3;
     cs.latency_max_us = loop.latency.max_ns() * 1e-3;
     cs.latency_mean_us = loop.latency.mean_ns() * 1e-3;
     cs.overruns = loop.clock.overruns();
@@ -153,7 +180,14 @@ RunResult run(const Setup& setup, const RunOptions& opt) {
     cs.bus_error_frames = ms.error_frames;
     cs.unexpected_frames = ms.unexpected;
     cs.malformed_frames = ms.malformed;
-    write_report_files(rep, opt.out_dir);
+    try {
+      write_report_files(rep, opt.out_dir);
+    } catch (const io::WriteError& e) {  // the drives are already stopped: say so, exit 8
+      if (res.completed) res.error = fmt::format("report not written: {}", e.what());
+      res.completed = false;
+      res.status = ExitStatus::WriteError;
+      say(fmt::format("error: report not written: {}", e.what()));
+    }
     try {
       master.stop();
     } catch (const std::exception& e) {
@@ -191,6 +225,15 @@ RunResult run(const Setup& setup, const RunOptions& opt) {
   say(fmt::format("motion: approach {:.3f} s, {} {:.3f} s, stop {:.3f} s", motion->approach.T, opt.trajectory,
                   motion->path_duration, motion->stop.T));
   ctl.set_motion(motion.get());
+  {
+    const double rows_per_s = opt.record.kind == RecordChoice::Kind::Every ? cfg.cycle_rate / opt.record.every : cfg.cycle_rate;
+    const double bytes_per_s = rows_per_s * static_cast<double>(RecordLogger::typical_row_bytes());
+    const double seconds = motion->t_end() + 0.1 + opt.dwell;
+    say(fmt::format("record: {} (--record {}) grows about {:.0f} kB/s{}, about {:.1f} MB for this {:.1f} s motion",
+                    logger.path(), opt.record.describe(), bytes_per_s / 1e3,
+                    opt.record.kind == RecordChoice::Kind::Path ? " while on the path" : "", bytes_per_s * seconds / 1e6,
+                    seconds));
+  }
 
   const auto stop_drives = [&](const std::string& why) {
     ctl.command(Command::QuickStop);
@@ -201,6 +244,7 @@ RunResult run(const Setup& setup, const RunOptions& opt) {
   };
   const auto fault_text = [&](const CycleState& s) {
     if (!loop.plant_error.empty()) return loop.plant_error;
+    if (logger.failed()) return std::string("run.csv not written, motion stopped: ") + logger.error();
     if (opt.stop && opt.stop->load()) return std::string("stopped by the operator (quick stop)");
     return std::string(s.reason && *s.reason ? s.reason : "quick stop");
   };

@@ -8,21 +8,16 @@
 #include <vector>
 
 #include "lindelta/run/record.hpp"
+#include "lindelta/run/torque_stats.hpp"
 
 namespace lindelta::run {
 
-struct TorqueComparison {
-  int samples = 0;
-  std::array<double, 3> rms_diff{}, peak_diff{}, correlation{}, rms_model{};
-  std::array<double, 3> rms_tracking{}, peak_tracking{};  // |d_ref − d| [m]
-};
-
-// Over the rows of the given phases (e.g. only Path, or Approach..Stop).
+// Over collected rows (tests; a run gets the same from its logger as it goes).
 TorqueComparison compare(const std::vector<CycleRecord>& rows, bool path_only);
 
 struct CycleStats {
   std::uint64_t cycles = 0;
-  double latency_p50_us = 0, latency_p99_us = 0, latency_max_us = 0, latency_mean_us = 0;
+  double latency_p50_us = 0, latency_p99_us = 0, latency_p999_us = 0, latency_max_us = 0, latency_mean_us = 0;
   std::uint64_t overruns = 0, ring_drops = 0, torque_clamped = 0;
   std::uint64_t bus_tx_full = 0, bus_tx_errors = 0, bus_rx_errors = 0, bus_error_frames = 0;
   std::uint64_t unexpected_frames = 0, malformed_frames = 0;
@@ -35,6 +30,11 @@ struct RunReport {
   std::string outcome;  // "completed" or the fault
   std::string realtime; // what real-time set-up achieved
   std::string bus_budget;
+  double payload_kg = 0;
+  std::string payload_source;  // "--payload", "the trajectory's", "robot.payload"
+  // run.csv: which rows (--record), how many reached it, of how many the logger saw.
+  std::string record = "all";
+  std::uint64_t rows_written = 0, rows_seen = 0;
   TorqueComparison path, motion;
   CycleStats cycles;
 };

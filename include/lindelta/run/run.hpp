@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "lindelta/config/load.hpp"
+#include "lindelta/run/exit_status.hpp"
 #include "lindelta/run/record.hpp"
 #include "lindelta/run/report.hpp"
 #include "lindelta/run/sim_rig.hpp"
@@ -22,6 +23,9 @@ struct RunOptions {
   std::string out_dir = "out";
   double duration = -1;             // path duration [s]; < 0: the trajectory's own
   double dwell = 0.1;               // hold the final pose this long before disabling [s]
+  std::optional<double> payload;    // [kg]; default: the trajectory's, else robot.payload
+  RecordChoice record;              // which rows go to run.csv (the report sees every row)
+  bool keep_rows = false;           // tests: RunResult::rows holds every row (memory grows)
   bool pace = true;                 // absolute-time sleeps at the cycle rate (sim may run unpaced)
   bool realtime = true;             // mlockall + SCHED_FIFO when permitted
   Vec3 sim_start{0.0, 0.0, -0.85};  // where the simulated robot stands at power-on
@@ -37,7 +41,8 @@ struct RunResult {
   bool moved = false;      // drives were enabled and a motion commanded
   std::string error;       // why not completed ("" if it did)
   RunReport report;
-  std::vector<CycleRecord> rows;  // everything in run.csv
+  run::ExitStatus status = run::ExitStatus::Ok;  // how lindelta_ctrl ends for this result
+  std::vector<CycleRecord> rows;  // every row, with RunOptions::keep_rows only
 };
 
 // Never throws for a run that goes wrong once the bus is up: the error is in
