@@ -1,0 +1,122 @@
+// Move lists and the pick-and-place cycle: planned within every limit at
+// every sample (the exact model), at rest where they stop, each move named
+// when it cannot be planned.
+#include <gtest/gtest.h>
+
+#include "lindelta/trajectory/moves.hpp"
+#include "lindelta/trajectory/torque_sample.hpp"
+
+using namespace lindelta;
+
+namespace {
+
+const Vec3 kPick(-0.1525, 0, -0.98), kPlace(0.1525, 0, -0.98);
+
+double worst_ratio_at(const Robot& robot, const Trajectory& tr, const ScalingLimits& lim, double phase, double rate) {
+  Data data;
+  TorqueSample s;
+  double w = 0;
+  for (double t = phase; t <= tr.duration(); t += 1 / rate) {
+    EXPECT_EQ(evaluate(robot, data, tr.sample(t), s), Status::Ok);
+    for (int i = 0; i < 3; ++i)
+      w = std::max({w, std::abs(s.tau[i]) / lim.torque[i], std::abs(s.d_dot[i]) / lim.slider_velocity,
+                    std::abs(s.d_ddot[i]) / lim.slider_acceleration});
+  }
+  return w;
+}
+
+class PickPlaceCycle : public ::testing::TestWithParam<Profile> {};
+
+TEST_P(PickPlaceCycle, KeepsEveryLimitAtEverySampleAndRestsAtBothPoints) {
+  Robot robot = reference_robot();
+  PickPlace pp;
+  pp.pick = kPick;
+  pp.place = kPlace;
+  MovePlanOptions opt;
+  opt.profile = GetParam();
+  const MovePlan plan = plan_moves(robot, kPick, pick_place_moves(pp), opt, 0.1);
+  EXPECT_EQ(robot.m_load, 0.0);  // the caller's robot is not changed
+  ASSERT_EQ(plan.moves().size(), 6u);
+  ASSERT_EQ(plan.segments().size(), 2u);
+  EXPECT_EQ(*plan.payload(), 0.1);
+  Robot loaded = robot;
+  loaded.m_load = 0.1;
+  for (double phase : {0.0, 0.3e-3, 0.6e-3}) {
+    const double w = worst_ratio_at(loaded, plan, opt.limits, phase, 1000);
+    EXPECT_LE(w, 1.0);
+    EXPECT_GT(w, 0.98);  // and they are used
+  }
+  // At rest at the place point (end of move 3) and back at the pick point.
+  const TrajectoryPoint at_place = plan.sample(plan.spans()[2].arrive), end = plan.sample(plan.duration());
+  EXPECT_LT((at_place.p - kPlace).norm(), 1e-9);
+  EXPECT_LT(at_place.v.norm(), 1e-9);
+  EXPECT_LT((end.p - kPick).norm(), 1e-9);
+  EXPECT_LT(end.v.norm(), 1e-9);
+  EXPECT_NEAR(plan.spans().back().end, plan.duration(), 1e-12);
+  // The spans follow each other; the lifted corners are passed, not stopped at.
+  for (std::size_t k = 1; k < plan.spans().size(); ++k) {
+    EXPECT_NEAR(plan.spans()[k].begin, plan.spans()[k - 1].end, 1e-12);
+    EXPECT_GT(plan.spans()[k].arrive, plan.spans()[k].begin);
+  }
+  EXPECT_GT(plan.sample(plan.spans()[0].arrive).v.norm(), 0.1);
+  EXPECT_EQ(plan.move_at(plan.spans()[1].begin + 1e-6), 1);
+  EXPECT_EQ(plan.part(plan.spans()[4].arrive - 1e-6).substr(0, 6), "move 5");
+  // Mirror-symmetric cycle: both halves take the same time.
+  const double half1 = plan.segments()[0].motion->duration(), half2 = plan.segments()[1].motion->duration();
+  EXPECT_NEAR(half1, half2, 0.01 * half1);
+  std::printf("%s: cycle %.4f s (%.1f cycles/min)\n", to_string(GetParam()), plan.duration(), 60 / plan.duration());
+}
+
+INSTANTIATE_TEST_SUITE_P(BothProfiles, PickPlaceCycle, ::testing::Values(Profile::TimeOptimal, Profile::JerkLimited),
+                         [](const auto& i) { return i.param == Profile::TimeOptimal ? "time_optimal" : "jerk_limited"; });
+
+TEST(Moves, JerkLimitedIsSlowerBlendsAreFasterThanStopsDwellsAddTheirTime) {
+  const Robot robot = reference_robot();
+  PickPlace pp;
+  pp.pick = kPick;
+  pp.place = kPlace;
+  MovePlanOptions to, jl;
+  jl.profile = Profile::JerkLimited;
+  const double T_to = plan_moves(robot, kPick, pick_place_moves(pp), to, 0.1).duration();
+  const double T_jl = plan_moves(robot, kPick, pick_place_moves(pp), jl, 0.1).duration();
+  EXPECT_GT(T_jl, T_to);
+  pp.blend = 0;  // sharp corners: a stop at each
+  const double T_stops = plan_moves(robot, kPick, pick_place_moves(pp), to, 0.1).duration();
+  EXPECT_GT(T_stops, T_to * 1.05);
+  pp.blend = -1;
+  pp.dwell = 0.2;
+  const MovePlan dwell = plan_moves(robot, kPick, pick_place_moves(pp), to, 0.1);
+  EXPECT_NEAR(dwell.duration(), T_to + 0.4, 1e-9);
+  const TrajectoryPoint mid = dwell.sample(dwell.spans()[2].arrive + 0.1);
+  EXPECT_LT((mid.p - kPlace).norm(), 1e-9);
+  EXPECT_EQ(mid.v.norm(), 0.0);
+}
+
+TEST(Moves, AnUnreachableTargetIsAnErrorNamingTheMoveItsLineAndThePoint) {
+  const Robot robot = reference_robot();
+  std::vector<Move> moves{{Vec3(0, 0, -0.95), 0, 0, 4}, {Vec3(0.1, 0, -0.95), 0.01, 0, 5}, {Vec3(0.7, 0, -0.95), 0, 0, 6}};
+  try {
+    plan_moves(robot, Vec3(0, 0, -0.9), moves, MovePlanOptions{});
+    FAIL() << "an unreachable target was planned";
+  } catch (const MoveError& e) {
+    EXPECT_EQ(e.move, 3);
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("move 3 (line 6, to [0.7, 0, -0.95])"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("at ("), std::string::npos) << msg;
+    EXPECT_GT(e.point.x(), 0.1);
+  }
+}
+
+TEST(Moves, TooLittleTorqueForGravityIsAnErrorNamingTheMove) {
+  MovePlanOptions opt;
+  opt.limits.torque = Vec3::Constant(0.05);
+  try {
+    plan_moves(reference_robot(), Vec3(0, 0, -0.9), {{Vec3(0.05, 0, -0.9), 0, 0, 0}}, opt);
+    FAIL() << "planned with less torque than gravity needs";
+  } catch (const MoveError& e) {
+    EXPECT_EQ(e.move, 1);
+    EXPECT_NE(std::string(e.what()).find("move 1 (to [0.05, 0, -0.9])"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
