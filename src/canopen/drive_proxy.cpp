@@ -1,20 +1,11 @@
 #include "lindelta/canopen/drive_proxy.hpp"
 
 #include <cmath>
-#include <cstdarg>
-#include <cstdio>
 
 #include "lindelta/canopen/pdo.hpp"
+#include "reason.hpp"
 
 namespace lindelta::canopen {
-
-void DriveProxy::set_reason(const char* fmt, ...) noexcept {
-  if (reason_[0]) return;  // keep the first cause
-  va_list ap;
-  va_start(ap, fmt);
-  std::vsnprintf(reason_, sizeof reason_, fmt, ap);
-  va_end(ap);
-}
 
 void DriveProxy::request_enable() noexcept { goal_ = Cia402Goal::Enabled; }
 void DriveProxy::request_disable() noexcept { goal_ = Cia402Goal::Disabled; }
@@ -75,32 +66,33 @@ void DriveProxy::on_emcy(const Emcy& e) noexcept {
   emcy_ = e;
   if (e.code == 0) return;  // error reset
   health_.emcy = true;
-  set_reason("node %d: EMCY 0x%04X %s (error register 0x%02X)", node_, e.code, describe_emcy(e.code), e.register_);
+  detail::set_first(reason_, "node {}: EMCY 0x{:04X} {} (error register 0x{:02X})", node_, e.code, describe_emcy(e.code),
+                    e.register_);
 }
 
 void DriveProxy::check(can::Nanos now, bool running) noexcept {
   const bool fault = fb_.state == Cia402State::Fault || fb_.state == Cia402State::FaultReactionActive;
   if (fault && !health_.fault) {
     if (reset_phase_ == 0) goal_ = Cia402Goal::Disabled;  // never re-enable on its own after a fault
-    set_reason("node %d: drive in %s (0x603F error code 0x%04X %s)", node_, to_string(fb_.state), emcy_.code,
+    detail::set_first(reason_, "node {}: drive in {} (0x603F error code 0x{:04X} {})", node_, to_string(fb_.state), emcy_.code,
                describe_emcy(emcy_.code));
   }
   health_.fault = fault;
   const bool lost = running && hb_timeout_.count() > 0 && now - last_hb_ > hb_timeout_;
   if (lost && !health_.heartbeat_lost)
-    set_reason("node %d: heartbeat lost (none for more than %.0f ms)", node_, hb_timeout_.count() * 1e-6);
+    detail::set_first(reason_, "node {}: heartbeat lost (none for more than {:.0f} ms)", node_, hb_timeout_.count() * 1e-6);
   health_.heartbeat_lost = lost;
   const bool pdo_late = running && syncs_since_tpdo_ >= pdo_timeout_limit_;
-  if (pdo_late && !health_.pdo_timeout) set_reason("node %d: no TPDO for %d SYNC cycles", node_, syncs_since_tpdo_);
+  if (pdo_late && !health_.pdo_timeout) detail::set_first(reason_, "node {}: no TPDO for {} SYNC cycles", node_, syncs_since_tpdo_);
   health_.pdo_timeout = pdo_late;
   const bool on = enabled() && running;
   const bool ferr = on && mode_ == DriveMode::Csp && (fb_.statusword & sw::following_error);
-  if (ferr && !health_.following_error) set_reason("node %d: following error (statusword bit 13)", node_);
+  if (ferr && !health_.following_error) detail::set_first(reason_, "node {}: following error (statusword bit 13)", node_);
   health_.following_error = ferr;
   not_following_cycles_ = on && !(fb_.statusword & sw::following) ? not_following_cycles_ + 1 : 0;
   const bool nf = not_following_cycles_ >= not_following_limit_;
   if (nf && !health_.not_following)
-    set_reason("node %d: drive does not follow the command value (statusword bit 12 clear for %d cycles)", node_,
+    detail::set_first(reason_, "node {}: drive does not follow the command value (statusword bit 12 clear for {} cycles)", node_,
                not_following_cycles_);
   health_.not_following = nf;
   if (health_.ok()) reason_[0] = '\0';
@@ -134,7 +126,7 @@ can::Frame DriveProxy::make_rpdo(double, can::Nanos now) noexcept {
         reset_phase_ = 0;
         health_.reset_failed = true;
         reason_[0] = '\0';
-        set_reason("node %d: fault reset failed, still in %s (error code 0x%04X %s)", node_, to_string(st),
+        detail::set_first(reason_, "node {}: fault reset failed, still in {} (error code 0x{:04X} {})", node_, to_string(st),
                    emcy_.code, describe_emcy(emcy_.code));
         cw = cw::disable_voltage;
       } else {

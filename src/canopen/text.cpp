@@ -3,7 +3,9 @@
 #include "lindelta/canopen/emcy.hpp"
 #include "lindelta/canopen/objects.hpp"
 #include "lindelta/canopen/sdo_abort.hpp"
+#include "lindelta/canopen/bring_up_error.hpp"
 #include "lindelta/canopen/sdo_client.hpp"
+#include "lindelta/canopen/sdo_error.hpp"
 
 namespace lindelta::canopen {
 
@@ -129,6 +131,75 @@ const char* to_string(SdoState s) noexcept {
     case SdoState::Done: return "done";
     case SdoState::Aborted: return "aborted";
     case SdoState::TimedOut: return "timed out";
+  }
+  return "invalid";
+}
+
+const char* object_name(std::uint16_t i) noexcept {
+  if (i >= od::rpdo_comm && i < od::rpdo_comm + 4) return "RPDO communication";
+  if (i >= od::rpdo_map && i < od::rpdo_map + 4) return "RPDO mapping";
+  if (i >= od::tpdo_comm && i < od::tpdo_comm + 4) return "TPDO communication";
+  if (i >= od::tpdo_map && i < od::tpdo_map + 4) return "TPDO mapping";
+  switch (i) {
+    case od::device_type: return "device type";
+    case od::error_register: return "error register";
+    case od::cycle_period: return "communication cycle period";
+    case od::device_name: return "device name";
+    case od::consumer_heartbeat: return "consumer heartbeat time";
+    case od::producer_heartbeat: return "producer heartbeat time";
+    case od::identity: return "identity";
+    case od::error_code: return "error code";
+    case od::controlword: return "controlword";
+    case od::statusword: return "statusword";
+    case od::quick_stop_option: return "quick stop option code";
+    case od::modes_of_operation: return "modes of operation";
+    case od::modes_display: return "modes of operation display";
+    case od::position_actual: return "position actual value";
+    case od::following_error_window: return "following error window";
+    case od::velocity_actual: return "velocity actual value";
+    case od::target_torque: return "target torque";
+    case od::max_torque: return "max torque";
+    case od::rated_torque: return "motor rated torque";
+    case od::torque_actual: return "torque actual value";
+    case od::target_position: return "target position";
+    case od::torque_offset: return "torque offset";
+    case od::interpolation_period: return "interpolation time period";
+    case od::supported_modes: return "supported drive modes";
+    default: return "object";
+  }
+}
+
+const char* to_string(SdoFailure f) noexcept {
+  switch (f) {
+    case SdoFailure::AbortedByDrive: return "aborted by the drive";
+    case SdoFailure::BadAnswer: return "bad answer (aborted by the master)";
+    case SdoFailure::Timeout: return "no answer in time";
+    case SdoFailure::BadLength: return "value of the wrong size";
+    case SdoFailure::SendFailed: return "could not send";
+    case SdoFailure::ReceiveFailed: return "receive failed";
+  }
+  return "invalid";
+}
+
+const char* to_string(BringUpFailure f) noexcept {
+  switch (f) {
+    case BringUpFailure::NoBootUp: return "no boot-up";
+    case BringUpFailure::DeviceTypeMismatch: return "device type mismatch";
+    case BringUpFailure::IdentityMismatch: return "identity mismatch";
+    case BringUpFailure::ModeUnsupported: return "mode not supported";
+    case BringUpFailure::RatedTorqueMismatch: return "rated torque mismatch";
+    case BringUpFailure::SdoFailed: return "SDO failure";
+    case BringUpFailure::PdoMappingRefused: return "PDO mapping refused";
+    case BringUpFailure::InterpolationPeriodRefused: return "interpolation period refused";
+    case BringUpFailure::QuickStopRefused: return "quick stop settings refused";
+    case BringUpFailure::ModeRefused: return "mode refused";
+    case BringUpFailure::ModeNotConfirmed: return "mode not confirmed";
+    case BringUpFailure::RebootedDuringConfiguration: return "rebooted during configuration";
+    case BringUpFailure::DriveInFault: return "drive in fault";
+    case BringUpFailure::FaultResetFailed: return "fault reset failed";
+    case BringUpFailure::NotOperational: return "not operational";
+    case BringUpFailure::BusFailure: return "bus failure";
+    case BringUpFailure::Cancelled: return "cancelled";
   }
   return "invalid";
 }

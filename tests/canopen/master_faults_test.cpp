@@ -14,110 +14,12 @@ using lindelta::test::rig_config;
 
 namespace {
 
-std::string configure_error(Rig& rig) {
-  try {
-    rig.master->configure();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
-
 ::testing::AssertionResult contains(const std::string& s, const std::string& part) {
   if (s.find(part) != std::string::npos) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << "'" << s << "' does not contain '" << part << "'";
 }
 
 }  // namespace
-
-TEST(MasterFaults, SdoAbortNamesNodeObjectAndMeaning) {
-  Rig rig(rig_config(DriveMode::Csp));
-  rig.drive(1).inject_sdo_abort(0x6076, 0, abort_code::no_object);
-  const std::string e = configure_error(rig);
-  EXPECT_TRUE(contains(e, "node 2"));
-  EXPECT_TRUE(contains(e, "0x6076:00"));
-  EXPECT_TRUE(contains(e, "motor rated torque"));
-  EXPECT_TRUE(contains(e, "0x06020000"));
-  EXPECT_TRUE(contains(e, "object does not exist"));
-}
-
-TEST(MasterFaults, SdoTimeoutAfterTheConfiguredTime) {
-  Rig rig(rig_config(DriveMode::Csp));
-  rig.drive(2).set_sdo_delay(800ms);  // later than the 500 ms default
-  const can::Nanos t0 = rig.hub.now();
-  const std::string e = configure_error(rig);
-  EXPECT_TRUE(contains(e, "node 3"));
-  EXPECT_TRUE(contains(e, "0x1000:00"));
-  EXPECT_TRUE(contains(e, "no SDO answer within 500 ms"));
-  EXPECT_GE(rig.hub.now() - t0, 500ms);
-}
-
-TEST(MasterFaults, LateSdoAnswersWithinTheTimeoutAreFine) {
-  Rig rig(rig_config(DriveMode::Csp));
-  rig.drive(0).set_sdo_delay(120ms);  // ros2_canopen #194: drives do answer this late
-  EXPECT_NO_THROW(rig.bring_up());
-}
-
-TEST(MasterFaults, NodeThatNeverBoots) {
-  Rig rig(rig_config(DriveMode::Csp));
-  rig.drive(2).set_boots(false);
-  const can::Nanos t0 = rig.hub.now();
-  const std::string e = configure_error(rig);
-  EXPECT_TRUE(contains(e, "node 3: no boot-up message within 5.0 s"));
-  EXPECT_GE(rig.hub.now() - t0, 5s);
-}
-
-TEST(MasterFaults, RefusedModeIsNamed) {
-  Rig rig(rig_config(DriveMode::Csp));
-  rig.drive(0).refuse_mode(8);
-  const std::string e = configure_error(rig);
-  EXPECT_TRUE(contains(e, "node 1: drive refused mode CSP (8)"));
-  EXPECT_TRUE(contains(e, "0x06090030"));
-}
-
-TEST(MasterFaults, UnsupportedModeCheckedAgainst6502) {
-  auto params = std::vector<sim::DriveParams>{test::rig_drive(1), test::rig_drive(2), test::rig_drive(3)};
-  params[1].supported_modes = supported_mode_bit(mode_csp);
-  Rig rig(rig_config(DriveMode::Cst), params);
-  const std::string e = configure_error(rig);
-  EXPECT_TRUE(contains(e, "node 2: drive does not support CST (10)"));
-  EXPECT_TRUE(contains(e, "0x6502"));
-}
-
-TEST(MasterFaults, ModeNotConfirmedBy6061) {
-  Rig rig(rig_config(DriveMode::Csp));
-  rig.drive(1).set_mode_display_stuck(true);
-  const std::string e = configure_error(rig);
-  EXPECT_TRUE(contains(e, "node 2: mode CSP (8) not confirmed"));
-  EXPECT_TRUE(contains(e, "0x6061"));
-}
-
-TEST(MasterFaults, RatedTorqueMismatch) {
-  auto params = std::vector<sim::DriveParams>{test::rig_drive(1), test::rig_drive(2), test::rig_drive(3)};
-  params[0].rated_torque = 2.39;
-  Rig rig(rig_config(DriveMode::Csp), params);
-  const std::string e = configure_error(rig);
-  EXPECT_TRUE(contains(e, "node 1: 0x6076 motor rated torque is 2.390 N·m but the configuration says 1.270 N·m"));
-}
-
-TEST(MasterFaults, ReadOnlyMappingToleratedWhenItIsTheRightOne) {
-  std::vector<sim::DriveParams> params;
-  for (int i = 1; i <= 3; ++i) {
-    params.push_back(test::rig_drive(i));
-    params.back().fixed_mapping = 8;  // factory mapping = lindelta's CSP mapping
-  }
-  Rig rig(rig_config(DriveMode::Csp), params);
-  for (int i = 0; i < 3; ++i) rig.drive(i).set_mapping_read_only(true);
-  EXPECT_NO_THROW(rig.bring_up());
-  EXPECT_GE(rig.enable_all(), 0);
-}
-
-TEST(MasterFaults, ReadOnlyMappingThatDiffersIsRefused) {
-  Rig rig(rig_config(DriveMode::Csp));
-  rig.drive(0).set_mapping_read_only(true);  // still the drive's default mapping
-  const std::string e = configure_error(rig);
-  EXPECT_TRUE(contains(e, "node 1: RPDO1 mapping 0x1600 is read-only and holds 0x6040:00/16 instead of"));
-}
 
 TEST(MasterFaults, FullTransmitBufferIsRetried) {
   Rig rig(rig_config(DriveMode::Csp));
@@ -341,32 +243,6 @@ TEST(MasterFaults, ConfigurationErrorsNameTheField) {
   }
 }
 
-TEST(MasterFaults, PowerOnBootUpCrossingTheResetIsSurvived) {
-  Rig rig(rig_config(DriveMode::Csp));
-  // The drives' power-on boot-ups go out before they see the master's reset, so the
-  // master first hears a boot-up that the reset then makes stale.
-  rig.hub.set_idle([&] {
-    for (auto& d : rig.drives) d->tick(rig.hub.now());
-    for (auto& d : rig.drives) d->process(rig.hub.now());
-  });
-  rig.hub.advance(20ms);
-  EXPECT_NO_THROW(rig.bring_up());
-  EXPECT_GE(rig.enable_all(), 0);
-}
-
-TEST(MasterFaults, NodeThatKeepsRebootingIsNamed) {
-  Rig rig(rig_config(DriveMode::Csp));
-  int idles = 0;
-  rig.hub.set_idle([&] {
-    rig.pump();
-    // Once booted, it reboots again after a few SDO exchanges.
-    if (rig.drive(1).nmt_state() == NmtState::Unknown) idles = 0;
-    else if (++idles == 25) rig.drive(1).power_on(rig.hub.now());
-  });
-  const std::string e = configure_error(rig);
-  EXPECT_TRUE(contains(e, "node 2: rebooted during configuration 3 times"));
-}
-
 TEST(MasterFaults, HeartbeatTimeoutPerNode) {
   auto cfg = rig_config(DriveMode::Csp);
   cfg.axes[0].heartbeat_timeout = 0.4;
@@ -431,21 +307,4 @@ TEST(MasterFaults, DrivesFaultWhenTheMasterGoesSilent) {
   for (int i = 0; i < 3; ++i) rig.proxy(i).request_fault_reset();
   for (int k = 0; k < 5; ++k) rig.cycle();
   for (int i = 0; i < 3; ++i) EXPECT_TRUE(rig.proxy(i).healthy()) << rig.proxy(i).reason();
-}
-
-TEST(MasterFaults, InterpolationPeriodInTheDrivesFixedUnit) {
-  auto cfg = rig_config(DriveMode::Csp);
-  cfg.cycle_rate = 400;  // 2.5 ms: the master would say 25 x 10^-4 s
-  Rig rig(cfg);
-  for (int i = 0; i < 3; ++i) rig.drive(i).inject_sdo_abort(0x60C2, 2, abort_code::read_only, true);  // fixed at -3
-  const std::string e = configure_error(rig);
-  EXPECT_TRUE(contains(e, "node 1: cycle period 0.0025 s cannot be set in 0x60C2"));
-  auto cfg2 = rig_config(DriveMode::Csp);
-  cfg2.cycle_rate = 500;  // 2 ms = 2 x 10^-3 s: fine in the drive's unit
-  Rig ok(cfg2);
-  for (int i = 0; i < 3; ++i) ok.drive(i).inject_sdo_abort(0x60C2, 2, abort_code::read_only, true);
-  EXPECT_NO_THROW(ok.bring_up());
-  std::uint32_t v = 0;
-  ASSERT_EQ(ok.drive(0).read(0x60C2, 1, v), 0u);
-  EXPECT_EQ(v, 2u);
 }

@@ -88,7 +88,7 @@ class DriveProxy {
 
  private:
   friend class Master;
-  void set_reason(const char* fmt, ...) noexcept __attribute__((format(printf, 2, 3)));
+  friend class DriveSetup;
   void on_tpdo1(const can::Frame& f, double period) noexcept;
   void on_tpdo2(const can::Frame& f) noexcept;
   void on_emcy(const Emcy& e) noexcept;

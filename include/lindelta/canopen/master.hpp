@@ -1,10 +1,12 @@
 // The CANopen master (CiA 301 + CiA 402) for lindelta's drives on one bus.
 //
-// Set-up (may block, allocate and throw std::runtime_error naming the node and
-// the object): configure() resets each node (NMT), waits for its boot-up, checks
-// 0x1000 / 0x6502 / 0x6076, remaps the PDOs the CiA 301 way, sets 0x60C2, 0x1006,
-// the heartbeat producer 0x1017 and the mode (0x6060, Halt clear, confirmed by
-// 0x6061); start() switches the nodes to operational.
+// Set-up (blocks, allocates, throws): configure() resets each node (NMT),
+// waits for its boot-up and configures it step by step (0x1000, 0x6502,
+// 0x6076, PDOs the CiA 301 way, 0x60C2, 0x1006, heartbeats, the mode with Halt
+// clear confirmed by 0x6061); start() switches the nodes to operational. A
+// failure throws BringUpError (what failed, on which node and object); the
+// SDO helpers throw SdoError. docs/canopen.md gives the order and what is
+// tolerated.
 //
 // Per cycle (noexcept, no allocation, no lock): read(now) drains the received
 // frames into the drive proxies and checks heartbeats; the caller computes its
@@ -15,16 +17,16 @@
 #include <array>
 #include <cstdint>
 #include <span>
-#include <string>
 #include <vector>
 
 #include "lindelta/can/bus.hpp"
 #include "lindelta/can/error_frame.hpp"
+#include "lindelta/canopen/bring_up_error.hpp"
 #include "lindelta/canopen/bus_budget.hpp"
 #include "lindelta/canopen/drive_proxy.hpp"
-#include "lindelta/canopen/pdo.hpp"
-#include "lindelta/canopen/sdo_client.hpp"
 #include "lindelta/canopen/master_config.hpp"
+#include "lindelta/canopen/sdo_client.hpp"
+#include "lindelta/canopen/sdo_error.hpp"
 
 namespace lindelta::canopen {
 
@@ -46,6 +48,7 @@ class Master {
   // Validates the configuration (validate(): throws std::invalid_argument naming the field).
   Master(can::Bus& bus, MasterConfig config);
 
+  // Throw BringUpError.
   void configure();
   void start();
   // NMT pre-operational for all nodes (set-up path).
@@ -66,25 +69,38 @@ class Master {
   bool healthy() const noexcept;
   const char* reason() const noexcept;
 
-  // Blocking set-up helpers (never in the cycle); throw naming node and object.
+  // Blocking SDO helpers (set-up only, never in the cycle). A failed transfer
+  // throws SdoError; sdo_try_write returns the drive's abort code (0: done) instead.
   std::vector<std::uint8_t> sdo_upload(int node, std::uint16_t index, std::uint8_t sub);
   void sdo_download(int node, std::uint16_t index, std::uint8_t sub, std::span<const std::uint8_t> data);
   std::uint32_t sdo_read_u32(int node, std::uint16_t index, std::uint8_t sub);  // 1..4 bytes, zero-extended
   void sdo_write(int node, std::uint16_t index, std::uint8_t sub, std::uint32_t value, int bytes);
-  // Same, but returns the abort code (0 on success) instead of throwing for an abort.
   std::uint32_t sdo_try_write(int node, std::uint16_t index, std::uint8_t sub, std::uint32_t value, int bytes);
-  void nmt(NmtCommand c, std::uint8_t node) noexcept;
 
  private:
-  void run_sdo(int node, const char* what);
-  void send_blocking(const can::Frame& f, const char* what);
+  friend class DriveSetup;
+
+  // How a blocking transfer ended (master_sdo.cpp); never thrown, the caller decides.
+  struct Transfer {
+    enum class End : std::uint8_t { Done, Failed, Rebooted } end = End::Done;
+    SdoFailure failure = SdoFailure::AbortedByDrive;  // if Failed
+    std::uint32_t abort_code = 0;
+  };
+  Transfer transfer(int node, SdoDirection dir, std::uint16_t index, std::uint8_t sub,
+                    std::span<const std::uint8_t> data = {});
+  SdoError sdo_error(int node, SdoDirection dir, std::uint16_t index, std::uint8_t sub, const Transfer& t,
+                     std::span<const std::uint8_t> data = {}) const;
+  enum class Wait : std::uint8_t { Done, Timeout, BusFailed };
+  Wait wait_until(can::Nanos deadline, bool (Master::*done)() const);
+  // One frame in (or the timeout): false if the bus failed.
+  bool receive_one(can::Nanos timeout);
+  bool send_nmt(NmtCommand c, int node);
   void dispatch(const can::Frame& f, can::Nanos now) noexcept;
-  void wait_until(can::Nanos deadline, bool (Master::*done)() const);
-  void configure_drive(DriveProxy& d);
-  void map_pdo(DriveProxy& d, bool rx, int n, const PdoMapping& m, std::uint32_t cob_id);
   DriveProxy* find(int node) noexcept;
   bool all_booted() const;
   bool all_operational() const;
+  void reset_nodes();
+  void configure_with_retries(DriveProxy& d);
 
   can::Bus& bus_;
   MasterConfig cfg_;

@@ -11,6 +11,14 @@
 
 namespace lindelta::canopen {
 
+// What 0x1018 must say (sub 1..4); 0 accepts any value.
+struct DriveIdentity {
+  std::uint32_t vendor_id = 0;
+  std::uint32_t product_code = 0;
+  std::uint32_t revision = 0;
+  std::uint32_t serial = 0;
+};
+
 // One servo axis at the CANopen edge (SI inside lindelta, drive units only here).
 struct AxisConfig {
   int node_id = 0;              // CANopen node id, 1..127
@@ -21,6 +29,7 @@ struct AxisConfig {
   double rated_torque = 0;      // [N·m], expected 0x6076 of the drive (0: accept the drive's)
   double max_torque = 0;        // [N·m], commanded torque is clamped to this (0: no clamp)
   double heartbeat_timeout = 0; // [s] this node's consumer time; 0: BusConfig::heartbeat_timeout
+  DriveIdentity identity{};     // checked at bring-up
 };
 
 struct BusConfig {

@@ -115,4 +115,7 @@ constexpr std::uint32_t supported_mode_bit(std::int8_t mode) noexcept {
   return mode >= 1 && mode <= 10 ? 1u << (mode - 1) : 0u;
 }
 
+// The CiA 301 / 402 name of an object lindelta uses ("motor rated torque"), "object" otherwise.
+const char* object_name(std::uint16_t index) noexcept;
+
 }  // namespace lindelta::canopen
