@@ -16,5 +16,6 @@ has() { local a; for a in "${args[@]}"; do [ "$a" = "$1" ] && return 0; done; re
 trajectory=load-x
 for ((i = 0; i < ${#args[@]}; i++)); do [ "${args[i]}" = --trajectory ] && trajectory=${args[i + 1]:-load-x}; done
 has --trajectory || args=(--trajectory "$trajectory" "${args[@]}")
-has --out || args=(--out "out/$trajectory" "${args[@]}")
+# Its own default folder is replaced run after run; a folder you name must be new or empty (or --force).
+has --out || args=(--out "out/$trajectory" --force "${args[@]}")
 exec ./build/apps/lindelta_ctrl/lindelta_ctrl run "${args[@]}"

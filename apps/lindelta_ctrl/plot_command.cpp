@@ -1,13 +1,21 @@
 // lindelta_ctrl plot: redraw DIR/torque.png from DIR/run.csv.
 #include <fmt/format.h>
+#include <unistd.h>
 
-#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 
 #include "command.hpp"
+#include "lindelta/config/number_text.hpp"
+#include "lindelta/io/spawn.hpp"
+#include "lindelta/run/exit_status.hpp"
 
 namespace lindelta_ctrl {
+
+namespace fs = std::filesystem;
+using lindelta::run::ExitStatus;
+using lindelta::run::StatusError;
 
 std::string one_line(std::string s) {
   while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
@@ -15,18 +23,45 @@ std::string one_line(std::string s) {
   return s;
 }
 
-// The plot is drawn by tools/plot_torque.py (matplotlib), found beside the
-// source tree this binary was built from, or on PATH.
+namespace {
+
+// The plot script: $LINDELTA_PLOT_SCRIPT, else for the binary in the build
+// tree tools/plot_torque.py of its source, else (installed) the data folder
+// beside the binary's bin/ (LINDELTA_DATA_FROM_BIN, set at configure time).
+fs::path plot_script() {
+  if (const char* env = std::getenv("LINDELTA_PLOT_SCRIPT"); env && *env) return env;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec && fs::equivalent(exe.parent_path(), LINDELTA_BUILD_EXE_DIR, ec))
+    return fs::path(LINDELTA_SOURCE_DIR) / "tools" / "plot_torque.py";
+  return (exe.parent_path() / LINDELTA_DATA_FROM_BIN / "plot_torque.py").lexically_normal();
+}
+
+}  // namespace
+
 int draw_torque_plot(const std::string& dir) {
-  const std::filesystem::path script = std::filesystem::path(LINDELTA_SOURCE_DIR) / "tools" / "plot_torque.py";
+  const fs::path csv = fs::path(dir) / "run.csv";
+  if (!fs::is_regular_file(csv))
+    throw StatusError(ExitStatus::Missing,
+                      fmt::format("plot: {} has no run.csv: give a run's output folder (run --out)", lindelta::quote_input(dir)));
+  const fs::path script = plot_script();
+  if (!fs::is_regular_file(script))
+    throw StatusError(ExitStatus::Missing, fmt::format("plot: the plot script {} is missing (install lindelta, or set "
+                                                       "LINDELTA_PLOT_SCRIPT)", script.string()));
   // Debian's interpreter has python3-matplotlib; a python3 earlier on PATH may not.
   const char* env = std::getenv("LINDELTA_PYTHON");
-  const std::string python = env && *env ? env : std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string cmd = fmt::format("'{}' '{}' '{}'", python,
-                                      std::filesystem::exists(script) ? script.string() : std::string("plot_torque.py"), dir);
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) fmt::print(stderr, "lindelta_ctrl plot: '{}' failed (is python3-matplotlib installed?)\n", cmd);
-  return rc == 0 ? 0 : 1;
+  const std::string python = env && *env ? env : fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const lindelta::io::ProgramResult r = lindelta::io::run_program({python, script.string(), dir});
+  if (!r.started)
+    throw StatusError(ExitStatus::Missing, fmt::format("plot: cannot run {}: {} (install python3 and "
+                                                       "python3-matplotlib)", python, std::strerror(r.error_number)));
+  if (r.exit_code == 0) return lindelta::run::code(ExitStatus::Ok);
+  // The script has said why on stderr, in one line: 3 a missing module, 4 an
+  // unreadable run.csv, 5 torque.png not written.
+  if (r.exit_code == 3 || r.exit_code == 4) return lindelta::run::code(ExitStatus::Missing);
+  if (r.exit_code == 5) return lindelta::run::code(ExitStatus::WriteError);
+  if (r.signal) fmt::print(stderr, "lindelta_ctrl plot: {} ended by signal {}\n", script.string(), r.signal);
+  return lindelta::run::code(ExitStatus::Error);
 }
 
 void add_plot_command(CLI::App& app, Globals&, Action& action) {

@@ -11,6 +11,7 @@
 #include "lindelta/config/load.hpp"
 #include "lindelta/io/write_error.hpp"
 #include "lindelta/run/exit_status.hpp"
+#include "lindelta/run/output_dir.hpp"
 #include "lindelta/run/run.hpp"
 
 namespace lindelta_ctrl {
@@ -24,7 +25,7 @@ extern "C" void on_signal(int) { g_stop.store(true); }
 struct RunArgs {
   run::RunOptions opt;
   std::string mode, record = "all";
-  bool no_plot = false, no_pace = false, no_rt = false;
+  bool force = false, no_plot = false, no_pace = false, no_rt = false;
 };
 
 int run_cmd(const Globals& g, RunArgs a) {
@@ -36,6 +37,7 @@ int run_cmd(const Globals& g, RunArgs a) {
   opt.pace = !a.no_pace;
   opt.realtime = !a.no_rt;
   const Setup setup = load_setup(g.config_path);
+  run::prepare_output_dir(opt.out_dir, a.force);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   opt.stop = &g_stop;
@@ -71,7 +73,7 @@ void add_run_command(CLI::App& app, Globals& g, Action& action) {
   sub->add_option("--trajectory", o.trajectory, "spiral | load-x | load-y")->capture_default_str();
   sub->add_option("--mode", a->mode, "csp | cst (default: the config's)")->check(CLI::IsMember({"csp", "cst"}));
   sub->add_option("--bus", o.bus, "sim, or a SocketCAN interface (vcan0, can0)")->capture_default_str();
-  sub->add_option("--out", o.out_dir, "output folder (run.csv, report.txt, report.json, torque.png)")->capture_default_str();
+  sub->add_option("--out", o.out_dir, "output folder (run.csv, report.txt, report.json, torque.png): new or empty, or --force")->capture_default_str();
   add_number(sub, "--duration", o.duration, "path duration [s] (default: the trajectory's)", kPathDuration);
   add_number(sub, "--dwell", o.dwell, "hold the final pose this long before disabling [s]", kHoldTime)
       ->capture_default_str();
@@ -85,6 +87,7 @@ void add_run_command(CLI::App& app, Globals& g, Action& action) {
           },
           "all|path|every=N"));
   sub->add_option("--config", g.config_path, "controller config (YAML)");
+  sub->add_flag("--force", a->force, "--out may hold an earlier run's files: remove them first");
   sub->add_flag("--no-plot", a->no_plot, "do not draw torque.png");
   sub->add_flag("--no-pace", a->no_pace, "sim only: run cycles back to back instead of at the cycle rate");
   sub->add_flag("--no-realtime", a->no_rt, "skip mlockall and SCHED_FIFO");

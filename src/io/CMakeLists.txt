@@ -1,2 +1,2 @@
 lindelta_add_layer(io
-  SOURCES line_writer.cpp)
+  SOURCES line_writer.cpp spawn.cpp)

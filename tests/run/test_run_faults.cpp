@@ -50,6 +50,7 @@ TEST(RunRefuses, APathThatLeavesTheWorkspaceBeforeAnyMotion) {
   const run::RunResult r = run::run(test::shipped_setup(), o);
   EXPECT_FALSE(r.completed);
   EXPECT_FALSE(r.moved);
+  EXPECT_EQ(r.status, run::ExitStatus::Refused);
   EXPECT_NE(r.error.find("refusing to move"), std::string::npos) << r.error;
   EXPECT_NE(r.error.find("(path)"), std::string::npos) << r.error;
   EXPECT_NE(r.error.find("singular"), std::string::npos) << r.error;
@@ -137,6 +138,7 @@ TEST(RunStops, OnADriveFaultMidRun) {
     std::string dir;
     const run::RunResult r = run_with("fault", mode, [](run::SimRig& rig) { rig.drive(2).inject_fault(0x7121); }, w, dir);
     EXPECT_NE(r.error.find("node 3"), std::string::npos) << r.error;
+    EXPECT_EQ(r.status, run::ExitStatus::FaultStop);
     // The EMCY arrives with the next read: the quick stop goes out in that
     // cycle's write and reaches the drives at that cycle's SYNC.
     expect_stopped_and_logged(r, w, dir, 2);
@@ -159,6 +161,7 @@ TEST(RunStops, OnCtrlC) {
   std::string dir;
   const run::RunResult r = run_with("sigint", DriveMode::Cst, [&](run::SimRig&) { stop = true; }, w, dir, &stop);
   EXPECT_NE(r.error.find("operator"), std::string::npos) << r.error;
+  EXPECT_EQ(r.status, run::ExitStatus::OperatorStop);
   expect_stopped_and_logged(r, w, dir, 2);
 }
 

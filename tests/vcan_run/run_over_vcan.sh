@@ -21,13 +21,13 @@ trap 'kill $sim 2>/dev/null || true' EXIT
 sleep 0.5
 rc=0
 "$ctrl" run --config "$out/lindelta.yaml" --bus vcan0 --trajectory spiral --mode "$mode" \
-  --no-plot --no-realtime --out "$out" || rc=$?
+  --no-plot --no-realtime --out "$out/run" || rc=$?
 kill -TERM $sim; wait $sim || true
-cat "$out/report.txt" || true
+cat "$out/run/report.txt" || true
 [ "$rc" -eq 0 ] || { echo "run_over_vcan: lindelta_ctrl exited $rc"; cat "$out/simdrives.txt"; exit 1; }
-grep -q '"completed": true' "$out/report.json"
+grep -q '"completed": true' "$out/run/report.json"
 # The whole path ran: 2 s at 1 kHz of path rows in the record.
-python3 - "$out/report.json" <<'PY'
+python3 - "$out/run/report.json" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
 p = r["path"]

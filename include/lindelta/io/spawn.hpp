@@ -1,0 +1,20 @@
+// Running a helper program (the plot script) without a shell: posix_spawnp
+// with an argument vector, so a quote or a `;` in a folder name is only a
+// character of that argument, never a command.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace lindelta::io {
+
+struct ProgramResult {
+  bool started = false;  // false: argv[0] could not be run (errno in error_number)
+  int error_number = 0;
+  int exit_code = -1;    // the program's exit status; -1 if a signal ended it
+  int signal = 0;
+};
+
+// Runs argv[0] (searched on PATH unless it holds a '/') with argv, waits for it.
+ProgramResult run_program(const std::vector<std::string>& argv);
+
+}  // namespace lindelta::io
