@@ -78,36 +78,43 @@ Cia402Transition device_transition(Cia402State from, Cia402Command c, bool quick
 
 std::uint16_t next_controlword(Cia402State state, Cia402Goal goal) noexcept {
   using S = Cia402State;
-  switch (goal) {
-    case Cia402Goal::Enabled:
-      switch (state) {
-        case S::SwitchOnDisabled: return cw::shutdown;
-        case S::ReadyToSwitchOn: return cw::switch_on;
-        case S::SwitchedOn: return cw::enable_operation;
-        case S::OperationEnabled: return cw::enable_operation;
-        // Leave quick stop through switch-on disabled, then walk up again.
-        case S::QuickStopActive: return cw::disable_voltage;
-        default: return cw::disable_voltage;
+  switch (state) {
+    case S::SwitchOnDisabled:
+      return goal == Cia402Goal::Shutdown || goal == Cia402Goal::Enabled ? cw::shutdown : cw::disable_voltage;
+    case S::ReadyToSwitchOn:
+    case S::SwitchedOn:
+      switch (goal) {
+        case Cia402Goal::Shutdown: return cw::shutdown;  // transition 6 (or stay)
+        case Cia402Goal::Enabled: return state == S::ReadyToSwitchOn ? cw::switch_on : cw::enable_operation;
+        case Cia402Goal::QuickStop: return cw::quick_stop;  // 7 / 10: to Switch on disabled
+        case Cia402Goal::DisableVoltage: return cw::disable_voltage;
       }
-    case Cia402Goal::Disabled:
-      switch (state) {
-        case S::SwitchOnDisabled: return cw::shutdown;
-        case S::ReadyToSwitchOn: return cw::shutdown;
-        case S::SwitchedOn: return cw::shutdown;
-        case S::OperationEnabled: return cw::shutdown;
-        case S::QuickStopActive: return cw::disable_voltage;
-        default: return cw::disable_voltage;
+      break;
+    case S::OperationEnabled:
+      switch (goal) {
+        case Cia402Goal::Shutdown: return cw::shutdown;  // 8
+        case Cia402Goal::Enabled: return cw::enable_operation;
+        case Cia402Goal::QuickStop: return cw::quick_stop;  // 11
+        case Cia402Goal::DisableVoltage: return cw::disable_voltage;  // 9
       }
-    case Cia402Goal::QuickStop:
-      switch (state) {
-        case S::OperationEnabled: return cw::quick_stop;
-        case S::QuickStopActive: return cw::quick_stop;
-        case S::SwitchedOn:
-        case S::ReadyToSwitchOn: return cw::quick_stop;  // both go to switch-on disabled
-        default: return cw::disable_voltage;
-      }
+      break;
+    case S::QuickStopActive:
+      // Held by Quick stop; every other goal leaves through Switch on disabled (12).
+      return goal == Cia402Goal::QuickStop ? cw::quick_stop : cw::disable_voltage;
+    default:  // Not ready to switch on, Fault reaction active, Fault, unknown
+      break;
   }
   return cw::disable_voltage;
+}
+
+const char* to_string(Cia402Goal g) noexcept {
+  switch (g) {
+    case Cia402Goal::Shutdown: return "shutdown (ready to switch on)";
+    case Cia402Goal::Enabled: return "operation enabled";
+    case Cia402Goal::QuickStop: return "quick stop";
+    case Cia402Goal::DisableVoltage: return "disable voltage (switch on disabled)";
+  }
+  return "invalid";
 }
 
 }  // namespace lindelta::canopen

@@ -7,12 +7,8 @@
 
 namespace lindelta::canopen {
 
-void DriveProxy::request_enable() noexcept { goal_ = Cia402Goal::Enabled; }
-void DriveProxy::request_disable() noexcept { goal_ = Cia402Goal::Disabled; }
-void DriveProxy::request_quick_stop() noexcept { goal_ = Cia402Goal::QuickStop; }
-
 void DriveProxy::request_fault_reset() noexcept {
-  goal_ = Cia402Goal::Disabled;
+  goal_ = Cia402Goal::DisableVoltage;
   health_.reset_failed = false;
   if (fb_.state == Cia402State::Fault || fb_.state == Cia402State::FaultReactionActive) {
     reset_phase_ = 1;
@@ -73,7 +69,7 @@ void DriveProxy::on_emcy(const Emcy& e) noexcept {
 void DriveProxy::check(can::Nanos now, bool running) noexcept {
   const bool fault = fb_.state == Cia402State::Fault || fb_.state == Cia402State::FaultReactionActive;
   if (fault && !health_.fault) {
-    if (reset_phase_ == 0) goal_ = Cia402Goal::Disabled;  // never re-enable on its own after a fault
+    if (reset_phase_ == 0) goal_ = Cia402Goal::DisableVoltage;  // never re-enable on its own after a fault
     detail::set_first(reason_, "node {}: drive in {} (0x603F error code 0x{:04X} {})", node_, to_string(fb_.state), emcy_.code,
                describe_emcy(emcy_.code));
   }

@@ -94,7 +94,7 @@ void Master::start() {
   for (auto& d : drives_) {
     d.last_hb_ = now;
     d.syncs_since_tpdo_ = 0;
-    d.goal_ = Cia402Goal::Disabled;
+    d.goal_ = Cia402Goal::DisableVoltage;
     d.health_ = Health{};
     d.reason_[0] = '\0';
   }

@@ -21,17 +21,68 @@ TEST(Cia402, DecodesTheStatuswordTable) {
   for (const auto& c : cases) EXPECT_EQ(decode_state(c.sw), c.s) << std::hex << c.sw;
 }
 
-TEST(Cia402, ControlwordsWalkOneStepTowardTheGoal) {
+// Every state × every goal, written out: the controlword the master sends.
+TEST(Cia402, ControlwordForEveryStateAndGoal) {
   using S = Cia402State;
-  EXPECT_EQ(next_controlword(S::SwitchOnDisabled, Cia402Goal::Enabled), 0x06);
-  EXPECT_EQ(next_controlword(S::ReadyToSwitchOn, Cia402Goal::Enabled), 0x07);
-  EXPECT_EQ(next_controlword(S::SwitchedOn, Cia402Goal::Enabled), 0x0F);
-  EXPECT_EQ(next_controlword(S::OperationEnabled, Cia402Goal::Enabled), 0x0F);
-  EXPECT_EQ(next_controlword(S::OperationEnabled, Cia402Goal::Disabled), 0x06);
-  EXPECT_EQ(next_controlword(S::OperationEnabled, Cia402Goal::QuickStop), 0x02);
-  EXPECT_EQ(next_controlword(S::QuickStopActive, Cia402Goal::Enabled), 0x00);
-  EXPECT_EQ(next_controlword(S::Fault, Cia402Goal::Enabled), 0x00);
-  EXPECT_EQ(next_controlword(S::FaultReactionActive, Cia402Goal::Enabled), 0x00);
+  using G = Cia402Goal;
+  constexpr G goals[] = {G::Shutdown, G::Enabled, G::QuickStop, G::DisableVoltage};
+  const struct { S s; std::uint16_t cw[4]; } table[] = {
+      //                         Shutdown Enabled QuickStop DisableVoltage
+      {S::NotReadyToSwitchOn,   {0x00,    0x00,   0x00,     0x00}},
+      {S::SwitchOnDisabled,     {0x06,    0x06,   0x00,     0x00}},
+      {S::ReadyToSwitchOn,      {0x06,    0x07,   0x02,     0x00}},
+      {S::SwitchedOn,           {0x06,    0x0F,   0x02,     0x00}},
+      {S::OperationEnabled,     {0x06,    0x0F,   0x02,     0x00}},
+      {S::QuickStopActive,      {0x00,    0x00,   0x02,     0x00}},
+      {S::FaultReactionActive,  {0x00,    0x00,   0x00,     0x00}},
+      {S::Fault,                {0x00,    0x00,   0x00,     0x00}},
+      {S::Unknown,              {0x00,    0x00,   0x00,     0x00}},
+  };
+  for (const auto& row : table)
+    for (int g = 0; g < 4; ++g)
+      EXPECT_EQ(next_controlword(row.s, goals[g]), row.cw[g]) << to_string(row.s) << " -> " << to_string(goals[g]);
+}
+
+// The same through the device's end of the encoding (device_transition): from
+// every state, the controlwords for a goal reach the goal's state within three
+// steps and stay there; a drive in Fault never leaves it and no controlword for
+// any goal ever carries bit 7; Quick stop active is never left back to
+// Operation enabled (transition 16) even where the option code allows it.
+TEST(Cia402, EveryGoalReachesItsStateAndNoneLeavesFault) {
+  using S = Cia402State;
+  using G = Cia402Goal;
+  const S states[] = {S::SwitchOnDisabled, S::ReadyToSwitchOn, S::SwitchedOn, S::OperationEnabled,
+                      S::QuickStopActive,  S::FaultReactionActive, S::Fault};
+  const struct { G g; S from_enabled; S otherwise; } goals[] = {
+      {G::Shutdown, S::ReadyToSwitchOn, S::ReadyToSwitchOn},
+      {G::Enabled, S::OperationEnabled, S::OperationEnabled},
+      {G::QuickStop, S::QuickStopActive, S::SwitchOnDisabled},
+      {G::DisableVoltage, S::SwitchOnDisabled, S::SwitchOnDisabled},
+  };
+  for (bool may_reenable : {false, true}) {
+    for (const auto& goal : goals) {
+      for (const S start : states) {
+        S s = start;
+        std::uint16_t previous = 0;
+        for (int step = 0; step < 6; ++step) {
+          const std::uint16_t c = next_controlword(s, goal.g);
+          EXPECT_EQ(c & cw::fault_reset, 0) << to_string(start) << " -> " << to_string(goal.g);
+          const S next = device_transition(s, decode_controlword(c, previous), may_reenable).to;
+          if (s == S::QuickStopActive) {
+            EXPECT_NE(next, S::OperationEnabled) << to_string(goal.g);
+          }
+          previous = c;
+          s = next;
+        }
+        if (start == S::Fault || start == S::FaultReactionActive) {
+          EXPECT_EQ(s, start) << to_string(goal.g);  // the fault reaction ends on the device's side only
+          continue;
+        }
+        const S want = start == S::OperationEnabled || start == S::QuickStopActive ? goal.from_enabled : goal.otherwise;
+        EXPECT_EQ(s, want) << to_string(start) << " -> " << to_string(goal.g);
+      }
+    }
+  }
 }
 
 // The device's end of the encoding: every state's statusword decodes to it,

@@ -74,7 +74,7 @@ TEST(MasterFaults, EmcyFaultAndFaultReset) {
   EXPECT_EQ(p.last_emcy().register_, 0x03);
   EXPECT_TRUE(contains(p.reason(), "node 1: EMCY 0x2310 continuous over-current"));
   EXPECT_EQ(p.state(), Cia402State::Fault);
-  EXPECT_EQ(p.goal(), Cia402Goal::Disabled);  // never re-enables on its own
+  EXPECT_EQ(p.goal(), Cia402Goal::DisableVoltage);  // never re-enables on its own
   EXPECT_TRUE(rig.proxy(1).healthy());
   // Fault reset: bit 7 clear in one frame, then set: a real rising edge.
   rig.proxy(0).request_fault_reset();

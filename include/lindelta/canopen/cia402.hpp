@@ -44,15 +44,23 @@ constexpr std::uint16_t fault_reset = 0x0080;
 constexpr std::uint16_t halt = 0x0100;
 }  // namespace cw
 
-// What the master wants the drive to be in.
+// What the master wants the drive to be in. In Fault, Fault reaction active,
+// Not ready to switch on or an unknown state every goal sends 0x0000 (Disable
+// voltage): no goal can take a drive out of Fault or enable it from there; a
+// fault reset is a separate, explicit request (DriveProxy::request_fault_reset).
 enum class Cia402Goal : std::uint8_t {
-  Disabled,   // ready to switch on (power stage off, quickly re-enabled)
-  Enabled,    // operation enabled
-  QuickStop,  // brake now (quick stop active, then the drive's option code decides)
+  Shutdown,        // Ready to switch on (0x06): power stage off, one step from enabling;
+                   //   from Quick stop active through Switch on disabled
+  Enabled,         // Operation enabled (0x06, 0x07, 0x0F one step per cycle); from Quick stop
+                   //   active through Switch on disabled, never by transition 16
+  QuickStop,       // Quick stop active from Operation enabled (0x02) and held there; then the
+                   //   drive's 0x605A decides; a drive not enabled goes to Switch on disabled
+  DisableVoltage,  // Switch on disabled (0x00) from every state
 };
+const char* to_string(Cia402Goal g) noexcept;
 
-// The controlword that moves a drive in `state` one step toward `goal`.
-// Fault handling (the reset edge) is the caller's: in Fault this returns 0x0000.
+// The controlword that moves a drive in `state` one step toward `goal`
+// (bit 7 always clear).
 std::uint16_t next_controlword(Cia402State state, Cia402Goal goal) noexcept;
 
 // ---- The device's end of the same encoding (a drive, e.g. lindelta::sim's).

@@ -61,13 +61,18 @@ class DriveProxy {
   const Emcy& last_emcy() const noexcept { return emcy_; }
   NmtState nmt_state() const noexcept { return nmt_; }
 
-  // Goals: each write() sends the next controlword toward them.
-  void request_enable() noexcept;
-  void request_disable() noexcept;
-  void request_quick_stop() noexcept;
+  // The goal: each write() sends the next controlword toward it (next_controlword:
+  // in Fault every goal sends 0x0000, so no goal re-enables a faulted drive).
+  void set_goal(Cia402Goal g) noexcept { goal_ = g; }
+  void request_enable() noexcept { goal_ = Cia402Goal::Enabled; }
+  void request_disable() noexcept { goal_ = Cia402Goal::Shutdown; }              // Ready to switch on
+  void request_disable_voltage() noexcept { goal_ = Cia402Goal::DisableVoltage; }  // Switch on disabled
+  void request_quick_stop() noexcept { goal_ = Cia402Goal::QuickStop; }
   // Bit 7 is sent clear for one cycle, then set until the fault is gone (or the
   // fault reset timeout: health().reset_failed). Clears latched events. The goal
-  // becomes Disabled: re-enable explicitly.
+  // becomes DisableVoltage: re-enable explicitly. A fault seen while no reset
+  // runs also sets DisableVoltage, so a caller that stops setting goals never
+  // re-enables a drive after its fault is reset.
   void request_fault_reset() noexcept;
   Cia402Goal goal() const noexcept { return goal_; }
   bool fault_reset_pending() const noexcept { return reset_phase_ != 0; }
@@ -110,7 +115,7 @@ class DriveProxy {
   bool booted_ = false;
   std::uint32_t boots_ = 0;  // boot-up messages seen
   can::Nanos last_hb_{0};
-  Cia402Goal goal_ = Cia402Goal::Disabled;
+  Cia402Goal goal_ = Cia402Goal::DisableVoltage;
   int reset_phase_ = 0;  // 0 none, 1 send bit 7 clear, 2 send the edge, 3 hold bit 7 until the fault is gone
   can::Nanos reset_deadline_{0};
   int syncs_since_tpdo_ = 0;
