@@ -49,9 +49,4 @@ SymmetricParams reference_params() {
 
 Robot reference_robot() { return make_symmetric(reference_params(), "lindelta-ref"); }
 
-std::optional<Robot> robot_by_name(std::string_view name) {
-  if (name == "lindelta-ref") return reference_robot();
-  return std::nullopt;
-}
-
 }  // namespace lindelta

@@ -1,9 +1,7 @@
 // The immutable robot description (MODEL.md §1, §3, §4).
 #pragma once
 #include <array>
-#include <optional>
 #include <string>
-#include <string_view>
 
 #include "lindelta/model/types.hpp"
 
@@ -61,8 +59,5 @@ Robot make_symmetric(const SymmetricParams& p, std::string name = "symmetric");
 // MODEL.md §4.
 SymmetricParams reference_params();
 Robot reference_robot();
-
-// Built-in robots by name ("lindelta-ref"); nullopt if unknown.
-std::optional<Robot> robot_by_name(std::string_view name);
 
 }  // namespace lindelta

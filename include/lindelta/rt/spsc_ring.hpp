@@ -47,7 +47,6 @@ class SpscRing {
   }
 
   std::uint64_t dropped() const noexcept { return dropped_.load(std::memory_order_relaxed); }
-  std::size_t pushed() const noexcept { return head_.load(std::memory_order_acquire); }
 
  private:
   static constexpr std::size_t kLine = 64;
