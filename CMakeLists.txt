@@ -17,7 +17,8 @@ option(LINDELTA_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
-# Warnings apply to our own targets only (not to consumers of the exported package).
+# Warnings apply to our own targets only: linked as $<BUILD_INTERFACE:...>, never
+# installed or exported, so consumers of the package do not inherit them.
 add_library(lindelta_warnings INTERFACE)
 target_compile_options(lindelta_warnings INTERFACE
   $<BUILD_INTERFACE:-Wall -Wextra -Wpedantic>)
@@ -29,7 +30,7 @@ endif()
 include(GNUInstallDirs)
 set(LINDELTA_EXPORTED_TARGETS "" CACHE INTERNAL "")
 # lindelta_add_layer(NAME SOURCES... [DEPS ...]): one static library per layer
-# (model, trajectory, control, config, can, canopen, sim, rt), all under lindelta::.
+# (the list below), all under lindelta::.
 function(lindelta_add_layer name)
   cmake_parse_arguments(L "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(lindelta_${name} STATIC ${L_SOURCES})
@@ -57,6 +58,9 @@ target_link_libraries(lindelta INTERFACE ${LINDELTA_EXPORTED_TARGETS})
 if(LINDELTA_BUILD_APPS)
   add_subdirectory(apps)
 endif()
+if(LINDELTA_BUILD_TESTS OR LINDELTA_BUILD_BENCH)
+  add_subdirectory(tests/support)  # shared by tests/ and bench/
+endif()
 if(LINDELTA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -73,7 +77,7 @@ endif()
 # Install + export so another project can find_package(lindelta).
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/lindelta DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS lindelta lindelta_warnings ${LINDELTA_EXPORTED_TARGETS} EXPORT lindeltaTargets
+install(TARGETS lindelta ${LINDELTA_EXPORTED_TARGETS} EXPORT lindeltaTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -6,6 +6,10 @@ set -euo pipefail
 build=$1 source=$2 work=$3
 rm -rf "$work" && mkdir -p "$work"
 cmake --install "$build" --prefix "$work/prefix" >/dev/null
+# Our warning flags are for our own targets: the package must not carry them.
+if grep -q lindelta_warnings "$work"/prefix/lib*/cmake/lindelta/*.cmake; then
+  echo "lindelta_warnings is exported by the installed package"; exit 1
+fi
 cmake -S "$source/tests/consumer/project" -B "$work/installed" -G Ninja -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
 cmake --build "$work/installed" >/dev/null
 "$work/installed/consumer"

@@ -12,7 +12,9 @@ bool clamp_torque(Vec3& tau, const Vec3& tau_max) noexcept;
 
 // CST: τ = M(d)(d̈_ref + Kd(ḋ_ref − ḋ) + Kp(d_ref − d)) + c(d, ḋ) + G(d) (+ friction),
 // from the measured d, ḋ (FK through `data`), clamped to ±tau_max.
-// On a non-Ok status (e.g. the measured state is inconsistent) `tau` is left zero.
+// OutOfTravel or Singular (a margin crossed, J⁻¹ still finite) are returned
+// with `tau` computed: the caller decides to stop, the law still brakes.
+// NonFinite, Inconsistent, or no J⁻¹ leave `tau` zero.
 Status computed_torque(const Robot& robot, Data& data, const TorqueSample& ref, const Vec3& d,
                        const Vec3& d_dot, const ControlGains& gains, const Vec3& tau_max, Vec3& tau,
                        bool* clamped = nullptr) noexcept;
