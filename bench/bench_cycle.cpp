@@ -6,7 +6,7 @@
 
 #include <chrono>
 
-#include "../tests/support/sim_cycle_fixture.hpp"
+#include "support/sim_cycle_fixture.hpp"
 
 namespace {
 using namespace lindelta;

@@ -16,10 +16,11 @@ function(lindelta_add_test name)
   endif()
 endfunction()
 
-# Each folder under tests/ that has a CMakeLists.txt is one area's tests.
+# Each folder under tests/ that has a CMakeLists.txt is one area's tests
+# (support/ is the library they share, added from the top level).
 file(GLOB _areas LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(area ${_areas})
-  if(IS_DIRECTORY ${area} AND EXISTS ${area}/CMakeLists.txt)
+  if(IS_DIRECTORY ${area} AND EXISTS ${area}/CMakeLists.txt AND NOT area MATCHES "/support$")
     add_subdirectory(${area})
   endif()
 endforeach()

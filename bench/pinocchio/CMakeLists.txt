@@ -2,8 +2,8 @@
 # Built only when Pinocchio is available (tools/pinocchio/setup.sh).
 add_subdirectory(${PROJECT_SOURCE_DIR}/tests/oracle/pinocchio ${CMAKE_CURRENT_BINARY_DIR}/pinocchio-delta)
 if(LINDELTA_PINOCCHIO_FOUND)
-  add_executable(bench_peer bench_peer.cpp naive_dynamics.cpp)
-  target_link_libraries(bench_peer PRIVATE lindelta::model lindelta::trajectory lindelta_pinocchio_delta
+  add_executable(bench_peer bench_peer.cpp)
+  target_link_libraries(bench_peer PRIVATE lindelta::model lindelta::trajectory lindelta_test_support lindelta_pinocchio_delta
     benchmark::benchmark lindelta_warnings)
 else()
   message(STATUS "lindelta: bench_peer not built: ${LINDELTA_PINOCCHIO_REASON}")

@@ -13,7 +13,7 @@
 #include "lindelta/model/dynamics.hpp"
 #include "lindelta/model/robot.hpp"
 #include "lindelta/trajectory/paper_trajectory.hpp"
-#include "naive_dynamics.hpp"
+#include "support/naive_dynamics.hpp"
 #include "pinocchio_delta.hpp"
 
 namespace {

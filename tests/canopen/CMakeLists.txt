@@ -9,6 +9,6 @@ lindelta_add_test(canopen_master_test
 if(NOT LINDELTA_SANITIZE)
   lindelta_add_test(canopen_alloc_test
     SOURCES alloc_test.cpp
-    LIBS lindelta::canopen lindelta::sim
+    LIBS lindelta::canopen lindelta::sim lindelta_count_allocations
     LABELS nosan)
 endif()

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "lindelta/config/load.hpp"
-#include "../support/model_checks.hpp"
+#include "support/model_checks.hpp"
 #include "lindelta/model/dynamics.hpp"
 #include "lindelta/model/kinematics.hpp"
 #include "lindelta/trajectory/paper_trajectory.hpp"

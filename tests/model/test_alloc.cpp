@@ -3,7 +3,9 @@
 // own runtime check armed (EIGEN_RUNTIME_NO_MALLOC).
 #include <gtest/gtest.h>
 
-#include "../support/count_allocations.hpp"
+#include <cstdlib>
+
+#include "support/count_allocations.hpp"
 #include "lindelta/model/dynamics.hpp"
 #include "lindelta/model/kinematics.hpp"
 #include "lindelta/trajectory/torque_sample.hpp"
@@ -17,6 +19,16 @@ TEST(Allocation, CounterSeesAllocations) {  // the counter itself works
   delete p;
   std::free(q);
   EXPECT_EQ(scope.count(), 2u);
+  // Over-aligned types (Eigen's, with AVX) and aligned C allocations count too.
+  struct alignas(64) Wide { double x[8]; };
+  Wide* volatile w = new Wide{};
+  delete w;
+  void* r = nullptr;
+  EXPECT_EQ(posix_memalign(&r, 64, 128), 0);
+  std::free(r);
+  void* volatile s = std::aligned_alloc(64, 128);
+  std::free(s);
+  EXPECT_EQ(scope.count(), 5u);
 }
 
 TEST(Allocation, ModelCycleAllocatesNothing) {

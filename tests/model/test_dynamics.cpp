@@ -7,7 +7,8 @@
 #include "lindelta/model/dynamics.hpp"
 #include "lindelta/model/kinematics.hpp"
 #include "lindelta/trajectory/torque_sample.hpp"
-#include "../support/model_checks.hpp"
+#include "support/model_checks.hpp"
+#include "support/robots.hpp"
 #include "paths.hpp"
 
 using namespace lindelta;
@@ -33,24 +34,7 @@ std::vector<State> random_states(const Robot& robot, int n, unsigned seed) {
   return out;
 }
 
-// A calibrated, non-symmetric machine: every per-chain value perturbed.
-Robot perturbed_robot() {
-  Robot robot = reference_robot();
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> n(-1.0, 1.0);
-  for (int i = 0; i < 3; ++i) {
-    Chain& ch = robot.chain[i];
-    ch.f0 += 0.01 * Vec3(n(rng), n(rng), n(rng));
-    ch.s = (ch.s + 0.05 * Vec3(n(rng), n(rng), n(rng))).normalized();
-    ch.b += 0.005 * Vec3(n(rng), n(rng), n(rng));
-    ch.l *= 1.0 + 0.01 * n(rng);
-    ch.m_s *= 1.0 + 0.2 * n(rng);
-    ch.m_l *= 1.0 + 0.2 * n(rng);
-    robot.drive[i].J_m *= 1.0 + 0.2 * n(rng);
-  }
-  robot.m_load = 0.1;
-  return robot;
-}
+using test::perturbed_robot;
 
 TEST(Dynamics, MassMatrixIsSymmetricPositiveDefinite) {
   const Robot robot = reference_robot();

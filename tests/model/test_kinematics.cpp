@@ -3,7 +3,7 @@
 
 #include "lindelta/model/dynamics.hpp"
 #include "lindelta/model/kinematics.hpp"
-#include "../support/model_checks.hpp"
+#include "support/model_checks.hpp"
 #include "paths.hpp"
 
 using namespace lindelta;

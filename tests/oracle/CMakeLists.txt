@@ -3,10 +3,9 @@
 add_subdirectory(pinocchio ${CMAKE_CURRENT_BINARY_DIR}/pinocchio)
 if(LINDELTA_PINOCCHIO_FOUND)
   lindelta_add_test(test_oracle_pinocchio
-    SOURCES test_oracle_pinocchio.cpp ${PROJECT_SOURCE_DIR}/bench/pinocchio/naive_dynamics.cpp
-    LIBS lindelta::model lindelta::trajectory lindelta_pinocchio_delta
+    SOURCES test_oracle_pinocchio.cpp
+    LIBS lindelta::model lindelta::trajectory lindelta_test_support lindelta_pinocchio_delta
     LABELS oracle)  # Pinocchio is only set up for the Release build
-  target_include_directories(test_oracle_pinocchio PRIVATE ${PROJECT_SOURCE_DIR}/bench/pinocchio)
 else()
   add_test(NAME oracle.pinocchio_unavailable
     COMMAND sh -c "echo 'SKIPPED: ${LINDELTA_PINOCCHIO_REASON}'; exit 77")

@@ -15,7 +15,8 @@
 #include "lindelta/model/kinematics.hpp"
 #include "lindelta/model/robot.hpp"
 #include "lindelta/trajectory/paper_trajectory.hpp"
-#include "naive_dynamics.hpp"
+#include "support/naive_dynamics.hpp"
+#include "support/robots.hpp"
 #include "pinocchio_delta.hpp"
 
 namespace lindelta {
@@ -100,26 +101,7 @@ struct RandomStates {
   }
 };
 
-// The reference robot with every per-chain value perturbed: no symmetry to hide behind.
-Robot asymmetric_robot() {
-  Robot robot = reference_robot();
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (int i = 0; i < 3; ++i) {
-    Chain& ch = robot.chain[i];
-    ch.f0 += 0.01 * Vec3(u(rng), u(rng), u(rng));
-    ch.s = (ch.s + 0.03 * Vec3(u(rng), u(rng), u(rng))).normalized();
-    ch.b += 0.005 * Vec3(u(rng), u(rng), u(rng));
-    ch.l *= 1.0 + 0.02 * u(rng);
-    ch.m_s *= 1.0 + 0.2 * u(rng);
-    ch.m_l *= 1.0 + 0.2 * u(rng);
-    robot.drive[i].r *= 1.0 + 0.1 * u(rng);
-    robot.drive[i].J_m *= 1.0 + 0.3 * u(rng);
-  }
-  robot.m_p *= 1.2;
-  robot.m_load = 0.05;
-  return robot;
-}
+using test::perturbed_robot;  // every per-chain value differs: no symmetry to hide behind
 
 TEST(OraclePinocchio, AgreesAlongPaperTrajectories) {
   for (const Joints joints : {Joints::Elementary, Joints::Compact}) {
@@ -160,7 +142,7 @@ void expect_agreement_at_random_states(const Robot& robot, int n, const std::str
 TEST(OraclePinocchio, AgreesAtRandomStates) { expect_agreement_at_random_states(reference_robot(), 200, "random"); }
 
 TEST(OraclePinocchio, AgreesOnAnAsymmetricRobot) {
-  expect_agreement_at_random_states(asymmetric_robot(), 100, "asymmetric");
+  expect_agreement_at_random_states(perturbed_robot(), 100, "perturbed");
 }
 
 // The oracle's M (CRBA on the tree, projected on the closure null space) is the
@@ -218,7 +200,7 @@ TEST(OraclePinocchio, RejectsUnreachablePositions) {
 
 // The benchmark's naive dynamic-size baseline computes the same torques.
 TEST(NaiveBaseline, AgreesWithLindelta) {
-  const Robot robot = asymmetric_robot();
+  const Robot robot = perturbed_robot();
   const naive::NaiveRobot nr = naive::to_naive(robot);
   RandomStates states;
   double worst = 0;

@@ -4,8 +4,8 @@ lindelta_add_test(test_run
 # Replacing malloc does not mix with the sanitizers' allocator: not built there.
 if(NOT LINDELTA_SANITIZE)
   lindelta_add_test(test_run_alloc
-    SOURCES test_run_alloc.cpp ../support/count_allocations.cpp
-    LIBS lindelta::run
+    SOURCES test_run_alloc.cpp
+    LIBS lindelta_test_sim_cycle lindelta_count_allocations
     LABELS nosan)
   target_compile_definitions(test_run_alloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 endif()

@@ -1,6 +1,7 @@
 // The full run on the simulated robot: every trajectory in both modes tracks
 // its path, and measured torque matches the model's unless the plant differs.
 #include <fstream>
+#include <ostream>
 
 #include "run_fixture.hpp"
 
@@ -12,6 +13,8 @@ struct Case {
   const char* trajectory;
   DriveMode mode;
 };
+// How gtest prints a case (else as raw bytes): "load-x CSP".
+void PrintTo(const Case& c, std::ostream* os) { *os << c.trajectory << (c.mode == DriveMode::Csp ? " CSP" : " CST"); }
 
 class FullRun : public ::testing::TestWithParam<Case> {};
 

@@ -3,8 +3,8 @@
 // robot), counted on the cycle's thread; the logger thread may allocate.
 #include <gtest/gtest.h>
 
-#include "../support/count_allocations.hpp"
-#include "../support/sim_cycle_fixture.hpp"
+#include "support/count_allocations.hpp"
+#include "support/sim_cycle_fixture.hpp"
 
 using namespace lindelta;
 

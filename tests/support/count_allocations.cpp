@@ -1,4 +1,4 @@
-#include "count_allocations.hpp"
+#include "support/count_allocations.hpp"
 
 #include <atomic>
 #include <cstdlib>
@@ -51,6 +51,14 @@ extern "C" void* aligned_alloc(std::size_t align, std::size_t n) {
   count();
   return __libc_memalign(align, n);
 }
+extern "C" void* memalign(std::size_t align, std::size_t n) {
+  count();
+  return __libc_memalign(align, n);
+}
+extern "C" void* valloc(std::size_t n) {
+  count();
+  return __libc_memalign(4096, n);
+}
 
 // operator new: counted once here (not again through malloc's count).
 void* operator new(std::size_t n) {
@@ -70,6 +78,13 @@ void* operator new(std::size_t n, std::align_val_t a) {
   throw std::bad_alloc();
 }
 void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }
+void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
+  count();
+  return __libc_memalign(static_cast<std::size_t>(a), n ? n : 1);
+}
+void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t& t) noexcept {
+  return operator new(n, a, t);
+}
 void operator delete(void* p) noexcept { __libc_free(p); }
 void operator delete[](void* p) noexcept { __libc_free(p); }
 void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }

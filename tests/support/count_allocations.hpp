@@ -1,5 +1,8 @@
-// Counts every heap allocation in the process (operator new and malloc are
-// replaced in count_allocations.cpp). Link that file into one test binary only.
+// Counts every heap allocation in the process: every operator new (plain,
+// array, aligned, nothrow) and the malloc family (malloc, calloc, realloc,
+// posix_memalign, aligned_alloc, memalign, valloc) are replaced in
+// count_allocations.cpp. Link the lindelta_count_allocations object library
+// into the allocation tests only (never with a sanitizer).
 #pragma once
 #include <cstddef>
 

@@ -7,7 +7,7 @@
 
 #include "lindelta/can/socketcan_bus.hpp"
 #include "lindelta/sim/drive_runner.hpp"
-#include "scenario.hpp"
+#include "../scenario/scenario.hpp"
 
 using namespace lindelta;
 using lindelta::canopen::DriveMode;

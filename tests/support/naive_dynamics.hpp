@@ -1,6 +1,8 @@
-// The naive baseline: lindelta's equations (MODEL.md §2–3) written the obvious
-// way with dynamic-size Eigen matrices, allocating as it goes. It exists only
-// to show, in the benchmark, what fixed-size, allocation-free code buys.
+// The naive baseline: the paper's form of the dynamics (link Jacobians J_vi,
+// J_ωi, the rod inertia tensor, ω̇ and ω × Iω; docs/model.md §5) written the
+// obvious way with dynamic-size Eigen matrices, allocating as it goes. An
+// independent route to lindelta's torques and inertia for the tests, and in
+// the benchmark what fixed-size code with the reduced equations buys.
 #pragma once
 #include <Eigen/Core>
 

@@ -1,4 +1,4 @@
-#include "naive_dynamics.hpp"
+#include "support/naive_dynamics.hpp"
 
 #include <Eigen/LU>
 #include <cmath>

@@ -1,4 +1,5 @@
-// The vcan integration scenario on the in-process bus (runs on every host).
+// The integration scenario on the in-process bus: the same checks as the vcan
+// test (tests/vcan/vcan_test.cpp), on every host and in every build.
 #include "scenario.hpp"
 
 using namespace lindelta;
