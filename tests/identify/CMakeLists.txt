@@ -5,8 +5,8 @@ lindelta_add_test(test_regressor
 # Replacing malloc does not mix with the sanitizers' allocator: not built there.
 if(NOT LINDELTA_SANITIZE)
   lindelta_add_test(test_regressor_alloc
-    SOURCES test_regressor_alloc.cpp ../support/count_allocations.cpp
-    LIBS lindelta::model lindelta::trajectory
+    SOURCES test_regressor_alloc.cpp
+    LIBS lindelta::model lindelta::trajectory lindelta_count_allocations
     LABELS nosan)
   target_compile_definitions(test_regressor_alloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 endif()

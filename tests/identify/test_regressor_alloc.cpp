@@ -2,7 +2,7 @@
 // joint states allocate nothing (global counting + EIGEN_RUNTIME_NO_MALLOC).
 #include <gtest/gtest.h>
 
-#include "../support/count_allocations.hpp"
+#include "support/count_allocations.hpp"
 #include "lindelta/model/kinematics.hpp"
 #include "lindelta/model/regressor.hpp"
 #include "lindelta/trajectory/paper_trajectory.hpp"
