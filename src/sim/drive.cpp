@@ -14,8 +14,10 @@ using namespace lindelta::canopen;
 using can::Frame;
 using can::Nanos;
 
-SimDrive::Impl::Impl(can::Bus& b, const DriveParams& p) : bus(b), prm(p), sdo(p.node), pdo(od), motion(p) {
+SimDrive::Impl::Impl(can::Bus& b, const DriveParams& p)
+    : bus(b), prm(p), sdo(p.node), pdo(od), motion(p), brake(p.holding_brake, p.brake_engage_delay) {
   build_objects();
+  brake.hold_now();
 }
 
 // ------------------------------------------------------------ sending
@@ -51,19 +53,88 @@ void SimDrive::Impl::enter_fault(std::uint16_t code) noexcept {
   }
   o.err_code->set(code);
   o.err_reg->set(reg);
+  const Cia402State from = power.state();
   power.fault();
+  after_transition(from);
   emcy(code, reg);
 }
 
 void SimDrive::Impl::controlword(std::uint16_t c) noexcept {
+  const Cia402State from = power.state();
   const Cia402Transition t = power.command(c, o.qs_option->s32() >= 5, fault_present);
   if (t.first == 15) {  // fault reset
     o.err_code->set(0);
     o.err_reg->set(0);
     emcy(0x0000, 0);
   }
-  if (t.first == 4 || t.second == 4 || t.first == 16)  // operation enabled: CSP starts at the target
-    motion.start_interpolation(static_cast<std::int32_t>(o.target_pos->u32()));
+  after_transition(from);
+  // Halt (bit 8) in Operation enabled: stop by the halt option; cleared: follow the target again.
+  const bool halt = (c & cw::halt) != 0;
+  if (power.state() == Cia402State::OperationEnabled && halt != halted) {
+    halted = halt;
+    if (halt) motion.start_stop(deceleration(o.halt_option->s32()));
+    else motion.start_interpolation(static_cast<std::int32_t>(o.target_pos->u32()));
+  }
+}
+
+double SimDrive::Impl::deceleration(std::int32_t ramp) const noexcept {
+  const double per_count = motion.rad_per_count();
+  if (ramp == 1) return o.profile_decel->u32() * per_count;
+  if (ramp == 2) return o.qs_decel->u32() * per_count;
+  return 0;  // 3, 4: at the torque (current, voltage) limit
+}
+
+void SimDrive::Impl::power_off() noexcept {
+  // At standstill the drive holds the motor until the brake holds it;
+  // otherwise it lets go at once and the brake closes on a turning motor.
+  const bool at_rest = std::fabs(motion.velocity()) < prm.standstill_velocity;
+  if (stage == Stage::On && at_rest && brake.present()) {
+    if (!motion.stopping()) motion.start_stop(0);  // hold here (a stop that ended holds already)
+    stage = Stage::HoldForBrake;
+  } else if (stage != Stage::HoldForBrake) {
+    stage = Stage::Off;
+  }
+  brake.engage();
+  if (brake.holding()) stage = Stage::Off;
+}
+
+void SimDrive::Impl::after_transition(Cia402State from) noexcept {
+  using S = Cia402State;
+  const S to = power.state();
+  if (to == from) return;
+  switch (to) {
+    case S::OperationEnabled:
+      stage = Stage::On;
+      brake.release();
+      halted = false;
+      motion.start_interpolation(static_cast<std::int32_t>(o.target_pos->u32()));
+      return;
+    case S::QuickStopActive: {
+      const std::int32_t option = o.qs_option->s32();
+      if (option == 0) {  // disable drive function: let the motor go
+        power.quick_stop_done();
+        stage = Stage::Off;
+        brake.engage();
+        return;
+      }
+      motion.start_stop(deceleration(option > 4 ? option - 4 : option));
+      return;
+    }
+    case S::FaultReactionActive: {
+      const std::int32_t option = o.fault_option->s32();
+      if (stage != Stage::On || option == 0) {  // nothing to stop, or coast
+        power.reaction_done();
+        if (stage == Stage::On) stage = Stage::Off;
+        brake.engage();
+        return;
+      }
+      motion.start_stop(deceleration(option));
+      return;
+    }
+    default:  // switch on disabled, ready to switch on, switched on, fault: no torque
+      if (from == S::OperationEnabled || from == S::QuickStopActive || from == S::FaultReactionActive) power_off();
+      return;
+  }
 }
 
 std::uint16_t SimDrive::Impl::statusword() const noexcept {
@@ -83,6 +154,8 @@ void SimDrive::Impl::reset(bool communication_only, Nanos t) noexcept {
   if (!communication_only) {
     power.power_on();
     fault_present = false;
+    stage = Stage::Off;
+    brake.hold_now();
   }
   pdo.reset();
   sdo.reset();
@@ -157,22 +230,30 @@ void SimDrive::Impl::tick(Nanos t) noexcept {
     enter_fault(0x8130);
   }
   late.release(t, [this](const Frame& f) { send(f); });
-  // Braking states end once the motor stands still.
-  if (std::fabs(motion.velocity()) < 1e-2) {
+  // A fault reaction ends, and a quick stop with option 1-4 ends, at standstill.
+  const Cia402State s = power.state();
+  if ((s == Cia402State::FaultReactionActive || (s == Cia402State::QuickStopActive && o.qs_option->s32() < 5)) &&
+      motion.stopped()) {
     power.reaction_done();
-    const std::int32_t qs = o.qs_option->s32();
-    if (qs < 5 && qs != 0) power.quick_stop_done();
+    power.quick_stop_done();
+    after_transition(s);
   }
 }
 
 double SimDrive::Impl::torque(double dt) noexcept {
   using K = detail::MotorCommand::Kind;
+  brake.advance(dt);
+  if (stage == Stage::HoldForBrake && brake.holding()) stage = Stage::Off;
   detail::MotorCommand c;
   c.limit = o.max_tq->u32() * prm.rated_torque / 1000.0;
   const Cia402State s = power.state();
-  if (s == Cia402State::OperationEnabled) {
-    if (power.last_controlword() & cw::halt) {
-      c.kind = K::Brake;
+  if (stage == Stage::HoldForBrake) {
+    c.kind = K::Stop;
+  } else if (stage == Stage::Off) {
+    c.kind = K::Off;
+  } else if (s == Cia402State::OperationEnabled) {
+    if (halted) {
+      c.kind = K::Stop;
     } else if (mode() == mode_csp) {
       c.kind = K::Position;
       c.period = period();
@@ -182,7 +263,7 @@ double SimDrive::Impl::torque(double dt) noexcept {
       c.torque = static_cast<std::int16_t>(o.target_tq->u32()) * prm.rated_torque / 1000.0;
     }
   } else if (s == Cia402State::QuickStopActive || s == Cia402State::FaultReactionActive) {
-    c.kind = K::Brake;
+    c.kind = K::Stop;
   }
   return motion.torque(dt, c);
 }
@@ -217,7 +298,10 @@ void SimDrive::step_motor(double dt, double load) noexcept {
   if (!(dt > 0)) return;
   const int n = std::max(1, static_cast<int>(std::ceil(dt / 50e-6)));
   const double h = dt / n;
-  for (int i = 0; i < n; ++i) p_->motion.integrate(p_->torque(h), load, h, p_->prm);
+  for (int i = 0; i < n; ++i) {
+    const double tau = p_->torque(h);
+    p_->motion.integrate(tau, load, h, p_->brake.holding(), p_->prm);
+  }
 }
 
 std::uint8_t SimDrive::node() const noexcept { return p_->prm.node; }
@@ -228,6 +312,7 @@ std::int8_t SimDrive::mode() const noexcept { return p_->mode(); }
 double SimDrive::angle() const noexcept { return p_->motion.angle(); }
 double SimDrive::velocity() const noexcept { return p_->motion.velocity(); }
 double SimDrive::applied_torque() const noexcept { return p_->motion.applied(); }
+bool SimDrive::brake_engaged() const noexcept { return p_->brake.holding(); }
 std::int32_t SimDrive::position_counts() const noexcept { return AxisScaling::saturate(p_->motion.counts()); }
 const SyncRecord& SimDrive::last_sync() const noexcept { return p_->sync_rec; }
 std::uint32_t SimDrive::emcy_sent() const noexcept { return p_->emcy_count; }

@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "delayed_frames.hpp"
+#include "holding_brake.hpp"
 #include "lindelta/sim/drive.hpp"
 #include "motion.hpp"
 #include "nmt_slave.hpp"
@@ -44,13 +45,19 @@ struct SimDrive::Impl final : detail::ObjectAccess, detail::PdoSink {
   // The drive's own objects, found once (entries never move after set-up).
   struct Hot {
     detail::Entry *cw, *sw, *mode_op, *mode_disp, *pos, *vel, *tq, *target_pos, *target_tq, *tq_off, *max_tq,
-        *err_code, *err_reg, *hb_time, *ip_value, *ip_index, *fe_window, *qs_option, *hb_consumer;
+        *err_code, *err_reg, *hb_time, *ip_value, *ip_index, *fe_window, *qs_option, *hb_consumer, *halt_option,
+        *fault_option, *profile_decel, *qs_decel;
   } o{};
   detail::NmtSlave nmt;
   detail::PowerState power;
   detail::SdoServer sdo;
   detail::PdoEngine pdo;
   detail::Motion motion;
+  detail::HoldingBrake brake;
+  // The power stage: off, driving the motor, or holding it (at standstill,
+  // after a disable) until the brake has closed.
+  enum class Stage : std::uint8_t { Off, On, HoldForBrake } stage = Stage::Off;
+  bool halted = false;  // Operation enabled with Halt (bit 8): stopping or stopped
   detail::DelayedFrames late;
   InjectedFaults inj;
   bool fault_present = false;  // a persistent fault: a reset cannot clear it yet
@@ -75,6 +82,10 @@ struct SimDrive::Impl final : detail::ObjectAccess, detail::PdoSink {
   void emcy(std::uint16_t code, std::uint8_t reg) noexcept;
   void enter_fault(std::uint16_t code) noexcept;
   void controlword(std::uint16_t c) noexcept;
+  // What a change of CiA 402 state does to the power stage and the motor.
+  void after_transition(canopen::Cia402State from) noexcept;
+  void power_off() noexcept;
+  double deceleration(std::int32_t ramp) const noexcept;  // [rad/s²] of ramp code 1-4 (0 = torque limit)
   std::uint16_t statusword() const noexcept;
   void reset(bool communication_only, can::Nanos t) noexcept;
   void handle(const can::Frame& f, can::Nanos t) noexcept;

@@ -1,6 +1,7 @@
 // The simulated drive's object dictionary: which objects it has (with a
 // typical drive's factory PDO mapping), the rules a write must pass beyond
 // the generic ones, and what a write sets off.
+#include <algorithm>
 #include <cmath>
 
 #include "drive_impl.hpp"
@@ -73,7 +74,14 @@ void SimDrive::Impl::build_objects() {
   od.add(od::error_code, 0, 2, Ro, 0, true);
   od.add(od::controlword, 0, 2, Rw, 0, true);
   od.add(od::statusword, 0, 2, Ro, 0, true);
+  const auto to_counts = [&](double rad) {
+    return static_cast<std::uint32_t>(std::clamp(std::lround(rad / motion.rad_per_count()), 1L, 0xFFFFFFFFL));
+  };
   od.add(od::quick_stop_option, 0, 2, Rw, static_cast<std::uint16_t>(prm.quick_stop_option));
+  od.add(od::halt_option, 0, 2, Rw, static_cast<std::uint16_t>(prm.halt_option));
+  od.add(od::fault_reaction_option, 0, 2, Rw, static_cast<std::uint16_t>(prm.fault_reaction_option));
+  od.add(od::profile_deceleration, 0, 4, Rw, to_counts(prm.profile_deceleration), true);
+  od.add(od::quick_stop_deceleration, 0, 4, Rw, to_counts(prm.quick_stop_deceleration), true);
   od.add(od::modes_of_operation, 0, 1, Rw, 0, true);
   od.add(od::modes_display, 0, 1, Ro, 0, true);
   od.add(od::position_actual, 0, 4, Ro, 0, true);
@@ -97,7 +105,8 @@ void SimDrive::Impl::build_objects() {
        at(od::torque_offset, 0),       at(od::max_torque, 0),       at(od::error_code, 0),
        at(od::error_register, 0),      at(od::producer_heartbeat, 0), at(od::interpolation_period, 1),
        at(od::interpolation_period, 2), at(od::following_error_window, 0), at(od::quick_stop_option, 0),
-       at(od::consumer_heartbeat, 1)};
+       at(od::consumer_heartbeat, 1),  at(od::halt_option, 0),      at(od::fault_reaction_option, 0),
+       at(od::profile_deceleration, 0), at(od::quick_stop_deceleration, 0)};
 }
 
 double SimDrive::Impl::period() const noexcept {
@@ -129,6 +138,24 @@ std::uint32_t SimDrive::Impl::may_download(std::uint16_t index, std::uint8_t sub
   return e->access == Access::Rw ? 0 : ac::read_only;
 }
 
+// CiA 402 value ranges of the objects whose codes the drive acts on.
+static std::uint32_t check_range(std::uint16_t index, std::uint32_t v) noexcept {
+  const auto code = static_cast<std::int16_t>(v);
+  switch (index) {
+    case od::quick_stop_option:
+      return code < 0 ? ac::value_too_low : code > 8 ? ac::value_too_high : 0;
+    case od::halt_option:
+      return code < 1 ? ac::value_too_low : code > 4 ? ac::value_too_high : 0;
+    case od::fault_reaction_option:
+      return code < 0 ? ac::value_too_low : code > 4 ? ac::value_too_high : 0;
+    case od::profile_deceleration:
+    case od::quick_stop_deceleration:
+      return v == 0 ? ac::value_too_low : 0;
+    default:
+      return 0;
+  }
+}
+
 std::uint32_t SimDrive::Impl::write_object(std::uint16_t index, std::uint8_t sub, const std::uint8_t* data,
                                            std::size_t n) noexcept {
   if (inj.abort_code && index == inj.abort_index && sub == inj.abort_sub) return inj.abort_code;
@@ -148,6 +175,7 @@ std::uint32_t SimDrive::Impl::write_object(std::uint16_t index, std::uint8_t sub
     if (!inj.mode_stuck) o.mode_disp->set(v);
     return 0;
   }
+  if (const std::uint32_t r = check_range(index, v)) return r;
   detail::ObjectDictionary::store(*e, data, n);
   if (index == od::controlword) controlword(static_cast<std::uint16_t>(v));
   if (index == od::producer_heartbeat) nmt.restart_heartbeat(now, v);

@@ -7,10 +7,18 @@
 namespace lindelta::sim::detail {
 
 Motion::Motion(const DriveParams& p) noexcept
-    : inertia_(p.inertia), rad_per_count_(2 * std::numbers::pi / p.counts_per_rev) {
+    : inertia_(p.inertia),
+      rad_per_count_(2 * std::numbers::pi / p.counts_per_rev),
+      still_velocity_(p.standstill_velocity),
+      still_time_(p.standstill_time),
+      still_for_(p.standstill_time) {  // at rest since before power-on
   const double wn = 2 * std::numbers::pi * p.bandwidth;
   kp_ = p.inertia * wn * wn;
   kd_ = 2 * p.damping * p.inertia * wn;
+  // The stop and hold loop (PID): J s³ + kd s² + kp s + ki = J (s + ωn)³.
+  hold_kp_ = 3 * p.inertia * wn * wn;
+  hold_kd_ = 3 * p.inertia * wn;
+  hold_ki_ = p.inertia * wn * wn * wn;
 }
 
 void Motion::set_feedback(double angle, double velocity, double measured_torque) noexcept {
@@ -22,6 +30,7 @@ void Motion::set_feedback(double angle, double velocity, double measured_torque)
 void Motion::start_interpolation(std::int32_t target) noexcept {
   prev_target_ = cur_target_ = target;
   t_sync_ = 0;
+  stopping_ = false;
 }
 
 void Motion::sync(std::int32_t target, bool enabled, double period) noexcept {
@@ -31,13 +40,44 @@ void Motion::sync(std::int32_t target, bool enabled, double period) noexcept {
   t_sync_ = 0;
 }
 
+void Motion::start_stop(double decel) noexcept {
+  stopping_ = true;
+  w_ref_ = std::fabs(velocity_) < still_velocity_ ? 0.0 : velocity_;  // at rest already: hold
+  th_ref_ = angle_;
+  decel_ = decel;
+  integral_ = applied_ - inertia_ * accel_;
+}
+
+bool Motion::stopped() const noexcept {
+  return stopping_ && w_ref_ == 0 && std::fabs(velocity_) < still_velocity_ && still_for_ >= still_time_;
+}
+
+double Motion::stop_torque(double dt, double limit) noexcept {
+  // The ramp never asks for more deceleration than the torque left beyond the
+  // load (the integral's estimate of it) can give: the reference stays one
+  // the motor can follow, and nothing winds up.
+  const double reserve = std::max(0.0, 0.9 * (limit - std::fabs(integral_)) / inertia_);
+  const double a = decel_ > 0 ? std::min(decel_, reserve) : reserve;
+  const double dw = a * dt;
+  const double w0 = w_ref_;
+  w_ref_ = std::fabs(w_ref_) <= dw ? 0.0 : w_ref_ - std::copysign(dw, w_ref_);
+  th_ref_ += 0.5 * (w0 + w_ref_) * dt;
+  const double e = th_ref_ - angle_;
+  // With the ramp's own deceleration fed forward (J α_ref), as a drive's
+  // profile generator does: the loop only corrects.
+  const double tau = hold_kp_ * e + hold_kd_ * (w_ref_ - velocity_) + integral_ + inertia_ * (w_ref_ - w0) / dt;
+  if (w_ref_ == 0 && std::fabs(tau) < limit) integral_ += hold_ki_ * e * dt;  // holding, not at the limit
+  return tau;
+}
+
 double Motion::torque(double dt, const MotorCommand& c) noexcept {
+  if (dt > 0) accel_ = (velocity_ - last_velocity_) / dt;
+  last_velocity_ = velocity_;
+  still_for_ = std::fabs(velocity_) < still_velocity_ ? still_for_ + dt : 0;
   double tau = 0;
   switch (c.kind) {
     case MotorCommand::Kind::Off: break;
-    case MotorCommand::Kind::Brake:
-      tau = -velocity_ * inertia_ / 0.005;  // stop with a 5 ms time constant, saturating at the limit
-      break;
+    case MotorCommand::Kind::Stop: tau = stop_torque(dt, c.limit); break;
     case MotorCommand::Kind::Torque: tau = c.torque; break;
     case MotorCommand::Kind::Position: {
       t_sync_ += dt;
@@ -55,11 +95,16 @@ double Motion::torque(double dt, const MotorCommand& c) noexcept {
   return applied_;
 }
 
-void Motion::integrate(double tau, double load, double h, const DriveParams& p) noexcept {
-  const double friction = p.coulomb * std::tanh(velocity_ / 0.05) + p.viscous * velocity_;
-  velocity_ += (tau - friction + load) / p.inertia * h;
-  angle_ += velocity_ * h;
+void Motion::integrate(double tau, double load, double h, bool held, const DriveParams& p) noexcept {
   measured_ = tau;
+  if (held) {  // the brake holds whatever the torque
+    velocity_ = 0;
+    return;
+  }
+  const double friction = p.coulomb * std::tanh(velocity_ / 0.05) + p.viscous * velocity_;
+  const double v0 = velocity_;
+  velocity_ += (tau - friction + load) / p.inertia * h;
+  angle_ += 0.5 * (v0 + velocity_) * h;  // exact for the torque held over h
 }
 
 }  // namespace lindelta::sim::detail

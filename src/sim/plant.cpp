@@ -94,10 +94,8 @@ Status RobotPlant::step(std::array<SimDrive*, 3> drives, double period) noexcept
     feedback(drives, tau_);
     for (int i = 0; i < 3; ++i) {
       tau_[i] = axes_[i].polarity * drives[i]->torque(h);
-      // The holding brake is released only while the drive controls the motor.
-      const canopen::Cia402State s = drives[i]->state();
-      braked_[i] = !(s == canopen::Cia402State::OperationEnabled || s == canopen::Cia402State::QuickStopActive ||
-                     s == canopen::Cia402State::FaultReactionActive);
+      // The drive's holding brake locks its slider.
+      braked_[i] = drives[i]->brake_engaged();
       if (braked_[i]) dd_[i] = 0.0;
     }
     // RK4 on (d, ḋ) with the drives' torque held over the substep.

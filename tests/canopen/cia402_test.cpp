@@ -194,6 +194,7 @@ TEST(Cia402, EnablesASimulatedDriveInThreeSteps) {
   EXPECT_TRUE(d.statusword() & sw::following);
   ASSERT_EQ(d.write(0x6040, 0, next_controlword(d.state(), Cia402Goal::QuickStop)), 0u);
   EXPECT_EQ(d.state(), Cia402State::QuickStopActive);
-  d.tick(hub.now());  // the motor stands still: quick stop ends in switch on disabled (option 2)
+  d.step_motor(0.02);  // the drive sees the motor stand still ...
+  d.tick(hub.now());   // ... so the quick stop ends in switch on disabled (option 2)
   EXPECT_EQ(d.state(), Cia402State::SwitchOnDisabled);
 }

@@ -218,3 +218,54 @@ TEST(SimDrive, EnableOperationFromReadyToSwitchOnTakesThreeAndFour) {
   EXPECT_EQ(b.d.state(), Cia402State::OperationEnabled);
   EXPECT_EQ(decode_state(b.d.statusword()), Cia402State::OperationEnabled);
 }
+
+// A stop on the drive's own motor under a constant load (gravity-like): the
+// ramp on 0x6085, then Switch on disabled with the brake holding: the
+// position stays put, SYNC after SYNC (no drift in Switch on disabled).
+TEST(SimDrive, StoppedMotorIsHeldByItsBrake) {
+  Bench b;
+  b.setup(mode_cst);
+  const double load = -0.4;  // [N·m]
+  auto step = [&] {
+    b.m.send(can::make_frame(0x080, 0));
+    b.d.process(b.hub.now());
+    b.d.step_motor(1e-3, load);
+    b.hub.advance(1ms);
+  };
+  ASSERT_EQ(b.d.write(0x6071, 0, 600), 0u);  // 0.76 N·m
+  for (int k = 0; k < 50; ++k) step();
+  ASSERT_GT(b.d.velocity(), 50.0);
+  const double w0 = b.d.velocity();
+  std::uint32_t decel = 0;
+  ASSERT_EQ(b.d.read(0x6085, 0, decel), 0u);
+  const double a = decel * 2 * std::numbers::pi / 131072;  // [rad/s²]
+  ASSERT_EQ(b.d.write(0x6040, 0, cw::quick_stop), 0u);
+  int k = 0;
+  for (; k < 500 && b.d.state() == Cia402State::QuickStopActive; ++k) step();
+  EXPECT_EQ(b.d.state(), Cia402State::SwitchOnDisabled);
+  // The 0x6085 ramp, the hold settling, then 10 ms at standstill.
+  EXPECT_GT(k * 1e-3, w0 / a + 0.01);
+  EXPECT_LT(k * 1e-3, w0 / a + 0.05);
+  EXPECT_TRUE(b.d.brake_engaged());
+  const std::int32_t held = b.d.position_counts();
+  for (int j = 0; j < 200; ++j) step();
+  EXPECT_EQ(b.d.position_counts(), held);
+  EXPECT_EQ(b.d.applied_torque(), 0.0);
+}
+
+// CiA 402 value ranges (issue 14 item 8): option codes and decelerations.
+TEST(SimDrive, StopObjectsAreRangeChecked) {
+  Bench b;
+  EXPECT_EQ(b.d.write(0x605A, 0, 9), ac::value_too_high);
+  EXPECT_EQ(b.d.write(0x605A, 0, static_cast<std::uint16_t>(-1)), ac::value_too_low);
+  EXPECT_EQ(b.d.write(0x605A, 0, 6), 0u);
+  EXPECT_EQ(b.d.write(0x605D, 0, 0), ac::value_too_low);
+  EXPECT_EQ(b.d.write(0x605D, 0, 5), ac::value_too_high);
+  EXPECT_EQ(b.d.write(0x605E, 0, 5), ac::value_too_high);
+  EXPECT_EQ(b.d.write(0x605E, 0, 0), 0u);
+  EXPECT_EQ(b.d.write(0x6085, 0, 0), ac::value_too_low);
+  EXPECT_EQ(b.d.write(0x6085, 0, 1000000), 0u);
+  std::uint32_t v = 0;
+  ASSERT_EQ(b.d.read(0x605A, 0, v), 0u);
+  EXPECT_EQ(v, 6u);
+}

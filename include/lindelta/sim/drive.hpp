@@ -1,8 +1,8 @@
 // A simulated CiA 402 servo drive on any can::Bus: an object dictionary with
 // the objects lindelta's master uses (0x1000, 0x1001, 0x1006, 0x1008, 0x1016, 0x1017,
 // 0x1018, 0x1400-0x1403, 0x1600-0x1603, 0x1800-0x1803, 0x1A00-0x1A03, 0x603F,
-// 0x6040/41, 0x6060/61, 0x6064, 0x6065, 0x606C, 0x6071, 0x6072, 0x6076, 0x6077,
-// 0x607A, 0x60B2, 0x60C2, 0x6502), an SDO server (expedited and segmented),
+// 0x6040/41, 0x605A, 0x605D, 0x605E, 0x6060/61, 0x6064, 0x6065, 0x606C, 0x6071,
+// 0x6072, 0x6076, 0x6077, 0x607A, 0x6084, 0x6085, 0x60B2, 0x60C2, 0x6502), an SDO server (expedited and segmented),
 // NMT with boot-up, heartbeat producer and consumer (a silent master faults
 // it with EMCY 0x8130), EMCY on fault, PDOs as the master maps
 // them (RPDO latched at SYNC, synchronous TPDO sent at SYNC) and the power
@@ -10,15 +10,16 @@
 //
 // Mechanics: torque(dt) is the torque the drive applies now (CSP: its own
 // position loop on the target interpolated over 0x60C2, plus torque offset
-// 0x60B2; CST: target torque 0x6071; quick stop / fault reaction: braking;
-// otherwise 0), clamped to 0x6072. A plant couples it by calling torque(dt) and
+// 0x60B2; CST: target torque 0x6071; quick stop, halt, fault reaction: a ramp
+// to standstill, then holding position; otherwise 0), clamped to 0x6072. A
+// holding brake holds the motor whenever the drive does not drive it. A plant couples it by calling torque(dt) and
 // set_feedback(angle, velocity, torque) in motor units (rad, rad/s, N·m); for a
 // slider d on a pulley r with the master's AxisConfig: angle = polarity·(d −
 // home_offset)/r, velocity = polarity·ḋ/r, and the drive's torque acts on the
 // slider's motor axis as polarity·torque(dt). Call torque(dt) once per plant
 // step (it advances the drive's interpolation by dt). The CSP gains assume the
 // motor sees DriveParams::inertia. step_motor(dt) uses a built-in
-// single-inertia motor instead.
+// single-inertia motor instead. A plant locks the motor while brake_engaged().
 //
 // Everything after construction is noexcept and allocation-free.
 #pragma once
@@ -44,7 +45,21 @@ struct DriveParams {
   std::uint32_t supported_modes = 0x000003A5;  // PP, PV, HM, CSP, CSV, CST (0x6502)
   can::Nanos boot_delay = std::chrono::milliseconds(20);  // NMT reset -> boot-up
   std::uint32_t following_error_window = 20000;  // [counts] 0x6065
-  std::int16_t quick_stop_option = 2;  // 0x605A: 2 = stop, then switch on disabled
+  // Stopping (CiA 402 0x605A / 0x605D / 0x605E, decelerations 0x6084 / 0x6085
+  // on the motor shaft, stored in counts/s²): a ramp to zero speed, then the
+  // position held against the load; 0 = coast (the motor is let go).
+  std::int16_t quick_stop_option = 2;      // 0x605A: 1-4 stop, then switch on disabled; 5-8 stop and stay
+  std::int16_t halt_option = 1;            // 0x605D: 1 slow-down ramp, 2 quick-stop ramp, 3-4 torque limit
+  std::int16_t fault_reaction_option = 2;  // 0x605E: 0 coast, 1 slow-down ramp, 2 quick-stop ramp, 3-4 torque limit
+  double quick_stop_deceleration = 10000;  // [rad/s²] 0x6085 (more than the torque allows: at the torque limit)
+  double profile_deceleration = 5000;      // [rad/s²] 0x6084, the slow-down ramp
+  double standstill_velocity = 0.01;       // [rad/s] a stop is complete below this ...
+  double standstill_time = 0.01;           // [s] ... for this long
+  // Holding brake: closes when the drive stops driving the motor. Disabled at
+  // standstill, the drive holds the position until the brake holds; disabled
+  // while moving (or by a coast option), the motor runs free until then.
+  bool holding_brake = true;
+  double brake_engage_delay = 0;           // [s]
   // Factory PDO mapping: 0 = a typical drive's (RPDO1 controlword, TPDO1 statusword, ...);
   // 8 or 10 = RPDO1/TPDO1 already hold lindelta's CSP or CST mapping (with set_mapping_read_only).
   int fixed_mapping = 0;
@@ -92,6 +107,7 @@ class SimDrive {
   double angle() const noexcept;
   double velocity() const noexcept;
   double applied_torque() const noexcept;         // last torque(dt)
+  bool brake_engaged() const noexcept;            // the holding brake holds the motor (a plant locks it)
   std::int32_t position_counts() const noexcept;
   const SyncRecord& last_sync() const noexcept;
   std::uint32_t emcy_sent() const noexcept;

@@ -2,8 +2,8 @@
 // driven by three simulated drives' torques and integrated (RK4, torque held over
 // each substep) at a finer step than the control cycle. Its parameters may differ
 // from the controller's model (PlantConfig: mass mismatch, friction, torque-sensor
-// noise), so that "measured" is not simply "theoretical". A motor's holding
-// brake is on (the slider locked) unless its drive is enabled or stopping.
+// noise), so that "measured" is not simply "theoretical". A slider is locked
+// while its drive's holding brake holds (SimDrive::brake_engaged()).
 // Everything after construction is noexcept and allocation-free.
 #pragma once
 #include <array>
