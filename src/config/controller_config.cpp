@@ -1,6 +1,14 @@
 #include "lindelta/config/controller_config.hpp"
 
+#include <algorithm>
+
 namespace lindelta {
+
+Vec3 torque_limit(const ControllerConfig& c) noexcept {
+  Vec3 t;
+  for (int i = 0; i < 3; ++i) t[i] = std::min(c.axis[i].max_torque, c.limits.max_torque);
+  return t;
+}
 
 canopen::MasterConfig master_config(const ControllerConfig& c) {
   canopen::MasterConfig m;

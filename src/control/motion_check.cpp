@@ -75,6 +75,14 @@ std::optional<MotionViolation> check_range(const Robot& robot, const Trajectory&
 
 }  // namespace
 
+ScalingLimits scaling_limits(const MotionLimits& limits, const Vec3& tau_max) noexcept {
+  ScalingLimits s;
+  s.torque = tau_max;
+  s.slider_velocity = limits.max_velocity;
+  s.slider_acceleration = limits.max_acceleration;
+  return s;
+}
+
 std::optional<MotionViolation> check_motion(const Robot& robot, const Trajectory& motion, double rate,
                                             const MotionLimits& limits, const Vec3& tau_max) {
   return check_range(robot, motion, rate, limits, tau_max, 0.0, motion.duration(), true);

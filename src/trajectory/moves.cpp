@@ -83,7 +83,6 @@ MovePlan plan_moves(const Robot& robot_in, const Vec3& start, const std::vector<
   if (!start.allFinite()) throw MoveError(0, start, "start pose is not finite");
   Robot robot = robot_in;
   if (payload) robot.m_load = *payload;
-  const ScalingLimits planned = inside(L, opt.margin);
 
   MovePlan plan;
   plan.moves_ = moves;
@@ -110,58 +109,79 @@ MovePlan plan_moves(const Robot& robot_in, const Vec3& start, const std::vector<
       throw MoveError(run.move.front() + 1, run.points.back(), fmt::format("{}: {}", name(run.move.front()), e.what()));
     }
     const auto move_of = [&](double s) { return run.move[static_cast<std::size_t>(path->leg(s))]; };
-    ScalingProblem pb;
-    try {
-      pb = torque_problem(robot, *path, planned, default_grid(*path));
-    } catch (const PathError& e) {
-      const int k = move_of(e.s);
-      throw MoveError(k + 1, e.point, fmt::format("{}: {}", name(k), e.what()));
-    }
     MovePlan::Segment seg;
     seg.t0 = t;
     seg.first = run.move.front();
     seg.last = run.move.back();
+    // Plan inside the limits by `margin`; if a sample of the exact model still
+    // exceeds one (between grid points, where the path bends fastest), plan
+    // again that much further inside.
+    double margin = opt.margin;
+    std::shared_ptr<const TimeScaledPath> motion;
     SpeedProfile prof;
-    try {
-      prof = solve_time_optimal(pb);
-      if (opt.profile == Profile::JerkLimited) {
-        double a_max = 0;
-        for (double a : prof.a) a_max = std::max(a_max, std::abs(a));
-        JerkLimitedChoice jl = choose_jerk_limited(pb, *path, opt.jerk, 1.2 * a_max, 1.0);
-        prof = std::move(jl.profile);
-        seg.jerk_limits = std::move(jl.limits);
+    for (int attempt = 0;; ++attempt) {
+      ScalingProblem pb;
+      try {
+        pb = torque_problem(robot, *path, inside(L, margin), default_grid(*path));
+      } catch (const PathError& e) {
+        const int k = move_of(e.s);
+        throw MoveError(k + 1, e.point, fmt::format("{}: {}", name(k), e.what()));
       }
-    } catch (const InfeasibleError& e) {
-      const int k = move_of(e.s);
-      const PathPoint pp = path->eval(e.s);
-      throw MoveError(k + 1, pp.p, fmt::format("{}: at ({:.4f}, {:.4f}, {:.4f}) m: {}", name(k), pp.p.x(), pp.p.y(),
-                                               pp.p.z(), e.what()));
-    }
-    auto motion = std::make_shared<const TimeScaledPath>(path, prof, robot.m_load, "moves");
-    // Every sample against the exact model and the limits themselves.
-    Data data;
-    TorqueSample s;
-    const long n = static_cast<long>(std::ceil(motion->duration() * opt.check_rate));
-    for (long q = 0; q <= n; ++q) {
-      const double tq = std::min(motion->duration(), q / opt.check_rate);
-      const Status st = evaluate(robot, data, motion->sample(tq), s);
-      const int k = move_of(prof.at(tq).s);
-      const Vec3& p = s.ref.p;
-      const std::string head = fmt::format("{}: at ({:.4f}, {:.4f}, {:.4f}) m", name(k), p.x(), p.y(), p.z());
-      if (st != Status::Ok)
-        throw MoveError(k + 1, p, fmt::format("{}: {}{}", head, to_string(st),
-                                              data.chain >= 0 ? fmt::format(" (chain {})", data.chain + 1) : ""));
-      for (int i = 0; i < 3; ++i) {
-        if (std::abs(s.tau[i]) > L.torque[i])
-          throw MoveError(k + 1, p, fmt::format("{}: motor {} torque {:.4f} N·m > limit {} N·m", head, i + 1,
-                                                std::abs(s.tau[i]), L.torque[i]));
-        if (std::abs(s.d_dot[i]) > L.slider_velocity)
-          throw MoveError(k + 1, p, fmt::format("{}: slider {} speed {:.4f} m/s > limit {} m/s", head, i + 1,
-                                                std::abs(s.d_dot[i]), L.slider_velocity));
-        if (std::abs(s.d_ddot[i]) > L.slider_acceleration)
-          throw MoveError(k + 1, p, fmt::format("{}: slider {} acceleration {:.3f} m/s² > limit {} m/s²", head, i + 1,
-                                                std::abs(s.d_ddot[i]), L.slider_acceleration));
+      try {
+        prof = solve_time_optimal(pb);
+        if (opt.profile == Profile::JerkLimited) {
+          double a_max = 0;
+          for (double a : prof.a) a_max = std::max(a_max, std::abs(a));
+          JerkLimitedChoice jl = choose_jerk_limited(pb, *path, opt.jerk, 1.2 * a_max, 1.0);
+          prof = std::move(jl.profile);
+          seg.jerk_limits = std::move(jl.limits);
+        }
+      } catch (const InfeasibleError& e) {
+        const int k = move_of(e.s);
+        const PathPoint pp = path->eval(e.s);
+        throw MoveError(k + 1, pp.p, fmt::format("{}: at ({:.4f}, {:.4f}, {:.4f}) m: {}", name(k), pp.p.x(), pp.p.y(),
+                                                 pp.p.z(), e.what()));
       }
+      motion = std::make_shared<const TimeScaledPath>(path, prof, robot.m_load, "moves");
+      // Every sample the run will take (t = q / check_rate of the whole plan)
+      // against the exact model and the limits themselves.
+      Data data;
+      TorqueSample smp;
+      double worst = 0;
+      std::string violation;
+      int violation_move = 0;
+      Vec3 violation_point = Vec3::Zero();
+      const long q0 = static_cast<long>(std::ceil(t * opt.check_rate - 1e-9));
+      const long q1 = static_cast<long>(std::floor((t + motion->duration()) * opt.check_rate + 1e-9));
+      for (long q = q0; q <= q1; ++q) {
+        const double tq = std::clamp(q / opt.check_rate - t, 0.0, motion->duration());
+        const Status st = evaluate(robot, data, motion->sample(tq), smp);
+        const int k = move_of(prof.at(tq).s);
+        const Vec3& p = smp.ref.p;
+        const std::string head = fmt::format("{}: at ({:.4f}, {:.4f}, {:.4f}) m", name(k), p.x(), p.y(), p.z());
+        if (st != Status::Ok)
+          throw MoveError(k + 1, p, fmt::format("{}: {}{}", head, to_string(st),
+                                                data.chain >= 0 ? fmt::format(" (chain {})", data.chain + 1) : ""));
+        for (int i = 0; i < 3; ++i) {
+          const double r[3] = {std::abs(smp.tau[i]) / L.torque[i], std::abs(smp.d_dot[i]) / L.slider_velocity,
+                               std::abs(smp.d_ddot[i]) / L.slider_acceleration};
+          for (int c = 0; c < 3; ++c) {
+            if (r[c] <= worst) continue;
+            worst = r[c];
+            violation_move = k;
+            violation_point = p;
+            violation = c == 0   ? fmt::format("{}: motor {} torque {:.4f} N·m > limit {} N·m", head, i + 1,
+                                                  std::abs(smp.tau[i]), L.torque[i])
+                        : c == 1 ? fmt::format("{}: slider {} speed {:.4f} m/s > limit {} m/s", head, i + 1,
+                                                  std::abs(smp.d_dot[i]), L.slider_velocity)
+                                 : fmt::format("{}: slider {} acceleration {:.3f} m/s² > limit {} m/s²", head, i + 1,
+                                                  std::abs(smp.d_ddot[i]), L.slider_acceleration);
+          }
+        }
+      }
+      if (worst <= 1.0) break;
+      if (attempt == 3) throw MoveError(violation_move + 1, violation_point, violation);
+      margin = std::min(0.45, margin + (worst - 1.0) + 0.002);
     }
     // Each move's span: its legs end where the path's next leg begins.
     const std::vector<double> breaks = path->breaks();

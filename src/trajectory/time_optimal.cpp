@@ -92,7 +92,7 @@ std::vector<double> default_grid(const BlendedPath& path) {
   std::vector<double> g;
   for (std::size_t i = 0; i < b.size(); ++i) {
     const double s0 = b[i], s1 = i + 1 < b.size() ? b[i + 1] : path.length();
-    const int n = std::max(8, static_cast<int>(std::ceil((s1 - s0) / (blend[i] ? 0.5e-3 : 2e-3))));
+    const int n = std::max(8, static_cast<int>(std::ceil((s1 - s0) / (blend[i] ? 0.25e-3 : 2e-3))));
     for (int k = 0; k < n; ++k) g.push_back(s0 + (s1 - s0) * k / n);
   }
   g.push_back(path.length());

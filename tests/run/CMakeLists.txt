@@ -8,4 +8,9 @@ if(NOT LINDELTA_SANITIZE)
     LIBS lindelta_test_sim_cycle lindelta_count_allocations
     LABELS nosan)
   target_compile_definitions(test_run_alloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+  lindelta_add_test(test_stream_alloc
+    SOURCES test_stream_alloc.cpp
+    LIBS lindelta::run lindelta_count_allocations
+    LABELS nosan)
+  target_compile_definitions(test_stream_alloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 endif()

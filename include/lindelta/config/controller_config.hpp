@@ -8,6 +8,7 @@
 #include "lindelta/canopen/master_config.hpp"
 #include "lindelta/control/gains.hpp"
 #include "lindelta/control/limits.hpp"
+#include "lindelta/model/types.hpp"
 #include "lindelta/sim/plant_config.hpp"
 
 namespace lindelta {
@@ -25,6 +26,10 @@ struct ControllerConfig {
   canopen::BusConfig bus;
   sim::PlantConfig sim;
 };
+
+// The torque any commanded motion may ask of motor i: min(axis max_torque,
+// limits.max_torque) (what the cycle clamps to, and what plans keep).
+Vec3 torque_limit(const ControllerConfig& c) noexcept;
 
 // The master's part: mode, rate, bus and the three axes.
 canopen::MasterConfig master_config(const ControllerConfig& c);

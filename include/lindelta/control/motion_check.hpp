@@ -11,6 +11,7 @@
 
 #include "lindelta/control/limits.hpp"
 #include "lindelta/trajectory/motion.hpp"
+#include "lindelta/trajectory/time_optimal.hpp"
 #include "lindelta/model/robot.hpp"
 
 namespace lindelta {
@@ -28,6 +29,10 @@ class MotionError : public std::runtime_error {
   explicit MotionError(const MotionViolation& v) : std::runtime_error(v.message()), violation(v) {}
   MotionViolation violation;
 };
+
+// The limits a time scaling (plan_moves) keeps: torque per motor `tau_max`,
+// the slider speed and acceleration of `limits`.
+ScalingLimits scaling_limits(const MotionLimits& limits, const Vec3& tau_max) noexcept;
 
 // Samples t = k / rate over [0, duration()] (a Motion, or any trajectory the
 // cycle is to follow) and returns the first violation of reachability, rail

@@ -63,7 +63,7 @@ class InfeasibleError : public std::runtime_error {
   int row;  // the row of the problem at fault, -1 if unknown
 };
 
-// The grid a path is scaled on by default: 2 mm along the lines, 0.5 mm in
+// The grid a path is scaled on by default: 2 mm along the lines, 0.25 mm in
 // the blends (where P'' and with it the constraints change fastest), at least
 // 8 intervals per piece.
 std::vector<double> default_grid(const BlendedPath& path);
