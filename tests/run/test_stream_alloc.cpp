@@ -9,7 +9,7 @@
 #include <chrono>
 #include <thread>
 
-#include "../support/count_allocations.hpp"
+#include "support/count_allocations.hpp"
 #include "lindelta/config/load.hpp"
 #include "lindelta/control/motion_check.hpp"
 #include "lindelta/model/kinematics.hpp"
