@@ -15,6 +15,7 @@ option(LINDELTA_BUILD_APPS "Build lindelta_ctrl and helper programs" ${PROJECT_I
 option(LINDELTA_BUILD_EXAMPLES "Build the programs in examples/" ${PROJECT_IS_TOP_LEVEL})
 option(LINDELTA_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(LINDELTA_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(LINDELTA_WERROR "Warnings are errors (CI: tools/test.sh turns it on)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
@@ -22,7 +23,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # installed or exported, so consumers of the package do not inherit them.
 add_library(lindelta_warnings INTERFACE)
 target_compile_options(lindelta_warnings INTERFACE
-  $<BUILD_INTERFACE:-Wall -Wextra -Wpedantic>)
+  $<BUILD_INTERFACE:-Wall -Wextra -Wpedantic>
+  $<$<BOOL:${LINDELTA_WERROR}>:$<BUILD_INTERFACE:-Werror>>)
 if(LINDELTA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

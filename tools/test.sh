@@ -2,49 +2,70 @@
 # The whole test suite: set-up, build, unit + integration tests, the vcan tests
 # on a real kernel CAN bus (natively or in a qemu guest), an ASan+UBSan run and
 # the fuzz targets. Exit status is non-zero if any stage fails.
+#
+# Nothing here can pass by not running: Pinocchio (the oracle) and TOPP-RA
+# failing to install fail the suite, so does a vcan guest that cannot boot
+# (LINDELTA_VCAN_REQUIRE=1), a skipped test in any stage, and any compiler
+# warning (-DLINDELTA_WERROR=ON).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 "$root/tools/setup.sh"
 jobs=$(nproc)
 status=0
+export LINDELTA_VCAN_REQUIRE=1  # no vcan bus and no guest: a failure, not a skip
+export LINDELTA_NO_SKIP=1       # tests that could skip (e.g. the tmpfs mount) fail instead
+strict=(-DLINDELTA_WERROR=ON)
 
 stage() { echo; echo "=== $* ==="; }
 
+# Runs a test command, showing its output; fails if it fails or if any test
+# in it was skipped (ctest lists those as "(Skipped)").
+no_skips() {
+  local log rc=0
+  log=$(mktemp)
+  "$@" 2>&1 | tee "$log" || rc=1
+  if grep -q '(Skipped)' "$log"; then
+    echo "tools/test.sh: a skipped test is a failure here:"
+    grep '(Skipped)' "$log"
+    rc=1
+  fi
+  rm -f "$log"
+  return "$rc"
+}
+
 stage "build (Release)"
 # Pinocchio (pip, cached in build/pinocchio-venv) for the oracle test and the peer
-# benchmark; if it cannot be installed those tests report SKIPPED.
-pin_prefix=$(tools/pinocchio/setup.sh build) || pin_prefix=""
+# benchmark: required.
+pin_prefix=$(tools/pinocchio/setup.sh build) || { echo "tools/test.sh: Pinocchio could not be installed: the oracle test is required"; exit 1; }
 # Ruckig (pip, build/ruckig-venv) is part of the library; TOPP-RA (pip,
 # build/toppra-venv) is required by its comparison test, which fails without it.
 ruckig_prefix=$(tools/ruckig/setup.sh build)
-toppra_prefix=$(tools/toppra/setup.sh build) || toppra_prefix=""
+toppra_prefix=$(tools/toppra/setup.sh build) || { echo "tools/test.sh: TOPP-RA could not be installed: its comparison test is required"; exit 1; }
 motion_libs=(-DLINDELTA_RUCKIG_PREFIX="$ruckig_prefix" -DLINDELTA_TOPPRA_PREFIX="$toppra_prefix")
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DLINDELTA_PINOCCHIO_PREFIX="$pin_prefix" "${motion_libs[@]}" >/dev/null
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DLINDELTA_PINOCCHIO_PREFIX="$pin_prefix" "${motion_libs[@]}" "${strict[@]}" >/dev/null
 cmake --build build -j"$jobs"
 
 stage "tests (Release, host)"
-ctest --test-dir build -LE 'vcan|fuzz' --output-on-failure -j"$jobs" || status=1
+no_skips ctest --test-dir build -LE 'vcan|fuzz' --output-on-failure -j"$jobs" || status=1
 
-if [ -x tools/vcan/run-tests.sh ]; then
-  stage "tests on a kernel vcan bus"
-  tools/vcan/run-tests.sh build || status=1
-fi
+stage "tests on a kernel vcan bus"
+no_skips tools/vcan/run-tests.sh build || status=1
 
 stage "build (AddressSanitizer + UndefinedBehaviorSanitizer)"
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLINDELTA_SANITIZE=ON \
-  -DLINDELTA_BUILD_BENCH=OFF "${motion_libs[@]}" >/dev/null
+  -DLINDELTA_BUILD_BENCH=OFF "${motion_libs[@]}" "${strict[@]}" >/dev/null
 cmake --build build-asan -j"$jobs"
 stage "tests (ASan + UBSan)"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build-asan -LE 'vcan|fuzz|nosan' --output-on-failure -j"$jobs" || status=1
+  no_skips ctest --test-dir build-asan -LE 'vcan|fuzz|nosan' --output-on-failure -j"$jobs" || status=1
 
 stage "fuzz targets (libFuzzer, clang)"
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DLINDELTA_FUZZ=ON -DLINDELTA_BUILD_TESTS=OFF -DLINDELTA_BUILD_BENCH=OFF -DLINDELTA_BUILD_APPS=OFF \
   "${motion_libs[@]}" >/dev/null
 cmake --build build-fuzz -j"$jobs"
-ctest --test-dir build-fuzz -L fuzz --output-on-failure || status=1
+no_skips ctest --test-dir build-fuzz -L fuzz --output-on-failure --no-tests=error || status=1
 
 echo
 if [ "$status" -eq 0 ]; then echo "tools/test.sh: all stages passed"; else echo "tools/test.sh: FAILED"; fi

@@ -37,8 +37,10 @@ class TinyFs {
 
   bool mounted() const { return mounted_; }
   const std::string& why() const { return why_; }
-  // Only a non-root developer outside CI may skip.
-  static bool may_skip() { return ::geteuid() != 0 && std::getenv("CI") == nullptr; }
+  // Only a non-root developer outside CI (and outside tools/test.sh) may skip.
+  static bool may_skip() {
+    return ::geteuid() != 0 && std::getenv("CI") == nullptr && std::getenv("LINDELTA_NO_SKIP") == nullptr;
+  }
   const std::filesystem::path& path() const { return path_; }
   std::string file(const std::string& name) const { return (path_ / name).string(); }
 
