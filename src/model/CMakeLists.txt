@@ -1,3 +1,3 @@
 lindelta_add_layer(model
-  SOURCES robot.cpp kinematics.cpp dynamics.cpp regressor.cpp
+  SOURCES robot.cpp kinematics.cpp dynamics.cpp regressor.cpp stage.cpp
   DEPS Eigen3::Eigen)

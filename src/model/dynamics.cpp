@@ -1,28 +1,33 @@
 #include "lindelta/model/dynamics.hpp"
 
+#include <Eigen/Cholesky>
 #include <cmath>
 
 #include "lindelta/model/kinematics.hpp"
+#include "stage.hpp"
 
 namespace lindelta {
 namespace {
 
-// Slender-rod inertia about the link's centre of mass, base frame:
-// I_i = (m_l l_i²/12)(E3 − e_i e_iᵀ), applied without forming the matrix.
-struct RodInertia {
-  double k;  // m_l l²/12
-  const Vec3& e;
-  RodInertia(const Chain& ch, const Vec3& e_i) noexcept : k(ch.m_l * ch.l * ch.l / 12.0), e(e_i) {}
-  Vec3 operator*(const Vec3& x) const noexcept { return k * (x - e * e.dot(x)); }
-  Mat3 operator*(const Mat3& X) const noexcept { return k * (X - e * (e.transpose() * X)); }
+// Each link is a slender rod (a line mass m_l from F_i to B_i): its inertia
+// and weight do the same virtual work as end forces m_l(F̈/3 + B̈/6 − g/2) at
+// F_i and m_l(F̈/6 + B̈/3 − g/2) at B_i, exactly (docs/model.md §4.3). With
+// F̈_i = d̈_i s_i and B̈_i = ẍ, the robot's masses collapse into a few sums:
+struct Masses {
+  double platform;  // m_p + m_load
+  double eff;       // m_p + m_load + Σ m_l/3: ẍ's coefficient in Q
+  double weight;    // m_p + m_load + Σ m_l/2: g's coefficient in Q
+  Masses(const Robot& robot) noexcept : platform(robot.m_p + robot.m_load), eff(platform), weight(platform) {
+    for (const Chain& ch : robot.chain) {
+      eff += ch.m_l * (1.0 / 3);
+      weight += ch.m_l * 0.5;
+    }
+  }
 };
 
-double platform_mass(const Robot& robot) noexcept { return robot.m_p + robot.m_load; }
-
-Mat3 skew(const Vec3& v) noexcept {
-  Mat3 m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
+// Diagonal of M_d beyond the platform's share: slider, rod end, rotor (J_m/r²).
+double axis_inertia(const Chain& ch, const Drive& dr) noexcept {
+  return ch.m_s + ch.m_l * (1.0 / 3) + dr.J_m / (dr.r * dr.r);
 }
 
 }  // namespace
@@ -31,6 +36,10 @@ Vec3 friction_torque(const Robot& robot, const Vec3& d_dot) noexcept {
   Vec3 tau;
   for (int i = 0; i < 3; ++i) {
     const Drive& dr = robot.drive[i];
+    if (dr.F_c == 0.0 && dr.F_v == 0.0) {
+      tau[i] = 0.0;
+      continue;
+    }
     const double theta_dot = d_dot[i] / dr.r;
     // τ_f = F_c sign(θ̇) + F_v θ̇, sign smoothed over |θ̇| ≲ w_c.
     tau[i] = (dr.F_c != 0.0 ? dr.F_c * std::tanh(theta_dot / dr.w_c) : 0.0) + dr.F_v * theta_dot;
@@ -39,34 +48,31 @@ Vec3 friction_torque(const Robot& robot, const Vec3& d_dot) noexcept {
 }
 
 Status inverse_dynamics(const Robot& robot, Data& data, const Vec3& f_ext) noexcept {
+  stage::require(data, Stage::Acceleration, "inverse_dynamics");
   data.chain = -1;
   if (!f_ext.allFinite()) return Status::NonFinite;
   const Vec3& g = robot.g;
-  // Generalized force in platform coordinates (MODEL.md §3):
-  // Q = (m_p + m_load)(ẍ − g) − f_e + Σ [m_l J_viᵀ (a_ci − g) + J_ωiᵀ (I_i ω̇_i + ω_i × I_i ω_i)],
-  // with the link Jacobians applied as J_viᵀ x = (x + J_iᵀ (s_i·x))/2 and
-  // J_ωiᵀ y = (z − J_iᵀ (s_i·z))/l_i, z = y × e_i: the J_iᵀ parts gather in Jᵀα.
-  Vec3 Q = platform_mass(robot) * (data.P_ddot - g) - f_ext;
-  Vec3 alpha;
-  for (int i = 0; i < 3; ++i) {
-    const Chain& ch = robot.chain[i];
-    const RodInertia I(ch, data.e[i]);
-    const Vec3 x = ch.m_l * (0.5 * (data.P_ddot + data.d_ddot[i] * ch.s) - g);  // m_l (a_ci − g)
-    const Vec3 z = (I * data.wd[i] + data.w[i].cross(I * data.w[i])).cross(data.e[i]) / ch.l;
-    Q += 0.5 * x + z;
-    alpha[i] = ch.s.dot(0.5 * x - z);
-  }
-  Q.noalias() += data.J.transpose() * alpha;
-  // Belt force f = J⁻ᵀ Q + m_s(d̈ − g·s); motor torque τ = r f + J_m d̈ / r.
+  const Masses m(robot);
+  // Generalized force on the platform:
+  // Q = (m_p + m_load)(ẍ − g) − f_e + Σ m_l (ẍ/3 + d̈_i s_i/6 − g/2).
+  Vec3 Q = m.eff * data.P_ddot - m.weight * g - f_ext;
+  for (int i = 0; i < 3; ++i) Q += (robot.chain[i].m_l * data.d_ddot[i] * (1.0 / 6)) * robot.chain[i].s;
+  // Belt force f_i = (J⁻ᵀQ)_i + m_s(d̈_i − g·s_i) + m_l(d̈_i/3 + s_i·ẍ/6 − g·s_i/2);
+  // motor torque τ_i = r f_i + J_m d̈_i / r.
   const Vec3 fQ = data.Jinv.transpose() * Q;
-  const Vec3 fe = data.Jinv.transpose() * f_ext;
   data.tau_friction = friction_torque(robot, data.d_dot);
   for (int i = 0; i < 3; ++i) {
     const Chain& ch = robot.chain[i];
     const Drive& dr = robot.drive[i];
-    const double f = fQ[i] + ch.m_s * (data.d_ddot[i] - g.dot(ch.s));
-    data.tau[i] = dr.r * f + dr.J_m * data.d_ddot[i] / dr.r + data.tau_friction[i];
-    data.tau_external[i] = -dr.r * fe[i];
+    const double gs = g.dot(ch.s), dd = data.d_ddot[i];
+    const double f = fQ[i] + ch.m_s * (dd - gs) + ch.m_l * (dd * (1.0 / 3) + ch.s.dot(data.P_ddot) * (1.0 / 6) - 0.5 * gs);
+    data.tau[i] = dr.r * f + dr.J_m * dd * (1.0 / dr.r) + data.tau_friction[i];
+  }
+  if (f_ext.isZero()) {
+    data.tau_external.setZero();
+  } else {
+    const Vec3 fe = data.Jinv.transpose() * f_ext;
+    for (int i = 0; i < 3; ++i) data.tau_external[i] = -robot.drive[i].r * fe[i];
   }
   if (!data.tau.allFinite()) return Status::Singular;
   return Status::Ok;
@@ -80,62 +86,40 @@ Status inverse_dynamics(const Robot& robot, Data& data, const Vec3& P, const Vec
 }
 
 void mass_matrix(const Robot& robot, Data& data) noexcept {
-  // Λ = (m_p + m_load) E3 + Σ [m_l J_viᵀ J_vi + J_ωiᵀ I_i J_ωi]
-  data.Lambda = platform_mass(robot) * Mat3::Identity();
-  for (int i = 0; i < 3; ++i) {
-    const Chain& ch = robot.chain[i];
-    const Mat3 sJ = ch.s * data.J.row(i);
-    data.Jv[i] = 0.5 * (Mat3::Identity() + sJ);                            // J_vi = (E3 + s_i J_i)/2
-    data.Jw[i] = skew(data.e[i]) * (Mat3::Identity() - sJ) / ch.l;         // J_ωi = skew(e_i)(E3 − s_i J_i)/l_i
-    const RodInertia I(ch, data.e[i]);
-    data.Lambda.noalias() += ch.m_l * (data.Jv[i].transpose() * data.Jv[i]);
-    data.Lambda.noalias() += data.Jw[i].transpose() * (I * data.Jw[i]);
-  }
-  // M = R (J⁻ᵀ Λ J⁻¹ + diag m_s) + diag(J_m / r)
-  data.M.noalias() = data.Jinv.transpose() * data.Lambda * data.Jinv;
-  for (int i = 0; i < 3; ++i) {
-    const Drive& dr = robot.drive[i];
-    data.M.row(i) *= dr.r;
-    data.M(i, i) += dr.r * robot.chain[i].m_s + dr.J_m / dr.r;
-  }
+  stage::require(data, Stage::Jacobian, "mass_matrix");
+  // With ẍ = A(d̈ − u), A = J⁻¹, S = [s_1 s_2 s_3], L = diag(m_l/6):
+  // M_d = m_eff AᵀA + N + Nᵀ + diag(m_s + m_l/3 + J_m/r²), N = L SᵀA.
+  const Mat3& A = data.Jinv;
+  const Masses m(robot);
+  Mat3 N;
+  for (int i = 0; i < 3; ++i) N.row(i) = (robot.chain[i].m_l * (1.0 / 6)) * (robot.chain[i].s.transpose() * A);
+  data.M_d.noalias() = m.eff * (A.transpose() * A);
+  data.M_d += N + N.transpose();
+  for (int i = 0; i < 3; ++i) data.M_d(i, i) += axis_inertia(robot.chain[i], robot.drive[i]);
+  // M = R M_d: motor torque per slider acceleration.
+  for (int i = 0; i < 3; ++i) data.M.row(i) = robot.drive[i].r * data.M_d.row(i);
+  stage::reach(data, Stage::Inertia);
 }
 
 void velocity_term(const Robot& robot, Data& data) noexcept {
-  // With ẍ = J⁻¹(d̈ − u): a_ci = J_vi ẍ + s_i u_i/2 and ω̇_i = J_ωi ẍ − (e_i × s_i) u_i / l_i,
-  // so the d̈-free part of Q is h = −Λ J⁻¹ u + Σ[m_l J_viᵀ s_i u_i/2 − J_ωiᵀ I_i (e_i × s_i) u_i/l_i
-  // + J_ωiᵀ (ω_i × I_i ω_i)], and c = R J⁻ᵀ h (link Jacobians applied as in inverse_dynamics).
-  Vec3 h = -data.Lambda * (data.Jinv * data.u);
-  Vec3 alpha;
+  stage::require(data, Stage::Velocity, "velocity_term");
+  // The d̈-free part of the belt forces, ẍ = −A u: c_d = −(m_eff Aᵀ + L Sᵀ) A u, c = R c_d.
+  const Vec3 xu = data.Jinv * data.u;
+  const Vec3 h = data.Jinv.transpose() * (Masses(robot).eff * xu);
   for (int i = 0; i < 3; ++i) {
     const Chain& ch = robot.chain[i];
-    const RodInertia I(ch, data.e[i]);
-    const double ui = data.u[i];
-    const Vec3 x = (0.5 * ch.m_l * ui) * ch.s;
-    const Vec3 y = I * data.e[i].cross(ch.s) * (-ui / ch.l) + data.w[i].cross(I * data.w[i]);
-    const Vec3 z = y.cross(data.e[i]) / ch.l;
-    h += 0.5 * x + z;
-    alpha[i] = ch.s.dot(0.5 * x - z);
+    data.c[i] = -robot.drive[i].r * (h[i] + ch.m_l * (1.0 / 6) * ch.s.dot(xu));
   }
-  h.noalias() += data.J.transpose() * alpha;
-  data.c.noalias() = data.Jinv.transpose() * h;
-  for (int i = 0; i < 3; ++i) data.c[i] *= robot.drive[i].r;
 }
 
 void gravity_term(const Robot& robot, Data& data) noexcept {
-  // τ at ẋ = ẍ = 0: Q_g = −(m_p + m_load) g − Σ m_l J_viᵀ g, G = R (J⁻ᵀ Q_g − m_s g·s).
+  stage::require(data, Stage::Jacobian, "gravity_term");
+  // τ at ẋ = ẍ = 0: G_d = −Aᵀ(m_p + m_load + Σ m_l/2) g − (m_s + m_l/2) g·s, G = R G_d.
   const Vec3& g = robot.g;
-  Vec3 Qg = -platform_mass(robot) * g;
-  Vec3 alpha;
-  for (int i = 0; i < 3; ++i) {
-    const double ml = robot.chain[i].m_l;
-    Qg -= 0.5 * ml * g;
-    alpha[i] = -0.5 * ml * robot.chain[i].s.dot(g);
-  }
-  Qg.noalias() += data.J.transpose() * alpha;
-  const Vec3 f = data.Jinv.transpose() * Qg;
+  const Vec3 f = data.Jinv.transpose() * (Masses(robot).weight * g);
   for (int i = 0; i < 3; ++i) {
     const Chain& ch = robot.chain[i];
-    data.G[i] = robot.drive[i].r * (f[i] - ch.m_s * g.dot(ch.s));
+    data.G[i] = -robot.drive[i].r * (f[i] + (ch.m_s + 0.5 * ch.m_l) * g.dot(ch.s));
   }
 }
 
@@ -143,6 +127,14 @@ void joint_terms(const Robot& robot, Data& data) noexcept {
   mass_matrix(robot, data);
   velocity_term(robot, data);
   gravity_term(robot, data);
+}
+
+Mat3 motor_inertia(const Robot& robot, const Data& data) noexcept {
+  stage::require(data, Stage::Inertia, "motor_inertia");
+  Mat3 M;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) M(i, j) = robot.drive[i].r * data.M_d(i, j) * robot.drive[j].r;
+  return M;
 }
 
 Status forward_dynamics(const Robot& robot, Data& data, const Vec3& d, const Vec3& d_dot, const Vec3& tau,
@@ -154,25 +146,36 @@ Status forward_dynamics(const Robot& robot, Data& data, const Vec3& d, const Vec
   // does not exist (or a non-invertible J) stops it.
   if (st == Status::NonFinite || st == Status::Inconsistent || !data.Jinv.allFinite()) return st;
   joint_terms(robot, data);
-  d_ddot = data.M.partialPivLu().solve(tau - data.c - data.G - friction_torque(robot, d_dot));
+  // M d̈ = b with M = R M_d: M_d d̈ = R⁻¹ b, symmetric positive definite.
+  const Vec3 b = tau - data.c - data.G - friction_torque(robot, d_dot);
+  Vec3 f;
+  for (int i = 0; i < 3; ++i) f[i] = b[i] / robot.drive[i].r;
+  const Eigen::LLT<Mat3> llt(data.M_d);
+  if (llt.info() != Eigen::Success) return Status::Singular;
+  d_ddot = llt.solve(f);
   return d_ddot.allFinite() ? Status::Ok : Status::Singular;
 }
 
 double kinetic_energy(const Robot& robot, const Data& data) noexcept {
-  double T = 0.5 * platform_mass(robot) * data.P_dot.squaredNorm();
+  stage::require(data, Stage::Velocity, "kinetic_energy");
+  double T = 0.5 * (robot.m_p + robot.m_load) * data.P_dot.squaredNorm();
   for (int i = 0; i < 3; ++i) {
     const Chain& ch = robot.chain[i];
     const Drive& dr = robot.drive[i];
+    // Link: translation of its centre plus rotation, I_i = (m_l l²/12)(E3 − e eᵀ).
     const Vec3 v_c = 0.5 * (data.P_dot + data.d_dot[i] * ch.s);
+    const Vec3& w = data.w[i];
+    const double Iw2 = ch.m_l * ch.l * ch.l / 12.0 * (w.squaredNorm() - std::pow(w.dot(data.e[i]), 2));
     const double theta_dot = data.d_dot[i] / dr.r;
-    T += 0.5 * ch.m_s * data.d_dot[i] * data.d_dot[i] + 0.5 * ch.m_l * v_c.squaredNorm() +
-         0.5 * data.w[i].dot(RodInertia(ch, data.e[i]) * data.w[i]) + 0.5 * dr.J_m * theta_dot * theta_dot;
+    T += 0.5 * ch.m_s * data.d_dot[i] * data.d_dot[i] + 0.5 * ch.m_l * v_c.squaredNorm() + 0.5 * Iw2 +
+         0.5 * dr.J_m * theta_dot * theta_dot;
   }
   return T;
 }
 
 double potential_energy(const Robot& robot, const Data& data) noexcept {
-  Vec3 moment = platform_mass(robot) * data.P;  // Σ m_k x_k
+  stage::require(data, Stage::Position, "potential_energy");
+  Vec3 moment = (robot.m_p + robot.m_load) * data.P;  // Σ m_k x_k
   for (int i = 0; i < 3; ++i) {
     const Chain& ch = robot.chain[i];
     const Vec3 F = ch.f0 + data.d[i] * ch.s;

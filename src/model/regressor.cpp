@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "lindelta/model/kinematics.hpp"
+#include "stage.hpp"
 
 namespace lindelta {
 
@@ -49,7 +50,8 @@ void set_dyn_params(Robot& robot, const DynParams& th) noexcept {
 }
 
 void regressor(const Robot& robot, const Data& data, Regressor& Y) noexcept {
-  // Each column is inverse_dynamics (MODEL.md §3) with one parameter 1 and
+  stage::require(data, Stage::Acceleration, "regressor");
+  // Each column is inverse_dynamics in the paper's form (docs/model.md §4.2) with one parameter 1 and
   // the others 0. A platform-space generalized force Q reaches the motors as
   // τ = R J⁻ᵀ Q (R = diag r_i).
   const Vec3& g = robot.g;

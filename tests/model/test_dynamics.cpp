@@ -1,13 +1,16 @@
 // Inverse dynamics against energy balance, the joint-space split and symmetry.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "lindelta/model/dynamics.hpp"
 #include "lindelta/model/kinematics.hpp"
 #include "lindelta/trajectory/torque_sample.hpp"
 #include "support/model_checks.hpp"
+#include "support/naive_dynamics.hpp"
 #include "support/robots.hpp"
 #include "paths.hpp"
 
@@ -36,22 +39,70 @@ std::vector<State> random_states(const Robot& robot, int n, unsigned seed) {
 
 using test::perturbed_robot;
 
-TEST(Dynamics, MassMatrixIsSymmetricPositiveDefinite) {
-  const Robot robot = reference_robot();
-  Data data;
-  for (const State& s : random_states(robot, 200, 1)) {
-    ASSERT_EQ(kinematics(robot, data, s.P, s.v, s.a), Status::Ok);
-    mass_matrix(robot, data);
-    EXPECT_LT((data.M - data.M.transpose()).norm(), 1e-14 * data.M.norm());
-    const Eigen::SelfAdjointEigenSolver<Mat3> eig(data.M);
-    EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);
-    // No smaller than the drive-side inertia r m_s + J_m / r alone.
-    EXPECT_GT(eig.eigenvalues().minCoeff(),
-              robot.drive[0].r * robot.chain[0].m_s + robot.drive[0].J_m / robot.drive[0].r - 1e-12);
+// M_d is the kinetic energy's matrix (T = ½ ḋᵀ M_d ḋ): symmetric and positive
+// definite on a robot whose every chain differs, radii included, and no
+// smaller than the sliders and rotors alone (the links and platform only add
+// energy). M = R M_d is torque per slider acceleration: not symmetric when the
+// radii differ, while R M_d R (motor angles) is.
+TEST(Dynamics, JointSpaceInertiaIsSymmetricPositiveDefinite) {
+  for (const Robot& robot : {reference_robot(), perturbed_robot()}) {
+    SCOPED_TRACE(robot.name);
+    Data data;
+    double worst_asym_M = 0;
+    for (const State& s : random_states(robot, 200, 1)) {
+      ASSERT_EQ(kinematics(robot, data, s.P, s.v, s.a), Status::Ok);
+      mass_matrix(robot, data);
+      EXPECT_LT((data.M_d - data.M_d.transpose()).norm(), 1e-14 * data.M_d.norm());
+      const Eigen::SelfAdjointEigenSolver<Mat3> eig(data.M_d);  // reads one triangle: symmetry checked above
+      double floor = INFINITY;
+      for (int i = 0; i < 3; ++i) {
+        const Drive& dr = robot.drive[i];
+        floor = std::min(floor, robot.chain[i].m_s + dr.J_m / (dr.r * dr.r));
+      }
+      EXPECT_GT(eig.eigenvalues().minCoeff(), floor * (1 - 1e-12));
+      EXPECT_NEAR(2 * kinetic_energy(robot, data), data.d_dot.dot(data.M_d * data.d_dot),
+                  1e-12 * data.d_dot.dot(data.M_d * data.d_dot));
+      const Mat3 Mt = motor_inertia(robot, data);
+      EXPECT_LT((Mt - Mt.transpose()).norm(), 1e-14 * Mt.norm());
+      Mat3 R = Mat3::Zero();
+      for (int i = 0; i < 3; ++i) R(i, i) = robot.drive[i].r;
+      EXPECT_LT((data.M - R * data.M_d).norm(), 1e-15 * data.M.norm());
+      EXPECT_LT((Mt - data.M * R).norm(), 1e-15 * Mt.norm());
+      worst_asym_M = std::max(worst_asym_M, (data.M - data.M.transpose()).norm() / data.M.norm());
+    }
+    if (robot.name == "perturbed") EXPECT_GT(worst_asym_M, 1e-2);  // M itself is not symmetric here
+    else EXPECT_LT(worst_asym_M, 1e-14);                          // equal radii: M = r M_d is
   }
 }
 
-// Two independent routes to τ: the Cartesian virtual-work sum and M d̈ + c + G.
+// The paper's form (link Jacobians J_vi, J_ωi, the rod inertia tensor, ω̇ and
+// ω × Iω; support/naive_dynamics) against lindelta's reduced one: τ, M, c, G.
+TEST(Dynamics, AgreesWithThePapersLinkJacobianForm) {
+  for (const Robot& robot : {reference_robot(), perturbed_robot()}) {
+    SCOPED_TRACE(robot.name);
+    const naive::NaiveRobot nr = naive::to_naive(robot);
+    Data data;
+    double worst = 0;
+    for (const State& s : random_states(robot, 200, 7)) {
+      ASSERT_EQ(inverse_dynamics(robot, data, s.P, s.v, s.a), Status::Ok);
+      joint_terms(robot, data);
+      const Vec3 tau(naive::inverse_dynamics(nr, s.P, s.v, s.a));
+      const Mat3 M(naive::mass_matrix(nr, s.P));
+      const Vec3 G(naive::inverse_dynamics(nr, s.P, Vec3::Zero(), Vec3::Zero()));
+      const Vec3 c = tau - M * data.d_ddot - G;
+      const double scale = tau.cwiseAbs().maxCoeff() + (M * data.d_ddot).cwiseAbs().maxCoeff();
+      const double e = std::max({(data.tau - tau).cwiseAbs().maxCoeff() / scale,
+                                 (data.M - M).cwiseAbs().maxCoeff() / M.cwiseAbs().maxCoeff(),
+                                 (data.G - G).cwiseAbs().maxCoeff() / scale, (data.c - c).cwiseAbs().maxCoeff() / scale});
+      worst = std::max(worst, e);
+    }
+    EXPECT_LT(worst, 1e-12);
+    std::printf("[ paper  ] %s: tau, M, c, G against the link-Jacobian form: max rel err %.1e\n",
+                robot.name.c_str(), worst);
+  }
+}
+
+// Two routes to τ: the Cartesian virtual-work sum and M d̈ + c + G.
 TEST(Dynamics, JointSpaceSplitReproducesTheCartesianTorque) {
   for (const Robot& robot : {reference_robot(), perturbed_robot()}) {
     Data data;
@@ -66,20 +117,21 @@ TEST(Dynamics, JointSpaceSplitReproducesTheCartesianTorque) {
 
 // τ(d̈ + δ) − τ(d̈) = M δ at fixed (d, ḋ): drive the Cartesian route with ẍ = J⁻¹(d̈ − u).
 TEST(Dynamics, TorqueIsAffineInSliderAccelerationWithSlopeM) {
-  const Robot robot = reference_robot();
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> n(-5.0, 5.0);
-  Data data;
-  for (const State& s : random_states(robot, 100, 4)) {
-    ASSERT_EQ(kinematics(robot, data, s.P, s.v, Vec3::Zero()), Status::Ok);
-    mass_matrix(robot, data);
-    const Mat3 M = data.M, Jinv = data.Jinv;
-    const Vec3 u = data.u, ddd = Vec3(n(rng), n(rng), n(rng)), delta = Vec3(n(rng), n(rng), n(rng));
-    ASSERT_EQ(inverse_dynamics(robot, data, s.P, s.v, Jinv * (ddd - u)), Status::Ok);
-    ASSERT_LT((data.d_ddot - ddd).norm(), 1e-10);
-    const Vec3 tau0 = data.tau;
-    ASSERT_EQ(inverse_dynamics(robot, data, s.P, s.v, Jinv * (ddd + delta - u)), Status::Ok);
-    EXPECT_LT((data.tau - tau0 - M * delta).norm(), 1e-12 * (M * delta).norm());
+  for (const Robot& robot : {reference_robot(), perturbed_robot()}) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> n(-5.0, 5.0);
+    Data data;
+    for (const State& s : random_states(robot, 100, 4)) {
+      ASSERT_EQ(kinematics(robot, data, s.P, s.v, Vec3::Zero()), Status::Ok);
+      mass_matrix(robot, data);
+      const Mat3 M = data.M, Jinv = data.Jinv;
+      const Vec3 u = data.u, d_ddot = Vec3(n(rng), n(rng), n(rng)), delta = Vec3(n(rng), n(rng), n(rng));
+      ASSERT_EQ(inverse_dynamics(robot, data, s.P, s.v, Jinv * (d_ddot - u)), Status::Ok);
+      ASSERT_LT((data.d_ddot - d_ddot).norm(), 1e-10);
+      const Vec3 tau0 = data.tau;
+      ASSERT_EQ(inverse_dynamics(robot, data, s.P, s.v, Jinv * (d_ddot + delta - u)), Status::Ok);
+      EXPECT_LT((data.tau - tau0 - M * delta).norm(), 1e-12 * (M * delta).norm());
+    }
   }
 }
 
@@ -97,7 +149,7 @@ TEST(Dynamics, GravityIsTheTorqueAtRestAndVelocityTermIsQuadratic) {
     joint_terms(robot, data);
     EXPECT_LT((data.c - 4.0 * c1).norm(), 1e-12 * (1.0 + c1.norm()));
     ASSERT_EQ(kinematics(robot, data, s.P, Vec3::Zero(), s.a), Status::Ok);
-    velocity_term(robot, data);  // Lambda is still valid from the same pose
+    velocity_term(robot, data);
     EXPECT_LT(data.c.norm(), 1e-15);
   }
 }

@@ -64,7 +64,8 @@ TEST_P(AlongPath, LinkAngularVelocityAndAccelerationMatchFiniteDifferences) {
   EXPECT_LT(worst_wd, 1e-5);
 }
 
-// The link Jacobians reproduce v_ci = (ẋ + ḋ_i s_i)/2 and ω_i.
+// The paper's link Jacobians (docs/model.md §4.2), J_vi = (E3 + s_i J_i)/2 and
+// J_ωi = skew(e_i)(E3 − s_i J_i)/l_i, reproduce v_ci = (ẋ + ḋ_i s_i)/2 and ω_i.
 TEST_P(AlongPath, LinkJacobiansMapPlatformVelocity) {
   const SpiralPath path = *paper_trajectory(GetParam());
   const Robot robot = test::robot_for(path);
@@ -72,11 +73,15 @@ TEST_P(AlongPath, LinkJacobiansMapPlatformVelocity) {
   for (double t = 0.0; t <= path.duration(); t += 0.25) {
     const TrajectoryPoint pt = sample(path, t);
     ASSERT_EQ(kinematics(robot, data, pt.p, pt.v, pt.a), Status::Ok);
-    mass_matrix(robot, data);  // fills the link Jacobians
     for (int i = 0; i < 3; ++i) {
-      const Vec3 v_c = 0.5 * (pt.v + data.d_dot[i] * robot.chain[i].s);
-      EXPECT_LT((data.Jv[i] * pt.v - v_c).norm(), 1e-14);
-      EXPECT_LT((data.Jw[i] * pt.v - data.w[i]).norm(), 1e-13);
+      const Vec3& s = robot.chain[i].s;
+      const Mat3 sJ = s * data.J.row(i);
+      Mat3 skew_e;
+      skew_e << 0, -data.e[i].z(), data.e[i].y(), data.e[i].z(), 0, -data.e[i].x(), -data.e[i].y(), data.e[i].x(), 0;
+      const Mat3 Jv = 0.5 * (Mat3::Identity() + sJ), Jw = skew_e * (Mat3::Identity() - sJ) / robot.chain[i].l;
+      const Vec3 v_c = 0.5 * (pt.v + data.d_dot[i] * s);
+      EXPECT_LT((Jv * pt.v - v_c).norm(), 1e-14);
+      EXPECT_LT((Jw * pt.v - data.w[i]).norm(), 1e-13);
     }
     EXPECT_LT((data.J * data.Jinv - Mat3::Identity()).norm(), 1e-12);
   }

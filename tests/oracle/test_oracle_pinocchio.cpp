@@ -63,6 +63,11 @@ void compare(const Robot& robot, PinocchioDelta& pin, const Vec3& P, const Vec3&
   const double ed = std::max({rel_err(data.d, pin.slider_position()), rel_err(data.d_dot, pin.slider_velocity()),
                               rel_err(data.d_ddot, ddd)});
   const Mat3 M = pin.mass_matrix();
+  // The oracle's inertia in slider coordinates, R⁻¹M: symmetric, and lindelta's M_d.
+  Mat3 M_d = M;
+  for (int i = 0; i < 3; ++i) M_d.row(i) /= robot.drive[i].r;
+  EXPECT_LT(rel_err(M_d, Mat3(M_d.transpose())), 1e-12);
+  EXPECT_LT(rel_err(data.M_d, M_d), kTol) << "lindelta M_d\n" << data.M_d << "\n  oracle R⁻¹M\n" << M_d;
   pin.set_gravity(Vec3::Zero());
   const Vec3 G_free = pin.torque(Vec3::Zero(), Vec3::Zero());  // must be 0
   pin.set_gravity(robot.g);

@@ -37,25 +37,52 @@ NaiveRobot to_naive(const Robot& robot) {
   return n;
 }
 
-VectorXd inverse_dynamics(const NaiveRobot& rb, const VectorXd& P, const VectorXd& xd,
-                          const VectorXd& xdd) {
-  const MatrixXd E3 = MatrixXd::Identity(3, 3);
-  // Inverse kinematics and link directions.
-  VectorXd d(3);
-  MatrixXd e(3, 3);
+namespace {
+// Inverse kinematics, link directions e (columns), J = J_d⁻¹ J_x and J_d; false if unreachable.
+bool pose(const NaiveRobot& rb, const VectorXd& P, MatrixXd& e, MatrixXd& J, MatrixXd& Jd) {
+  e = MatrixXd::Zero(3, 3);
   for (int i = 0; i < 3; ++i) {
     const VectorXd K = P + rb.b.col(i) - rb.f0.col(i);
     const double sigma = rb.s.col(i).dot(K);
     const double disc = sigma * sigma - K.squaredNorm() + rb.l(i) * rb.l(i);
-    if (disc < 0) return VectorXd();
-    d(i) = sigma - std::sqrt(disc);
-    e.col(i) = (K - d(i) * rb.s.col(i)) / rb.l(i);
+    if (disc < 0) return false;
+    const double d = sigma - std::sqrt(disc);
+    e.col(i) = (K - d * rb.s.col(i)) / rb.l(i);
   }
-  // J = J_d⁻¹ J_x.
-  MatrixXd Jx = e.transpose();
-  MatrixXd Jd = MatrixXd::Zero(3, 3);
+  const MatrixXd Jx = e.transpose();
+  Jd = MatrixXd::Zero(3, 3);
   for (int i = 0; i < 3; ++i) Jd(i, i) = e.col(i).dot(rb.s.col(i));
-  const MatrixXd J = Jd.inverse() * Jx;
+  J = Jd.inverse() * Jx;
+  return true;
+}
+}  // namespace
+
+MatrixXd mass_matrix(const NaiveRobot& rb, const VectorXd& P) {
+  const MatrixXd E3 = MatrixXd::Identity(3, 3);
+  MatrixXd e, J, Jd;
+  if (!pose(rb, P, e, J, Jd)) return MatrixXd();
+  MatrixXd Lambda = rb.m_platform * E3;
+  for (int i = 0; i < 3; ++i) {
+    const MatrixXd sJ = rb.s.col(i) * J.row(i);
+    const MatrixXd Jv = (E3 + sJ) / 2.0;
+    const MatrixXd Jw = skew(e.col(i)) * (E3 - sJ) / rb.l(i);
+    const MatrixXd I = rb.m_l(i) * rb.l(i) * rb.l(i) / 12.0 * (E3 - e.col(i) * e.col(i).transpose());
+    Lambda += rb.m_l(i) * Jv.transpose() * Jv + Jw.transpose() * I * Jw;
+  }
+  const MatrixXd Jinv = J.inverse();
+  MatrixXd M = Jinv.transpose() * Lambda * Jinv;
+  for (int i = 0; i < 3; ++i) {
+    M.row(i) *= rb.r(i);
+    M(i, i) += rb.r(i) * rb.m_s(i) + rb.J_m(i) / rb.r(i);
+  }
+  return M;
+}
+
+VectorXd inverse_dynamics(const NaiveRobot& rb, const VectorXd& P, const VectorXd& xd,
+                          const VectorXd& xdd) {
+  const MatrixXd E3 = MatrixXd::Identity(3, 3);
+  MatrixXd e, J, Jd;
+  if (!pose(rb, P, e, J, Jd)) return VectorXd();
   const MatrixXd Jinv = J.inverse();
   // Velocities and accelerations.
   const VectorXd dd = J * xd;

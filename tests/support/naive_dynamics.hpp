@@ -24,4 +24,9 @@ NaiveRobot to_naive(const Robot& robot);
 Eigen::VectorXd inverse_dynamics(const NaiveRobot& robot, const Eigen::VectorXd& P,
                                  const Eigen::VectorXd& xd, const Eigen::VectorXd& xdd);
 
+// The paper's joint-space inertia, motor torque per slider acceleration:
+// M = R (J⁻ᵀ Λ J⁻¹ + diag m_s) + diag(J_m / r), with the platform-space
+// Λ = (m_p + m_load) E3 + Σ [m_l J_viᵀ J_vi + J_ωiᵀ I_i J_ωi]. Empty if unreachable.
+Eigen::MatrixXd mass_matrix(const NaiveRobot& robot, const Eigen::VectorXd& P);
+
 }  // namespace lindelta::naive

@@ -1,4 +1,4 @@
-// Closed-form kinematics (MODEL.md §2). All functions are noexcept, allocate
+// Closed-form kinematics (docs/model.md §3). All functions are noexcept, allocate
 // nothing and write only into `data`; each step builds on the previous ones.
 #pragma once
 #include "lindelta/model/data.hpp"

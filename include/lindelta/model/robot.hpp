@@ -1,4 +1,4 @@
-// The immutable robot description (MODEL.md §1, §3, §4).
+// The immutable robot description (docs/model.md §2).
 #pragma once
 #include <array>
 #include <string>
@@ -42,7 +42,7 @@ struct Robot {
   SingularityLimits singular;
 };
 
-// The paper's symmetric robot (MODEL.md §1): rails at 0, 120, 240 degrees.
+// The paper's symmetric robot (docs/model.md §2.2): rails at 0, 120, 240 degrees.
 struct SymmetricParams {
   double a = 0;      // static radius (rail axis meets the static-platform plane)
   double b = 0;      // platform joint radius
@@ -56,7 +56,7 @@ struct SymmetricParams {
 
 Robot make_symmetric(const SymmetricParams& p, std::string name = "symmetric");
 
-// MODEL.md §4.
+// The reference robot lindelta-ref (docs/model.md §2.3).
 SymmetricParams reference_params();
 Robot reference_robot();
 
