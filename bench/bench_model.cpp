@@ -61,6 +61,19 @@ void BM_Jacobian(benchmark::State& state) {
 }
 BENCHMARK(BM_Jacobian);
 
+// Given P, Ṗ, P̈: IK, J, ḋ and d̈ (what inverse dynamics starts from).
+void BM_Kinematics(benchmark::State& state) {
+  const auto& f = fx();
+  Data data;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const auto& pt = f.at(k++);
+    benchmark::DoNotOptimize(kinematics(f.robot, data, pt.p, pt.v, pt.a));
+    benchmark::DoNotOptimize(data.d_ddot);
+  }
+}
+BENCHMARK(BM_Kinematics);
+
 // Given P, Ṗ, P̈: kinematics and the motor torques (the Cartesian route).
 void BM_InverseDynamics(benchmark::State& state) {
   const auto& f = fx();
