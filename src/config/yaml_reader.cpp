@@ -203,4 +203,17 @@ std::vector<Map> Map::maps(const char* key, std::size_t n,
   return out;
 }
 
+std::vector<Map> Map::maps(const char* key, std::size_t lo, std::size_t hi,
+                           std::initializer_list<const char*> allowed) const {
+  const YAML::Node& v = item(key).value;
+  if (!v.IsSequence() || v.size() < lo || v.size() > hi)
+    fail_at(file_, v.Mark(), where(key),
+            "must be a list of " + std::to_string(lo) + " to " + std::to_string(hi) + " entries (got " +
+                (v.IsSequence() ? std::to_string(v.size()) : kind(v)) + ")");
+  std::vector<Map> out;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    out.emplace_back(file_, v[i], where(key) + "[" + std::to_string(i) + "]", allowed);
+  return out;
+}
+
 }  // namespace lindelta::config_detail

@@ -49,6 +49,9 @@ class Map {
   Map map(const char* key, std::initializer_list<const char*> allowed) const;
   // A list of exactly n mappings.
   std::vector<Map> maps(const char* key, std::size_t n, std::initializer_list<const char*> allowed) const;
+  // A list of lo..hi mappings.
+  std::vector<Map> maps(const char* key, std::size_t lo, std::size_t hi,
+                        std::initializer_list<const char*> allowed) const;
 
  private:
   struct Item {
