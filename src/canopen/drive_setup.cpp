@@ -16,6 +16,8 @@ using namespace std::chrono_literals;
 
 namespace {
 
+constexpr std::uint16_t kQuickStopDeceleration = 0x6085;  // [position units/s²]
+
 const char* mode_name(DriveMode m) noexcept { return m == DriveMode::Csp ? "CSP (8)" : "CST (10)"; }
 
 std::string mapping_text(const PdoMapping& m) {
@@ -33,9 +35,9 @@ DriveSetup::DriveSetup(Master& m, DriveProxy& d)
     : m_(m), d_(d), ax_(m.cfg_.axes[static_cast<std::size_t>(m.by_node_[d.node_])]), n_(d.node_) {}
 
 bool DriveSetup::run() {
-  return check_device_type() && check_identity() && check_supported_mode() && check_rated_torque() && set_max_torque() &&
-         silence_pdos() && map_pdos() && set_interpolation_period() && set_cycle_period() && set_heartbeats() &&
-         set_mode() && read_feedback();
+  return check_device_type() && check_identity() && clear_faults() && check_supported_mode() &&
+         check_rated_torque() && set_max_torque() && silence_pdos() && map_pdos() && set_interpolation_period() &&
+         set_cycle_period() && set_heartbeats() && set_quick_stop() && set_mode() && read_feedback();
 }
 
 // ---------------------------------------------------------------- SDO within the bring-up
@@ -45,13 +47,25 @@ void DriveSetup::fail(BringUpFailure f, std::uint16_t index, std::uint8_t sub, s
   throw BringUpError(f, n_, index, sub, value, fmt::format("node {}: {}", n_, text));
 }
 
-bool DriveSetup::read(std::uint16_t index, std::uint8_t sub, std::uint32_t& value) {
+bool DriveSetup::try_read(std::uint16_t index, std::uint8_t sub, std::uint32_t& value, std::uint32_t& abort) {
   Transfer t = m_.transfer(n_, SdoDirection::Upload, index, sub);
   if (t.end == Transfer::End::Rebooted) return false;
+  if (t.end == Transfer::End::Cancelled) m_.throw_cancelled(n_, index, sub);
   const auto data = m_.sdo_.data();
   if (t.end == Transfer::End::Done && (data.empty() || data.size() > 4)) t = {Transfer::End::Failed, SdoFailure::BadLength, 0};
-  if (t.end != Transfer::End::Done) throw BringUpError(m_.sdo_error(n_, SdoDirection::Upload, index, sub, t));
-  value = get_le(data.data(), static_cast<int>(data.size()));
+  abort = t.end == Transfer::End::Failed && t.failure == SdoFailure::AbortedByDrive ? t.abort_code : 0;
+  if (t.end == Transfer::End::Failed && !abort)
+    throw BringUpError(m_.sdo_error(n_, SdoDirection::Upload, index, sub, t));
+  value = abort ? 0 : get_le(data.data(), static_cast<int>(data.size()));
+  return true;
+}
+
+bool DriveSetup::read(std::uint16_t index, std::uint8_t sub, std::uint32_t& value) {
+  std::uint32_t abort = 0;
+  if (!try_read(index, sub, value, abort)) return false;
+  if (abort)
+    throw BringUpError(m_.sdo_error(n_, SdoDirection::Upload, index, sub,
+                                    {Transfer::End::Failed, SdoFailure::AbortedByDrive, abort}));
   return true;
 }
 
@@ -62,6 +76,7 @@ bool DriveSetup::try_write(std::uint16_t index, std::uint8_t sub, std::uint32_t 
   const std::span<const std::uint8_t> data{b, static_cast<std::size_t>(bytes)};
   const Transfer t = m_.transfer(n_, SdoDirection::Download, index, sub, data);
   if (t.end == Transfer::End::Rebooted) return false;
+  if (t.end == Transfer::End::Cancelled) m_.throw_cancelled(n_, index, sub);
   abort = t.end == Transfer::End::Failed && t.failure == SdoFailure::AbortedByDrive ? t.abort_code : 0;
   if (t.end == Transfer::End::Failed && !abort)
     throw BringUpError(m_.sdo_error(n_, SdoDirection::Download, index, sub, t, data));
@@ -81,6 +96,15 @@ bool DriveSetup::write(std::uint16_t index, std::uint8_t sub, std::uint32_t valu
   if (!try_write(index, sub, value, bytes, abort)) return false;
   if (abort) aborted(index, sub, value, bytes, abort);
   return true;
+}
+
+void DriveSetup::pause(can::Nanos t) {
+  const can::Nanos until = m_.bus_.now() + t;
+  while (m_.bus_.now() < until) {
+    const Master::Wait w = m_.receive_one(until - m_.bus_.now());
+    if (w == Master::Wait::Cancelled) m_.throw_cancelled(n_);
+    m_.check(w, "waiting");
+  }
 }
 
 // ---------------------------------------------------------------- the steps
@@ -108,6 +132,45 @@ bool DriveSetup::check_identity() {
                        expected[sub - 1]));
   }
   return true;
+}
+
+bool DriveSetup::clear_faults() {
+  std::uint32_t status = 0;
+  if (!read(od::statusword, 0, status)) return false;
+  Cia402State st = decode_state(static_cast<std::uint16_t>(status));
+  if (st != Cia402State::Fault && st != Cia402State::FaultReactionActive) return true;
+  const can::Nanos deadline = m_.bus_.now() + detail::seconds(m_.cfg_.fault_reset_timeout);
+  // The fault reaction runs first (the drive brakes); a reset counts only in Fault.
+  while (st == Cia402State::FaultReactionActive && m_.bus_.now() <= deadline) {
+    pause(10ms);
+    if (!read(od::statusword, 0, status)) return false;
+    st = decode_state(static_cast<std::uint16_t>(status));
+  }
+  std::uint32_t code = 0, abort = 0;
+  if (!try_read(od::error_code, 0, code, abort)) return false;  // 0x603F may be absent: code 0
+  const auto error = static_cast<std::uint16_t>(code);
+  if (!m_.cfg_.reset_faults)
+    fail(BringUpFailure::DriveInFault, od::error_code, 0, error,
+         fmt::format("drive in {} at bring-up: 0x603F error code 0x{:04X} ({}); not reset (reset_faults is off)",
+                     to_string(st), error, describe_emcy(error)));
+  // A real rising edge of bit 7: a controlword with it clear, then one with it set.
+  if (!write(od::controlword, 0, cw::disable_voltage, 2) || !write(od::controlword, 0, cw::fault_reset, 2)) return false;
+  for (;;) {
+    if (!read(od::statusword, 0, status)) return false;
+    st = decode_state(static_cast<std::uint16_t>(status));
+    if (st != Cia402State::Fault && st != Cia402State::FaultReactionActive) break;
+    pause(10ms);
+    if (m_.bus_.now() > deadline) {
+      std::uint32_t now_code = 0;
+      if (!try_read(od::error_code, 0, now_code, abort)) return false;
+      fail(BringUpFailure::FaultResetFailed, od::error_code, 0, static_cast<std::uint16_t>(now_code),
+           fmt::format("fault reset failed: still in {} {:.1f} s after the reset edge, 0x603F error code 0x{:04X} ({})",
+                       to_string(st), m_.cfg_.fault_reset_timeout, static_cast<std::uint16_t>(now_code),
+                       describe_emcy(static_cast<std::uint16_t>(now_code))));
+    }
+  }
+  m_.cleared_.push_back({n_, error});
+  return write(od::controlword, 0, cw::disable_voltage, 2);  // bit 7 clear again
 }
 
 bool DriveSetup::check_supported_mode() {
@@ -242,11 +305,71 @@ bool DriveSetup::set_heartbeats() {
   if (!write(od::producer_heartbeat, 0, static_cast<std::uint32_t>(std::lround(b.heartbeat_period * 1e3)), 2))
     return false;
   if (!m_.cfg_.produce_heartbeat || !(b.heartbeat_period > 0)) return true;
+  // Read before write: an entry already watching the master is reused, else the first
+  // unused one (node or time 0), else sub 1; release() puts back what was there.
+  std::uint32_t count = 0, abort = 0;
+  if (!try_read(od::consumer_heartbeat, 0, count, abort)) return false;
+  if (abort && tolerated(abort)) return true;  // the drive has no heartbeat consumer
+  if (abort) aborted(od::consumer_heartbeat, 0, 0, 1, abort);
+  const auto master = static_cast<std::uint32_t>(m_.cfg_.master_node);
+  std::uint8_t chosen = 0, unused = 0;
+  std::uint32_t before = 0, unused_before = 0, first_before = 0;
+  for (std::uint32_t sub = 1; sub <= std::min<std::uint32_t>(count, 127) && !chosen; ++sub) {
+    std::uint32_t v = 0;
+    if (!read(od::consumer_heartbeat, static_cast<std::uint8_t>(sub), v)) return false;
+    if (sub == 1) first_before = v;
+    if (((v >> 16) & 0xFF) == master) {
+      chosen = static_cast<std::uint8_t>(sub);
+      before = v;
+    } else if (!unused && (((v >> 16) & 0xFF) == 0 || (v & 0xFFFF) == 0)) {
+      unused = static_cast<std::uint8_t>(sub);
+      unused_before = v;
+    }
+  }
+  if (!chosen) {
+    chosen = unused ? unused : 1;
+    before = unused ? unused_before : first_before;
+  }
   const auto ms = static_cast<std::uint32_t>(std::min(65535L, std::lround(b.heartbeat_timeout * 1e3)));
-  const std::uint32_t entry = std::uint32_t(m_.cfg_.master_node) << 16 | ms;
-  std::uint32_t abort = 0;
-  if (!try_write(od::consumer_heartbeat, 1, entry, 4, abort)) return false;
-  if (abort && !tolerated(abort)) aborted(od::consumer_heartbeat, 1, entry, 4, abort);
+  const std::uint32_t entry = master << 16 | ms;
+  if (before == entry) return true;
+  auto& saved = m_.consumer_[static_cast<std::size_t>(m_.by_node_[n_])];
+  saved = {chosen, before, true};
+  // An active entry is switched off first: some drives refuse to change one in place.
+  if ((before & 0xFFFF) && ((before >> 16) & 0xFF) && !write(od::consumer_heartbeat, chosen, 0, 4)) return false;
+  return write(od::consumer_heartbeat, chosen, entry, 4);
+}
+
+bool DriveSetup::set_quick_stop() {
+  const QuickStopConfig& q = m_.cfg_.quick_stop;
+  if (q.option_code) {
+    const auto code = static_cast<std::uint16_t>(*q.option_code);
+    std::uint32_t abort = 0, back = 0;
+    if (!try_write(od::quick_stop_option, 0, code, 2, abort)) return false;
+    if (abort)
+      fail(BringUpFailure::QuickStopRefused, od::quick_stop_option, 0, abort,
+           fmt::format("drive refused quick stop option code {}: SDO download 0x605A:00 aborted with 0x{:08X} ({})",
+                       *q.option_code, abort, describe_abort(abort)));
+    if (!read(od::quick_stop_option, 0, back)) return false;
+    if (static_cast<std::int16_t>(back) != *q.option_code)
+      fail(BringUpFailure::QuickStopRefused, od::quick_stop_option, 0, back,
+           fmt::format("0x605A quick stop option code reads back {} after writing {}", static_cast<std::int16_t>(back),
+                       *q.option_code));
+  }
+  if (q.deceleration > 0) {
+    const auto counts = static_cast<std::uint32_t>(std::lround(q.deceleration * d_.scale_.counts_per_metre()));
+    std::uint32_t abort = 0, back = 0;
+    if (!try_write(kQuickStopDeceleration, 0, counts, 4, abort)) return false;
+    if (abort)
+      fail(BringUpFailure::QuickStopRefused, kQuickStopDeceleration, 0, abort,
+           fmt::format("drive refused quick stop deceleration {} counts/s² ({} m/s²): SDO download 0x6085:00 aborted "
+                       "with 0x{:08X} ({})",
+                       counts, q.deceleration, abort, describe_abort(abort)));
+    if (!read(kQuickStopDeceleration, 0, back)) return false;
+    if (back != counts)
+      fail(BringUpFailure::QuickStopRefused, kQuickStopDeceleration, 0, back,
+           fmt::format("0x6085 quick stop deceleration reads back {} counts/s² after writing {}", back, counts));
+  }
   return true;
 }
 
@@ -270,10 +393,7 @@ bool DriveSetup::set_mode() {
       fail(BringUpFailure::ModeNotConfirmed, od::modes_display, 0, shown,
            fmt::format("mode {} not confirmed: 0x6061 modes of operation display still {} after {:.1f} s",
                        mode_name(mode), static_cast<std::int8_t>(shown), m_.cfg_.mode_timeout));
-    const can::Nanos until = m_.bus_.now() + 10ms;
-    while (m_.bus_.now() < until)
-      if (!m_.receive_one(until - m_.bus_.now()))
-        fail(BringUpFailure::BusFailure, 0, 0, 0, fmt::format("receive failed on {}", m_.bus_.name()));
+    pause(10ms);
   }
 }
 

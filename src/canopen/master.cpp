@@ -32,6 +32,7 @@ Master::Master(can::Bus& bus, MasterConfig config) : bus_(bus), cfg_(std::move(c
     d.hb_timeout_ = cfg_.bus.heartbeat_period > 0 ? detail::seconds(hb) : can::Nanos{0};
     d.reset_timeout_ = detail::seconds(cfg_.fault_reset_timeout);
   }
+  consumer_.resize(drives_.size());
   PdoLayout layout;
   layout.rpdo_bytes = {default_rpdo(cfg_.mode).bytes(), 0, 0, 0};
   layout.tpdo_bytes = {default_tpdo().bytes(), cfg_.velocity_pdo ? velocity_tpdo().bytes() : 0, 0, 0};
@@ -143,15 +144,18 @@ void Master::write(can::Nanos now) noexcept {
   else if (s == can::SendStatus::Error) ++stats_.tx_errors;
   for (auto& d : drives_) ++d.syncs_since_tpdo_;
   ++stats_.cycles;
-  if (cfg_.produce_heartbeat && cfg_.bus.heartbeat_period > 0 && now >= next_hb_) {
-    const can::SendStatus h =
-        bus_.send(can::make_frame(cob::heartbeat + static_cast<std::uint32_t>(cfg_.master_node), 1,
-                                  {static_cast<std::uint8_t>(NmtState::Operational)}));
-    if (h == can::SendStatus::BufferFull) ++stats_.tx_full;
-    const can::Nanos p{static_cast<long long>(std::llround(cfg_.bus.heartbeat_period * 1e9))};
-    next_hb_ += p;  // fixed rate; after a stall, restart from now rather than burst
-    if (next_hb_ <= now) next_hb_ = now + p;
-  }
+  if (heartbeat_on_) produce_heartbeat(now);
+}
+
+void Master::produce_heartbeat(can::Nanos now) noexcept {
+  if (now < next_hb_) return;
+  const can::SendStatus h = bus_.send(can::make_frame(cob::heartbeat + static_cast<std::uint32_t>(cfg_.master_node), 1,
+                                                      {static_cast<std::uint8_t>(NmtState::Operational)}));
+  if (h == can::SendStatus::BufferFull) ++stats_.tx_full;
+  else if (h == can::SendStatus::Error) ++stats_.tx_errors;
+  const can::Nanos p = detail::seconds(cfg_.bus.heartbeat_period);
+  next_hb_ += p;  // fixed rate; after a stall, restart from now rather than burst
+  if (next_hb_ <= now) next_hb_ = now + p;
 }
 
 bool Master::all_enabled() const noexcept {

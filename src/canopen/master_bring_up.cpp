@@ -1,5 +1,5 @@
 // Bring-up: NMT reset, boot-up, each drive configured (drive_setup.cpp), NMT
-// start confirmed by heartbeat; and back to pre-operational.
+// start confirmed by heartbeat; and leaving the bus again (release).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -10,14 +10,13 @@
 
 namespace lindelta::canopen {
 
-namespace {
-
-[[noreturn]] void bus_failed(const can::Bus& bus, const char* what) {
-  throw BringUpError(BringUpFailure::BusFailure, 0, 0, 0, 0,
-                     fmt::format("CANopen {}: {}: the bus refused the frame or failed", bus.name(), what));
+Master::~Master() {
+  if (!needs_release_) return;
+  try {
+    release();
+  } catch (...) {  // a destructor must not throw; release() reports, it does not throw for the bus
+  }
 }
-
-}  // namespace
 
 bool Master::all_booted() const {
   return std::all_of(drives_.begin(), drives_.end(), [](const DriveProxy& d) { return d.booted_; });
@@ -30,10 +29,11 @@ void Master::reset_nodes() {
   for (auto& d : drives_) {
     d.booted_ = false;
     d.nmt_ = NmtState::Unknown;
-    if (!send_nmt(NmtCommand::ResetNode, d.node_)) bus_failed(bus_, "NMT reset node");
+    check(send_nmt(NmtCommand::ResetNode, d.node_), "NMT reset node");
+    consumer_[static_cast<std::size_t>(by_node_[d.node_])] = {};  // the reset puts the drive's own 0x1016 back
   }
-  if (wait_until(bus_.now() + detail::seconds(cfg_.bus.boot_timeout), &Master::all_booted) == Wait::BusFailed)
-    bus_failed(bus_, "waiting for boot-up");
+  const Wait w = wait_until(bus_.now() + detail::seconds(cfg_.bus.boot_timeout), &Master::all_booted);
+  if (w != Wait::Timeout) check(w, "waiting for boot-up");
   std::string missing;
   int first = 0;
   for (auto& d : drives_)
@@ -58,8 +58,9 @@ void Master::configure_with_retries(DriveProxy& d) {
     const bool done = DriveSetup(*this, d).run();
     guard_node_ = 0;
     if (done) return;
-    if (wait_until(bus_.now() + detail::seconds(cfg_.bus.boot_timeout), &Master::all_booted) == Wait::BusFailed)
-      bus_failed(bus_, "waiting for boot-up");
+    consumer_[static_cast<std::size_t>(by_node_[d.node_])] = {};  // the reboot put 0x1016 back itself
+    const Wait w = wait_until(bus_.now() + detail::seconds(cfg_.bus.boot_timeout), &Master::all_booted);
+    if (w != Wait::Timeout) check(w, "waiting for boot-up");
   }
   throw BringUpError(BringUpFailure::RebootedDuringConfiguration, d.node_, 0, 0, attempts,
                      fmt::format("node {}: rebooted during configuration {} times", d.node_, attempts));
@@ -67,6 +68,9 @@ void Master::configure_with_retries(DriveProxy& d) {
 
 void Master::configure() {
   running_ = false;
+  heartbeat_on_ = false;
+  cleared_.clear();
+  needs_release_ = true;
   reset_nodes();
   try {
     for (auto& d : drives_) configure_with_retries(d);
@@ -77,35 +81,52 @@ void Master::configure() {
 }
 
 void Master::start() {
-  for (auto& d : drives_)
-    if (!send_nmt(NmtCommand::Start, d.node_)) bus_failed(bus_, "NMT start");
+  for (auto& d : drives_) check(send_nmt(NmtCommand::Start, d.node_), "NMT start");
+  const can::Nanos now = bus_.now();
+  // The drives watch the master's heartbeat from their first one on: it runs from here.
+  next_hb_ = now;
+  heartbeat_on_ = cfg_.produce_heartbeat && cfg_.bus.heartbeat_period > 0;
   if (cfg_.bus.heartbeat_period > 0) {
     // The heartbeat says when each node really is operational.
     const double wait = std::max(cfg_.bus.boot_timeout, 3 * cfg_.bus.heartbeat_period);
-    if (wait_until(bus_.now() + detail::seconds(wait), &Master::all_operational) == Wait::BusFailed)
-      bus_failed(bus_, "waiting for heartbeats");
+    const Wait w = wait_until(bus_.now() + detail::seconds(wait), &Master::all_operational);
+    if (w != Wait::Timeout) check(w, "waiting for heartbeats");
     for (auto& d : drives_)
       if (d.nmt_ != NmtState::Operational)
         throw BringUpError(BringUpFailure::NotOperational, d.node_, 0, 0, static_cast<std::uint32_t>(d.nmt_),
                            fmt::format("node {}: no heartbeat in state operational after NMT start (last state: {})",
                                        d.node_, to_string(d.nmt_)));
   }
-  const can::Nanos now = bus_.now();
+  const can::Nanos t = bus_.now();
   for (auto& d : drives_) {
-    d.last_hb_ = now;
+    d.last_hb_ = t;
     d.syncs_since_tpdo_ = 0;
     d.goal_ = Cia402Goal::DisableVoltage;
     d.health_ = Health{};
     d.reason_[0] = '\0';
   }
-  next_hb_ = now;
   running_ = true;
 }
 
-void Master::stop() {
-  running_ = false;
+ReleaseResult Master::release() {
+  ReleaseResult r;
+  running_ = false;  // no more SYNC or RPDOs
+  releasing_ = true;  // never cancelled
   for (auto& d : drives_)
-    if (!send_nmt(NmtCommand::EnterPreOperational, d.node_)) bus_failed(bus_, "NMT enter pre-operational");
+    if (send_nmt(NmtCommand::EnterPreOperational, d.node_) != Wait::Done) r.nmt_failed.push_back(d.node_);
+  for (std::size_t i = 0; i < consumer_.size(); ++i) {
+    ConsumerEntry& c = consumer_[i];
+    if (!c.changed) continue;
+    std::uint8_t b[4];
+    put_le(b, c.before, 4);
+    const Transfer t = transfer(drives_[i].node_, SdoDirection::Download, od::consumer_heartbeat, c.sub, {b, 4});
+    if (t.end == Transfer::End::Done) c.changed = false;
+    else r.restore_failed.push_back(sdo_error(drives_[i].node_, SdoDirection::Download, od::consumer_heartbeat, c.sub, t, {b, 4}));
+  }
+  heartbeat_on_ = false;  // only now: no drive watches it any more
+  releasing_ = false;
+  needs_release_ = false;
+  return r;
 }
 
 }  // namespace lindelta::canopen

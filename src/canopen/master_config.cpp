@@ -6,6 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "lindelta/canopen/units.hpp"
+
 namespace lindelta::canopen {
 
 void validate(const MasterConfig& c) {
@@ -26,6 +28,11 @@ void validate(const MasterConfig& c) {
   if (!(c.fault_reset_timeout > 0 && std::isfinite(c.fault_reset_timeout)))
     bad(fmt::format("fault_reset_timeout {} s must be > 0", c.fault_reset_timeout));
   if (!(c.mode_timeout > 0 && std::isfinite(c.mode_timeout))) bad(fmt::format("mode_timeout {} s must be > 0", c.mode_timeout));
+  const QuickStopConfig& q = c.quick_stop;
+  if (q.option_code && *q.option_code > 8)
+    bad(fmt::format("quick_stop.option_code {} must be 0..8 (CiA 402) or negative (manufacturer specific)", *q.option_code));
+  if (!(q.deceleration >= 0 && std::isfinite(q.deceleration)))
+    bad(fmt::format("quick_stop.deceleration {} m/s² must be >= 0", q.deceleration));
   std::array<bool, 128> used{};
   for (std::size_t i = 0; i < c.axes.size(); ++i) {
     const AxisConfig& a = c.axes[i];
@@ -41,6 +48,9 @@ void validate(const MasterConfig& c) {
     if (!(a.rated_torque >= 0 && std::isfinite(a.rated_torque)) || !(a.max_torque >= 0 && std::isfinite(a.max_torque)))
       bad(where + "rated and max torque must be finite and >= 0");
     if (!std::isfinite(a.home_offset)) bad(where + "home offset must be finite");
+    if (q.deceleration > 0 && a.counts_per_rev > 0 && a.pulley_radius > 0 &&
+        !(q.deceleration * AxisScaling{a.counts_per_rev, a.pulley_radius}.counts_per_metre() < 4294967295.0))
+      bad(where + fmt::format("quick_stop.deceleration {} m/s² does not fit 0x6085 (UNSIGNED32 counts/s²)", q.deceleration));
     const double hb = a.heartbeat_timeout > 0 ? a.heartbeat_timeout : b.heartbeat_timeout;
     if (b.heartbeat_period > 0 && !(hb > b.heartbeat_period))
       bad(where + fmt::format("heartbeat timeout {} s must exceed the heartbeat period {} s", hb, b.heartbeat_period));

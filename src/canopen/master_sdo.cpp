@@ -15,32 +15,49 @@ namespace lindelta::canopen {
 
 using namespace std::chrono_literals;
 
-bool Master::receive_one(can::Nanos timeout) {
+Master::Wait Master::receive_one(can::Nanos timeout) {
+  if (cancelled()) return Wait::Cancelled;
+  if (heartbeat_on_) produce_heartbeat(bus_.now());
   can::Frame f;
   const can::RecvStatus r = bus_.receive(f, timeout);
   if (r == can::RecvStatus::Ok) dispatch(f, bus_.now());
-  return r != can::RecvStatus::Error;
+  return r == can::RecvStatus::Error ? Wait::BusFailed : Wait::Done;
 }
 
 Master::Wait Master::wait_until(can::Nanos deadline, bool (Master::*done)() const) {
   while (!(this->*done)()) {
     const can::Nanos now = bus_.now();
-    if (now >= deadline) return Wait::Timeout;
-    if (!receive_one(std::min<can::Nanos>(10ms, deadline - now))) return Wait::BusFailed;
+    if (now >= deadline) return cancelled() ? Wait::Cancelled : Wait::Timeout;
+    const Wait w = receive_one(std::min<can::Nanos>(10ms, deadline - now));
+    if (w != Wait::Done) return w;
   }
   return Wait::Done;
 }
 
-bool Master::send_nmt(NmtCommand c, int node) {
+Master::Wait Master::send_nmt(NmtCommand c, int node) {
   const can::Frame f =
       can::make_frame(cob::nmt, 2, {static_cast<std::uint8_t>(c), static_cast<std::uint8_t>(node)});
   const can::Nanos deadline = bus_.now() + detail::seconds(cfg_.bus.sdo_timeout);
   for (;;) {
+    if (cancelled()) return Wait::Cancelled;
     const can::SendStatus s = bus_.send(f);
-    if (s == can::SendStatus::Ok) return true;
-    if (s == can::SendStatus::Error || bus_.now() > deadline) return false;
-    if (!receive_one(1ms)) return false;  // ENOBUFS: let the queue drain while handling what comes in
+    if (s == can::SendStatus::Ok) return Wait::Done;
+    if (s == can::SendStatus::Error || bus_.now() > deadline) return Wait::BusFailed;
+    const Wait w = receive_one(1ms);  // ENOBUFS: let the queue drain while handling what comes in
+    if (w != Wait::Done) return w;
   }
+}
+
+void Master::throw_cancelled(int node, std::uint16_t index, std::uint8_t sub) const {
+  throw BringUpError(BringUpFailure::Cancelled, node, index, sub, 0,
+                     node ? fmt::format("node {}: cancelled during bring-up", node) : "CANopen: cancelled during bring-up");
+}
+
+void Master::check(Wait w, const char* what) const {
+  if (w == Wait::Cancelled) throw_cancelled(0);
+  if (w == Wait::BusFailed)
+    throw BringUpError(BringUpFailure::BusFailure, 0, 0, 0, 0,
+                       fmt::format("CANopen {}: {}: the bus refused the frame or failed", bus_.name(), what));
 }
 
 Master::Transfer Master::transfer(int node, SdoDirection dir, std::uint16_t index, std::uint8_t sub,
@@ -57,6 +74,11 @@ Master::Transfer Master::transfer(int node, SdoDirection dir, std::uint16_t inde
     throw std::invalid_argument(fmt::format("node {}: SDO 0x{:04X}:{:02X}: {} bytes (1..{} allowed)", node, index, sub,
                                             data.size(), SdoClient::capacity));
   bool buffer_full = false;
+  if (cancelled()) {
+    sdo_.abort(abort_code::general);
+    sdo_.request_sent();  // nothing was sent yet
+    return {Transfer::End::Cancelled, SdoFailure::AbortedByDrive, 0};
+  }
   while (sdo_.state() == SdoState::Busy || sdo_.has_request()) {
     if (sdo_.has_request()) {
       const can::SendStatus s = bus_.send(sdo_.request());
@@ -69,9 +91,12 @@ Master::Transfer Master::transfer(int node, SdoDirection dir, std::uint16_t inde
       }
     }
     if (sdo_.state() != SdoState::Busy) break;
-    if (!receive_one(1ms)) {
-      sdo_.abort(abort_code::general);
+    const Wait w = receive_one(1ms);
+    if (w != Wait::Done) {
+      sdo_.abort(abort_code::general);  // the drive is told (if the bus still takes a frame)
+      if (sdo_.has_request()) (void)bus_.send(sdo_.request());
       sdo_.request_sent();
+      if (w == Wait::Cancelled) return {Transfer::End::Cancelled, SdoFailure::AbortedByDrive, 0};
       return {Transfer::End::Failed, SdoFailure::ReceiveFailed, 0};
     }
     sdo_.on_time(bus_.now());
@@ -131,6 +156,7 @@ SdoError Master::sdo_error(int node, SdoDirection dir, std::uint16_t index, std:
 
 std::vector<std::uint8_t> Master::sdo_upload(int node, std::uint16_t index, std::uint8_t sub) {
   const Transfer t = transfer(node, SdoDirection::Upload, index, sub);
+  if (t.end == Transfer::End::Cancelled) throw_cancelled(node, index, sub);
   if (t.end != Transfer::End::Done) throw sdo_error(node, SdoDirection::Upload, index, sub, t);
   auto d = sdo_.data();
   return {d.begin(), d.end()};
@@ -138,6 +164,7 @@ std::vector<std::uint8_t> Master::sdo_upload(int node, std::uint16_t index, std:
 
 std::uint32_t Master::sdo_read_u32(int node, std::uint16_t index, std::uint8_t sub) {
   Transfer t = transfer(node, SdoDirection::Upload, index, sub);
+  if (t.end == Transfer::End::Cancelled) throw_cancelled(node, index, sub);
   if (t.end == Transfer::End::Done && (sdo_.data().empty() || sdo_.data().size() > 4))
     t = {Transfer::End::Failed, SdoFailure::BadLength, 0};
   if (t.end != Transfer::End::Done) throw sdo_error(node, SdoDirection::Upload, index, sub, t);
@@ -148,6 +175,7 @@ std::uint32_t Master::sdo_read_u32(int node, std::uint16_t index, std::uint8_t s
 
 void Master::sdo_download(int node, std::uint16_t index, std::uint8_t sub, std::span<const std::uint8_t> data) {
   const Transfer t = transfer(node, SdoDirection::Download, index, sub, data);
+  if (t.end == Transfer::End::Cancelled) throw_cancelled(node, index, sub);
   if (t.end != Transfer::End::Done) throw sdo_error(node, SdoDirection::Download, index, sub, t, data);
 }
 
@@ -156,6 +184,7 @@ std::uint32_t Master::sdo_try_write(int node, std::uint16_t index, std::uint8_t 
   put_le(b, value, bytes);
   const std::span<const std::uint8_t> data{b, static_cast<std::size_t>(bytes)};
   const Transfer t = transfer(node, SdoDirection::Download, index, sub, data);
+  if (t.end == Transfer::End::Cancelled) throw_cancelled(node, index, sub);
   if (t.end == Transfer::End::Failed && t.failure == SdoFailure::AbortedByDrive) return t.abort_code;
   if (t.end != Transfer::End::Done) throw sdo_error(node, SdoDirection::Download, index, sub, t, data);
   return 0;

@@ -152,6 +152,7 @@ const char* object_name(std::uint16_t i) noexcept {
     case od::controlword: return "controlword";
     case od::statusword: return "statusword";
     case od::quick_stop_option: return "quick stop option code";
+    case 0x6085: return "quick stop deceleration";
     case od::modes_of_operation: return "modes of operation";
     case od::modes_display: return "modes of operation display";
     case od::position_actual: return "position actual value";

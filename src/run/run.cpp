@@ -188,11 +188,9 @@ RunResult run(const Setup& setup, const RunOptions& opt) {
       res.status = ExitStatus::WriteError;
       say(fmt::format("error: report not written: {}", e.what()));
     }
-    try {
-      master.stop();
-    } catch (const std::exception& e) {
-      say(fmt::format("warning: NMT stop: {}", e.what()));
-    }
+    const canopen::ReleaseResult rel = master.release();  // 0x1016 put back, NMT pre-operational
+    for (const auto& e : rel.restore_failed) say(fmt::format("warning: leaving the bus: {}", e.what()));
+    for (int node : rel.nmt_failed) say(fmt::format("warning: leaving the bus: node {}: NMT not sent", node));
     return res;
   };
 

@@ -312,5 +312,5 @@ TEST(SdoErrors, AbortTimeoutLengthAndBadAnswerAreTyped) {
   ASSERT_TRUE(e);
   EXPECT_EQ(e->failure(), SdoFailure::SendFailed);
   rig.master_ep.fail_next_sends(0);
-  EXPECT_EQ(rig.master->sdo_read_u32(2, 0x6041, 0) & 0x4F, 0x40u);  // and then it works again
+  EXPECT_EQ(rig.master->sdo_read_u32(2, 0x1000, 0), 0x00020192u);  // and then it works again
 }

@@ -191,9 +191,14 @@ TEST(Master, TorqueIsClampedToTheAxisMaximum) {
   EXPECT_FALSE(rig.proxy(0).set_position(0.1));  // wrong mode
 }
 
-TEST(Master, QuickStopBrakesThenSwitchOnDisabled) {
+// Quick stop option code 6 (the default): brake on the quick stop ramp and stay
+// in Quick stop active, holding, until the master switches the power off.
+TEST(Master, QuickStopBrakesAndHoldsInQuickStopActive) {
   Rig rig(rig_config(DriveMode::Cst));
   rig.bring_up();
+  std::uint32_t v = 0;
+  ASSERT_EQ(rig.drive(0).read(0x605A, 0, v), 0u);
+  EXPECT_EQ(v, 6u);  // written at bring-up
   ASSERT_GE(rig.enable_all(), 0);
   for (int k = 0; k < 50; ++k) rig.cycle([&] { rig.proxy(0).set_torque(1.0); });
   ASSERT_GT(std::fabs(rig.drive(0).velocity()), 10.0);
@@ -202,7 +207,27 @@ TEST(Master, QuickStopBrakesThenSwitchOnDisabled) {
   rig.cycle();
   EXPECT_EQ(rig.drive(0).state(), Cia402State::QuickStopActive);
   EXPECT_LT(rig.drive(0).applied_torque() * rig.drive(0).velocity(), 0);  // braking
-  for (int k = 0; k < 200 && rig.drive(0).state() == Cia402State::QuickStopActive; ++k) rig.cycle();
+  for (int k = 0; k < 200; ++k) rig.cycle();
+  EXPECT_EQ(rig.drive(0).state(), Cia402State::QuickStopActive);
+  EXPECT_EQ(rig.proxy(0).state(), Cia402State::QuickStopActive);
+  EXPECT_LT(std::fabs(rig.drive(0).velocity()), 1e-2);
+  rig.proxy(0).request_disable_voltage();
+  rig.cycle();
+  rig.cycle();
+  rig.cycle();
+  EXPECT_EQ(rig.proxy(0).state(), Cia402State::SwitchOnDisabled);
+}
+
+// Option code 2: the drive ends in Switch on disabled by itself.
+TEST(Master, QuickStopOptionTwoEndsInSwitchOnDisabled) {
+  auto cfg = rig_config(DriveMode::Cst);
+  cfg.quick_stop.option_code = 2;
+  Rig rig(cfg);
+  rig.bring_up();
+  ASSERT_GE(rig.enable_all(), 0);
+  for (int k = 0; k < 50; ++k) rig.cycle([&] { rig.proxy(0).set_torque(1.0); });
+  rig.proxy(0).request_quick_stop();
+  for (int k = 0; k < 200 && rig.drive(0).state() != Cia402State::SwitchOnDisabled; ++k) rig.cycle();
   EXPECT_EQ(rig.drive(0).state(), Cia402State::SwitchOnDisabled);
   EXPECT_LT(std::fabs(rig.drive(0).velocity()), 1e-2);
   rig.cycle();  // the next SYNC's TPDO carries the new state ...

@@ -142,7 +142,7 @@ inline void run_scenario(Env& env, DriveMode mode, int cycles) {
   EXPECT_EQ(m.stats().malformed, 0u);
   EXPECT_EQ(m.stats().tx_full, 0u);
   EXPECT_EQ(m.stats().cycles, static_cast<std::uint64_t>(k));
-  m.stop();
+  EXPECT_TRUE(m.release().ok());
 }
 
 }  // namespace lindelta::test

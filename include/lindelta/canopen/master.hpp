@@ -1,12 +1,13 @@
 // The CANopen master (CiA 301 + CiA 402) for lindelta's drives on one bus.
 //
 // Set-up (blocks, allocates, throws): configure() resets each node (NMT),
-// waits for its boot-up and configures it step by step (0x1000, 0x6502,
-// 0x6076, PDOs the CiA 301 way, 0x60C2, 0x1006, heartbeats, the mode with Halt
-// clear confirmed by 0x6061); start() switches the nodes to operational. A
-// failure throws BringUpError (what failed, on which node and object); the
-// SDO helpers throw SdoError. docs/canopen.md gives the order and what is
-// tolerated.
+// waits for its boot-up and configures it step by step (0x1000, 0x1018, faults,
+// 0x6502, 0x6076, PDOs the CiA 301 way, 0x60C2, 0x1006, heartbeats, quick stop,
+// the mode with Halt clear confirmed by 0x6061); start() switches the nodes to
+// operational. A failure throws BringUpError (what failed, on which node and
+// object); the SDO helpers throw SdoError. Every wait can be cancelled
+// (set_cancel). release() leaves the bus cleanly on every exit path.
+// docs/canopen.md gives the order and what is tolerated.
 //
 // Per cycle (noexcept, no allocation, no lock): read(now) drains the received
 // frames into the drive proxies and checks heartbeats; the caller computes its
@@ -15,6 +16,7 @@
 // schedules write() at fixed absolute times (no drift).
 #pragma once
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -29,6 +31,19 @@
 #include "lindelta/canopen/sdo_error.hpp"
 
 namespace lindelta::canopen {
+
+// A fault found at bring-up and reset there (MasterConfig::reset_faults).
+struct ClearedFault {
+  int node = 0;
+  std::uint16_t error_code = 0;  // 0x603F before the reset (describe_emcy() gives its meaning)
+};
+
+// What release() could not do (it never throws for what the bus or a drive does).
+struct ReleaseResult {
+  std::vector<SdoError> restore_failed;  // 0x1016 entries that could not be put back
+  std::vector<int> nmt_failed;           // nodes the NMT command could not be sent to
+  bool ok() const noexcept { return restore_failed.empty() && nmt_failed.empty(); }
+};
 
 struct MasterStats {
   std::uint64_t cycles = 0;
@@ -47,12 +62,27 @@ class Master {
  public:
   // Validates the configuration (validate(): throws std::invalid_argument naming the field).
   Master(can::Bus& bus, MasterConfig config);
+  ~Master();  // release() if nobody did
+  Master(const Master&) = delete;
+  Master& operator=(const Master&) = delete;
 
   // Throw BringUpError.
   void configure();
   void start();
-  // NMT pre-operational for all nodes (set-up path).
-  void stop();
+  // Faults reset by configure() (reset_faults), in the order they were found.
+  const std::vector<ClearedFault>& faults_cleared() const noexcept { return cleared_; }
+
+  // From now on every blocking call except release() looks at *flag before each
+  // step of its waits (at most 10 ms of bus time apart) and, once it is true,
+  // abandons what it was doing and throws BringUpError(Cancelled). nullptr: never.
+  void set_cancel(const std::atomic<bool>* flag) noexcept { cancel_ = flag; }
+
+  // Leaves the bus (call it on every exit path, with the drives already at rest):
+  // no more SYNC or RPDOs; NMT enter pre-operational to every drive (it keeps its
+  // CiA 402 state, answers SDOs and ignores PDOs); every drive's 0x1016 entry the
+  // master changed put back as it was read at bring-up, while the master's own
+  // heartbeat still runs; then that heartbeat stops. Never cancelled; idempotent.
+  ReleaseResult release();
 
   void read(can::Nanos now) noexcept;
   void write(can::Nanos now) noexcept;
@@ -82,19 +112,24 @@ class Master {
 
   // How a blocking transfer ended (master_sdo.cpp); never thrown, the caller decides.
   struct Transfer {
-    enum class End : std::uint8_t { Done, Failed, Rebooted } end = End::Done;
+    enum class End : std::uint8_t { Done, Failed, Rebooted, Cancelled } end = End::Done;
     SdoFailure failure = SdoFailure::AbortedByDrive;  // if Failed
     std::uint32_t abort_code = 0;
   };
+  bool cancelled() const noexcept { return cancel_ && !releasing_ && cancel_->load(std::memory_order_relaxed); }
+  [[noreturn]] void throw_cancelled(int node, std::uint16_t index = 0, std::uint8_t sub = 0) const;
+  void produce_heartbeat(can::Nanos now) noexcept;
   Transfer transfer(int node, SdoDirection dir, std::uint16_t index, std::uint8_t sub,
                     std::span<const std::uint8_t> data = {});
   SdoError sdo_error(int node, SdoDirection dir, std::uint16_t index, std::uint8_t sub, const Transfer& t,
                      std::span<const std::uint8_t> data = {}) const;
-  enum class Wait : std::uint8_t { Done, Timeout, BusFailed };
+  enum class Wait : std::uint8_t { Done, Timeout, BusFailed, Cancelled };
   Wait wait_until(can::Nanos deadline, bool (Master::*done)() const);
-  // One frame in (or the timeout): false if the bus failed.
-  bool receive_one(can::Nanos timeout);
-  bool send_nmt(NmtCommand c, int node);
+  // One frame in (or the timeout), the master's heartbeat kept up meanwhile.
+  Wait receive_one(can::Nanos timeout);
+  Wait send_nmt(NmtCommand c, int node);
+  // Throws BringUpError for a wait that did not end Done (BusFailure / Cancelled).
+  void check(Wait w, const char* what) const;
   void dispatch(const can::Frame& f, can::Nanos now) noexcept;
   DriveProxy* find(int node) noexcept;
   bool all_booted() const;
@@ -109,7 +144,19 @@ class Master {
   BusBudget budget_{};
   MasterStats stats_{};
   SdoClient sdo_;
-  bool running_ = false;
+  bool running_ = false;      // SYNC and RPDOs from write()
+  bool heartbeat_on_ = false; // the master's heartbeat, from write() and every blocking wait
+  bool releasing_ = false;
+  bool needs_release_ = false;
+  const std::atomic<bool>* cancel_ = nullptr;
+  // Per drive: the 0x1016 entry the master changed, as it was before.
+  struct ConsumerEntry {
+    std::uint8_t sub = 0;
+    std::uint32_t before = 0;
+    bool changed = false;
+  };
+  std::vector<ConsumerEntry> consumer_;
+  std::vector<ClearedFault> cleared_;
   can::Nanos next_hb_{0};
   int guard_node_ = 0;             // the node being configured ...
   std::uint32_t guard_boots_ = 0;  // ... and its boot-up count when that started

@@ -4,6 +4,7 @@
 // checks the YAML with file and line before this).
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,17 @@ struct BusConfig {
   int pdo_timeout_cycles = 3;       // SYNCs without a drive's TPDO before it counts as lost
 };
 
+// How every drive stops on a quick stop (CiA 402), written at bring-up and read back.
+struct QuickStopConfig {
+  // 0x605A quick stop option code: 6 = stop on the quick stop ramp and stay in Quick
+  // stop active (the master decides when the power goes off, once it has confirmed
+  // standstill); 2 = stop, then Switch on disabled by itself; nullopt: leave the drive's.
+  std::optional<std::int16_t> option_code = 6;
+  // [m/s²] of the slider, written to 0x6085 in the drive's units (counts/s²) per axis;
+  // 0: leave the drive's.
+  double deceleration = 0;
+};
+
 struct MasterConfig {
   DriveMode mode = DriveMode::Csp;
   double cycle_rate = 1000.0;  // [Hz]
@@ -57,6 +69,11 @@ struct MasterConfig {
   // whose controller dies faults instead of holding the last setpoint.
   bool produce_heartbeat = true;
   int master_node = 127;  // the master's node id for its heartbeat (not a drive's)
+  QuickStopConfig quick_stop;
+  // A drive found in Fault at bring-up: reset it (a real rising edge of bit 7, the
+  // cleared 0x603F codes reported in Master::faults_cleared()); false: refuse it
+  // (BringUpError DriveInFault with 0x603F).
+  bool reset_faults = false;
 };
 
 // Throws std::invalid_argument naming the field ("axis 2 (node 3): counts_per_rev must be > 0").
