@@ -48,7 +48,9 @@ struct RobotBench {
     plant = std::make_unique<sim::RobotPlant>(setup.robot, setup.config.sim, setup.config.axis);
     plant->reset(d0, drives());
     bank->power_on();
-    master = std::make_unique<Master>(ep, master_config(setup.config));
+    canopen::MasterConfig mc = master_config(setup.config);
+    mc.quick_stop.option_code.reset();  // the drive's own 0x605A is under test: the master leaves it
+    master = std::make_unique<Master>(ep, std::move(mc));
     master->configure();
     master->start();
   }
