@@ -77,3 +77,7 @@ sim:
   torque_noise: 0.0          # [N·m] standard deviation of the measured torque
   substeps: 10               # plant integration steps per control cycle, 1..1000
   seed: 1                    # noise seed
+  # plant: machine.yaml      # optional: another setup (its own YAML + URDF, relative to this
+  #                          # file's folder) for the machine the simulated drives move, while
+  #                          # the controller uses this one; the keys above apply on top. Its
+  #                          # robot.payload is carried unless the trajectory names a payload.

@@ -52,7 +52,37 @@ void read_axis(const Map& a, Drive& drive, canopen::AxisConfig& axis) {
                              num(axis.max_torque) + ")");
 }
 
-Setup parse(const YAML::Node& root, const std::string& file) {
+Setup parse(const YAML::Node& root, const std::string& file, bool is_plant);
+
+// sim.plant: another setup (YAML + URDF) for the machine the simulated drives
+// move, relative to the folder of `file`; it may not name a plant of its own.
+void read_plant(const Map& s, const std::string& file, sim::PlantConfig& sim) {
+  namespace fs = std::filesystem;
+  const std::string name = s.string("plant");
+  if (name.empty()) s.fail("plant", "must name the setup (YAML) of the simulated machine");
+  fs::path p(name);
+  if (p.is_relative()) p = fs::path(file).parent_path() / p;
+  const std::string path = p.lexically_normal().string();
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec))
+    s.fail("plant", "no such file '" + path + "' (the path is relative to the folder of " + file + ")");
+  if (fs::equivalent(path, file, ec)) s.fail("plant", "names this file itself; it must be another setup");
+  const std::string text = config_detail::read_text(path, kMaxYamlBytes);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    fail_at(path, e.mark, "YAML", "malformed: " + e.msg);
+  }
+  try {
+    sim.machine = parse(root, path, true).robot;
+  } catch (const YAML::Exception& e) {
+    fail_at(path, e.mark, "YAML", e.msg);
+  }
+  sim.machine_setup = path;
+}
+
+Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
   Setup setup;
   Robot& robot = setup.robot;
   ControllerConfig& cfg = setup.config;
@@ -147,7 +177,7 @@ Setup parse(const YAML::Node& root, const std::string& file) {
 
   if (top.has("sim")) {
     const Map s = top.map("sim", {"mass_mismatch", "friction", "friction_coulomb",
-                                  "friction_viscous", "torque_noise", "substeps", "seed"});
+                                  "friction_viscous", "torque_noise", "substeps", "seed", "plant"});
     sim::PlantConfig& sim = cfg.sim;
     sim.mass_mismatch = s.number_or("mass_mismatch", Range{-1, 1, true, false}, sim.mass_mismatch);
     sim.friction = s.boolean_or("friction", sim.friction);
@@ -156,6 +186,10 @@ Setup parse(const YAML::Node& root, const std::string& file) {
     sim.torque_noise = s.number_or("torque_noise", non_negative(100), sim.torque_noise);
     sim.substeps = static_cast<int>(s.integer_or("substeps", 1, 1000, sim.substeps));
     sim.seed = static_cast<unsigned>(s.integer_or("seed", 0, 4294967295LL, sim.seed));
+    if (s.has("plant")) {
+      if (is_plant) s.fail("plant", "a plant's setup may not name a plant of its own");
+      read_plant(s, file, sim);
+    }
   }
 
   // The geometry, then the checks that need both files.
@@ -200,7 +234,7 @@ Setup parse_setup(std::string_view yaml_text, const std::string& yaml_path) {
     fail_at(yaml_path, e.mark, "YAML", "malformed: " + e.msg);
   }
   try {
-    return parse(root, yaml_path);
+    return parse(root, yaml_path, false);
   } catch (const YAML::Exception& e) {  // yaml-cpp on a node shape we did not foresee
     fail_at(yaml_path, e.mark, "YAML", e.msg);
   }

@@ -122,11 +122,27 @@ Excitation design_excitation(const Robot& model, const MotionLimits& limits, con
   ex.evaluations = evaluations;
   ex.trajectory = pb.trajectory(x);
   pb.cost(x, &ex.condition);
-  // The search samples a period coarsely: check every cycle of the whole run.
-  const Robot& r = model;
-  if (auto v = check_motion(r, ex.trajectory, rate, limits, tau_max))
-    throw IdentifyError(fmt::format("excitation: no trajectory within the limits was found ({}); try a longer period",
-                                    v->message()));
+  // The search samples a period coarsely: check every cycle of the whole run,
+  // shrinking the motion about its centre until it passes.
+  for (int shrink = 0;; ++shrink) {
+    const auto v = check_motion(model, ex.trajectory, rate, limits, tau_max);
+    if (!v) break;
+    if (shrink == 40)
+      throw IdentifyError(fmt::format("excitation: no trajectory within the limits was found ({}); try a longer period",
+                                      v->message()));
+    for (int k = 0; k < ex.trajectory.harmonics; ++k) {
+      ex.trajectory.a[static_cast<std::size_t>(k)] *= 0.97;
+      ex.trajectory.b[static_cast<std::size_t>(k)] *= 0.97;
+    }
+  }
+  Eigen::VectorXd xs = x;
+  xs.tail(n - 3) = Eigen::VectorXd::Zero(n - 3);
+  for (int k = 2; k <= opt.harmonics; ++k) {
+    const int o = 3 + 6 * (k - 2);
+    xs.segment<3>(o) = ex.trajectory.a[static_cast<std::size_t>(k - 1)];
+    xs.segment<3>(o + 3) = ex.trajectory.b[static_cast<std::size_t>(k - 1)];
+  }
+  pb.cost(xs, &ex.condition);
   return ex;
 }
 

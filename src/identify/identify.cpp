@@ -55,7 +55,8 @@ Stack stack(const Robot& model, const std::vector<RunLog>& logs, const std::vect
       const Eigen::MatrixXd W = stretch_regressor(model, st, logs[r].path);
       const std::size_t n = st.size();
       std::vector<std::size_t> keep;
-      for (std::size_t k = edge; k + edge < n; k += static_cast<std::size_t>(opt.stride)) keep.push_back(k);
+      const std::size_t stride = stride_rows(opt, logs[r].period);
+      for (std::size_t k = edge; k + edge < n; k += stride) keep.push_back(k);
       if (keep.empty()) continue;
       Eigen::MatrixXd Wf(static_cast<Eigen::Index>(3 * keep.size()), kNumDynParams);
       Eigen::VectorXd tf(static_cast<Eigen::Index>(3 * keep.size()));
@@ -163,9 +164,9 @@ Identification fit(const Robot& model, const std::vector<RunLog>& logs, const Id
   }
   const int n = static_cast<int>(A.cols());
   const std::size_t rows = static_cast<std::size_t>(A.rows());
-  if (rows < static_cast<std::size_t>(10 * n))
+  if (rows < static_cast<std::size_t>(5 * n))
     throw IdentifyError(fmt::format("too few samples: {} filtered samples ({} rows) for {} parameters (at least {} rows)",
-                                    s.samples, rows, n, 10 * n));
+                                    s.samples, rows, n, 5 * n));
 
   std::vector<std::string> fit_names;
   for (int j : index) fit_names.push_back(opt.payload_only ? "payload" : names[static_cast<std::size_t>(j)]);

@@ -29,16 +29,21 @@ std::vector<Span> motion_spans(const RunLog& log) {
 
 }  // namespace
 
+std::size_t stride_rows(const FilterOptions& opt, double period) noexcept {
+  if (opt.stride > 0) return static_cast<std::size_t>(opt.stride);
+  return std::max<std::size_t>(1, static_cast<std::size_t>(std::floor(1.0 / (2.0 * opt.cutoff_hz * period))));
+}
+
 std::size_t edge_rows(const FilterOptions& opt, double period) noexcept {
   return static_cast<std::size_t>(std::ceil(std::max(0.0, opt.edge) / period)) + 1;
 }
 
 std::vector<Stretch> motion_states(const RunLog& log, const FilterOptions& opt) {
   const double T = log.period;
-  if (opt.stride < 1) throw IdentifyError(fmt::format("stride {} must be at least 1", opt.stride));
+  if (opt.stride < 0) throw IdentifyError(fmt::format("stride {} must be at least 1 (0: automatic)", opt.stride));
   if (!(opt.torque_lag >= 0 && opt.torque_lag <= 1))
     throw IdentifyError(fmt::format("torque lag {} must lie in [0, 1] periods", opt.torque_lag));
-  const IirFilter filter = butterworth_lowpass(opt.order, opt.cutoff_hz, 1.0 / T);
+  const IirFilter filter = butterworth_lowpass(opt.order, opt.state_cutoff_hz, 1.0 / T);
   const std::size_t needed = std::max(filtfilt_padlen(filter) + 3, 2 * edge_rows(opt, T) + 3);
   std::vector<Stretch> out;
   std::size_t motion_rows = 0, longest = 0;
@@ -84,7 +89,7 @@ std::vector<Stretch> motion_states(const RunLog& log, const FilterOptions& opt) 
       throw IdentifyError(fmt::format("{}: no motion rows (phase approach, path or stop): the robot did not move", log.path));
     throw IdentifyError(fmt::format("{}: too few samples: the longest stretch of motion has {} rows, the filter needs {} "
                                     "({} Hz cut-off, {:.2f} s edges)",
-                                    log.path, longest, needed, opt.cutoff_hz, opt.edge));
+                                    log.path, longest, needed, opt.state_cutoff_hz, opt.edge));
   }
   return out;
 }

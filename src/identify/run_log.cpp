@@ -51,11 +51,11 @@ void read_report(const fs::path& dir, RunLog& log) {
   const std::string text = ss.str();
   std::smatch m;
   if (std::regex_search(text, m, std::regex("\"trajectory\"\\s*:\\s*\"([^\"]*)\""))) log.trajectory = m[1];
-  if (std::regex_search(text, m, std::regex("\"payload_kg\"\\s*:\\s*([-+0-9.eE]+)"))) {
+  if (const auto p = paper_trajectory(log.trajectory)) log.trajectory_payload = p->payload();
+  if (std::regex_search(text, m, std::regex("\"payload_kg\"\\s*:\\s*([-+0-9.eE]+)")))
     log.payload = std::stod(m[1]);
-  } else if (const auto p = paper_trajectory(log.trajectory)) {
-    log.payload = p->payload();
-  }
+  else
+    log.payload = log.trajectory_payload;
 }
 
 }  // namespace
@@ -119,7 +119,10 @@ RunLog parse_run_log(const std::string& text, const std::string& path) {
       r.d[i] = number(3 + i);
       r.tau[i] = number(6 + i);
     }
-    if (!log.rows.empty() && !(r.cycle > log.rows.back().cycle && r.t > log.rows.back().t))
+    // Outside the motion the record's time stands still or restarts (enabling,
+    // the hold before the move); in motion it advances.
+    if (!log.rows.empty() && !(r.cycle > log.rows.back().cycle &&
+                               (!r.motion || !log.rows.back().motion || r.t > log.rows.back().t)))
       throw IdentifyError(fmt::format("{}:{}: cycle and time must increase (cycle {} at t = {} s after cycle {} at {} s)",
                                       path, line_no, r.cycle, r.t, log.rows.back().cycle, log.rows.back().t));
     log.rows.push_back(r);

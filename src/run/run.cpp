@@ -71,19 +71,26 @@ struct Loop {
 }  // namespace
 
 RunResult run(const Setup& setup, const RunOptions& opt) {
-  const auto path_opt = paper_trajectory(opt.trajectory);
-  if (!path_opt) throw std::invalid_argument(fmt::format("unknown trajectory '{}' (known: spiral, load-x, load-y)", opt.trajectory));
-  SpiralPath path = *path_opt;
+  std::shared_ptr<const Trajectory> path = opt.path;
+  if (!path) {
+    const auto named = paper_trajectory(opt.trajectory);
+    if (!named) throw std::invalid_argument(fmt::format("unknown trajectory '{}' (known: spiral, load-x, load-y)", opt.trajectory));
+    SpiralPath p = *named;
+    if (opt.duration >= 0) p.T = opt.duration;
+    path = std::make_shared<const SpiralPath>(p);
+  }
   Robot robot = setup.robot;
-  const EffectivePayload payload = effective_payload(opt.payload, path, robot.m_load);
+  const EffectivePayload payload = effective_payload(opt.payload, *path, robot.m_load);
   robot.m_load = payload.kg;
   for (const double v : {opt.duration, opt.dwell})
     if (!std::isfinite(v) || v > 86400) throw std::invalid_argument(fmt::format("duration or dwell {:.6g} s: must be finite and at most 86400 s", v));
   ControllerConfig cfg = setup.config;
+  // A simulated machine of its own carries the payload given or named by the
+  // path; the model's robot.payload is the model's belief, not the machine's.
+  if (cfg.sim.machine && std::string_view(payload.source) != "robot.payload") cfg.sim.machine->m_load = payload.kg;
   if (opt.mode) cfg.mode = *opt.mode;
   const double period = 1.0 / cfg.cycle_rate;
-  const double duration = opt.duration >= 0 ? opt.duration : path.duration();
-  path.T = duration;
+  const double duration = opt.duration >= 0 ? opt.duration : path->duration();
   const auto say = [&](const std::string& s) {
     if (opt.info) opt.info(s);
   };
@@ -91,7 +98,7 @@ RunResult run(const Setup& setup, const RunOptions& opt) {
   std::filesystem::create_directories(opt.out_dir);
   RunResult res;
   RunReport& rep = res.report;
-  rep.trajectory = opt.trajectory;
+  rep.trajectory = opt.path ? std::string(path->name()) : opt.trajectory;
   rep.mode = mode_name(cfg.mode);
   rep.bus = opt.bus;
   rep.rate = cfg.cycle_rate;
@@ -220,7 +227,7 @@ RunResult run(const Setup& setup, const RunOptions& opt) {
   } catch (const MotionError& e) {
     return finish(fmt::format("refusing to move: {}", e.what()));
   }
-  say(fmt::format("motion: approach {:.3f} s, {} {:.3f} s, stop {:.3f} s", motion->approach.T, opt.trajectory,
+  say(fmt::format("motion: approach {:.3f} s, {} {:.3f} s, stop {:.3f} s", motion->approach.T, rep.trajectory,
                   motion->path_duration, motion->stop.T));
   ctl.set_motion(motion.get());
   {

@@ -10,8 +10,10 @@
 namespace lindelta::run {
 
 SimRig::SimRig(const Robot& model, const ControllerConfig& cfg, const Vec3& start_pose) {
+  // Where the machine stands and what its drives are tuned to are the plant's.
+  const Robot machine = sim::plant_robot(model, cfg.sim);
   Data data;
-  const Status st = inverse_kinematics(model, data, start_pose);
+  const Status st = inverse_kinematics(machine, data, start_pose);
   if (st != Status::Ok)
     throw std::invalid_argument(fmt::format("simulated robot: start pose ({}, {}, {}) m: {}", start_pose.x(),
                                             start_pose.y(), start_pose.z(), to_string(st)));
@@ -19,7 +21,7 @@ SimRig::SimRig(const Robot& model, const ControllerConfig& cfg, const Vec3& star
   master_ = &hub_.endpoint("master");
   // The bank answers while the master waits during set-up; the robot stands
   // still (brakes on) until the cycle runs.
-  bank_ = std::make_unique<sim::DriveBank>(hub_, sim::robot_drive_params(cfg.axis, model, d));
+  bank_ = std::make_unique<sim::DriveBank>(hub_, sim::robot_drive_params(cfg.axis, machine, d));
   plant_ = std::make_unique<sim::RobotPlant>(model, cfg.sim, cfg.axis);
   plant_->reset(d, ptrs());
   bank_->power_on();

@@ -7,7 +7,7 @@
 namespace lindelta::sim {
 
 Robot plant_robot(const Robot& model, const PlantConfig& sim) {
-  Robot r = model;
+  Robot r = sim.machine ? *sim.machine : model;
   const double k = 1.0 + sim.mass_mismatch;
   r.m_p *= k;
   r.m_load *= k;

@@ -17,3 +17,9 @@ lindelta_add_test(test_identify_oracle
 lindelta_add_test(test_identify
   SOURCES test_identify.cpp
   LIBS lindelta::identify)
+lindelta_add_test(test_identify_sim
+  SOURCES test_identify_sim.cpp
+  LIBS lindelta::identify lindelta::run)
+lindelta_add_test(test_sim_plant_config
+  SOURCES test_sim_plant_config.cpp
+  LIBS lindelta::identify)

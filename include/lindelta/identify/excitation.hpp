@@ -13,9 +13,9 @@
 namespace lindelta::identify {
 
 struct ExcitationOptions {
-  double period = 2.0;        // [s] fundamental period
-  int harmonics = 5;
-  double duration = 60.0;     // [s] rounded up to whole periods
+  double period = 1.5;        // [s] fundamental period
+  int harmonics = 6;
+  double duration = 120.0;    // [s] rounded up to whole periods
   Vec3 centre{0.0, 0.0, -0.90};  // where the search starts (and the robot rests before and after)
   double limit_share = 0.8;   // use at most this share of each speed, acceleration and torque limit
   double travel_margin = 0.03;   // [m] kept from each end of the rails

@@ -26,6 +26,7 @@ struct RunLog {
   std::vector<LogRow> rows;
   std::string trajectory;   // report.json's "trajectory", "" if absent
   std::optional<double> payload;  // [kg] report.json's "payload_kg", or the payload its trajectory names
+  std::optional<double> trajectory_payload;  // [kg] the payload its trajectory names (the paper's load tests)
 };
 
 // The columns a log must have (the rest of run.csv is not needed).

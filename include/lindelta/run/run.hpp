@@ -4,6 +4,7 @@
 #pragma once
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,11 +14,14 @@
 #include "lindelta/run/record.hpp"
 #include "lindelta/run/report.hpp"
 #include "lindelta/run/sim_rig.hpp"
+#include "lindelta/trajectory/trajectory.hpp"
 
 namespace lindelta::run {
 
 struct RunOptions {
   std::string trajectory = "load-x";
+  // If set, the path to run (e.g. a designed excitation) instead of the named one.
+  std::shared_ptr<const Trajectory> path;
   std::optional<DriveMode> mode;    // default: the config's
   std::string bus = "sim";          // "sim" or a SocketCAN interface (vcan0, can0)
   std::string out_dir = "out";

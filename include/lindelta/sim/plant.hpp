@@ -1,9 +1,10 @@
-// The simulated robot: the forward dynamics of the same model, M d̈ = τ − c − G − τ_f,
+// The simulated robot: the forward dynamics of a robot model, M d̈ = τ − c − G − τ_f,
 // driven by three simulated drives' torques and integrated (RK4, torque held over
-// each substep) at a finer step than the control cycle. Its parameters may differ
-// from the controller's model (PlantConfig: mass mismatch, friction, torque-sensor
-// noise), so that "measured" is not simply "theoretical". A slider is locked
-// while its drive's holding brake holds (SimDrive::brake_engaged()).
+// each substep) at a finer step than the control cycle. It may be another
+// machine than the controller's model (PlantConfig: a machine of its own, mass
+// mismatch, friction, torque-sensor noise), so that "measured" is not simply
+// "theoretical". A slider is locked while its drive's holding brake holds
+// (SimDrive::brake_engaged()).
 // Everything after construction is noexcept and allocation-free.
 #pragma once
 #include <array>
@@ -18,7 +19,8 @@
 
 namespace lindelta::sim {
 
-// The plant's own robot: the model's with PlantConfig's mismatch and friction applied.
+// The plant's own robot: PlantConfig's machine if it names one, else the
+// model, with PlantConfig's mismatch and friction applied.
 Robot plant_robot(const Robot& model, const PlantConfig& sim);
 
 // drive_params() for drives that move this robot: each CSP loop is tuned to the

@@ -1,5 +1,9 @@
 // The simulated robot: how its "measured" behaviour differs from the model's.
 #pragma once
+#include <optional>
+#include <string>
+
+#include "lindelta/model/robot.hpp"
 
 namespace lindelta::sim {
 
@@ -11,6 +15,12 @@ struct PlantConfig {
   double torque_noise = 0.0;     // [N·m] standard deviation of the torque sensor
   int substeps = 10;             // plant integration steps per control cycle
   unsigned seed = 1;
+  // Another machine than the controller's model (the config's sim.plant: a
+  // setup of its own, YAML + URDF): the robot the simulated drives move, with
+  // the keys above applied on top. Absent: the plant is the model. Its payload
+  // is its own setup's unless the trajectory names one (then both carry that).
+  std::optional<Robot> machine;
+  std::string machine_setup;  // the YAML it came from, for messages
 };
 
 // Throws std::invalid_argument naming the field.
