@@ -54,7 +54,7 @@ TEST(Identify, RecoversTheHiddenMachineWithoutNoise) {
   const Identification id = fit(setup().robot, {test::synthetic_log(truth, excitation(), 0.0, 1)}, {});
   EXPECT_EQ(id.base.rank, kNumDynParams);
   EXPECT_LT(id.base.condition, 1000);
-  expect_recovered(id, truth, 2e-3, 2e-2, false);
+  expect_recovered(id, truth, 1e-2, 5e-2, false);  // quantised positions, no noise
   for (int i = 0; i < 3; ++i) EXPECT_LT(id.rms_identified[i], 0.05 * id.rms_model[i]);
 }
 
