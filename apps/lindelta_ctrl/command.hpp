@@ -4,7 +4,13 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include "lindelta/config/load.hpp"
+#include "lindelta/trajectory/fourier_trajectory.hpp"
+
+#include <filesystem>
 #include <functional>
+#include <memory>
+#include <optional>
 #include <string>
 
 namespace lindelta_ctrl {
@@ -18,6 +24,15 @@ using Action = std::function<int()>;
 void add_plan_command(CLI::App& app, Globals& g, Action& action);
 void add_run_command(CLI::App& app, Globals& g, Action& action);
 void add_plot_command(CLI::App& app, Globals& g, Action& action);
+void add_identify_command(CLI::App& app, Globals& g, Action& action);
+
+// `--trajectory excitation` of plan and run: designed for the setup's model and
+// limits (identify/excitation.hpp), its condition number printed.
+std::shared_ptr<const lindelta::FourierTrajectory> excitation_trajectory(const lindelta::Setup& setup,
+                                                                          std::optional<double> duration);
+
+// tools/plot_torque.py of this build or installation (the other scripts lie beside it).
+std::filesystem::path plot_script();
 
 // A message as one line (newlines become "; "), for stderr.
 std::string one_line(std::string s);

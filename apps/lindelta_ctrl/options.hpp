@@ -16,6 +16,7 @@ inline constexpr lindelta::NumberRange kPathDuration{0, 3600, true, false, "s"};
 inline constexpr lindelta::NumberRange kHoldTime{0, 3600, false, false, "s"};      // a dwell or hold
 inline constexpr lindelta::NumberRange kSampleRate{0, 1e6, true, false, "Hz"};     // plan samples
 inline constexpr lindelta::NumberRange kPayload{0, 100, false, false, "kg"};       // what the platform carries
+inline constexpr lindelta::NumberRange kFilterCutoff{0, 1e4, true, true, "Hz"};      // a low-pass cut-off
 inline constexpr lindelta::NumberRange kCheckDuration{0.1, 3600, false, false, "s"};
 
 // A CLI11 check (and canonical re-spelling) of a number in `r`.

@@ -23,6 +23,20 @@ struct PlanArgs {
 };
 
 int plan(const Globals& g, const PlanArgs& a) {
+  if (a.trajectory == "excitation") {
+    Setup setup = load_setup(g.config_path);
+    if (a.payload) setup.robot.m_load = *a.payload;
+    const auto path = excitation_trajectory(setup, a.duration);
+    const PlanWritten w = write_plan(setup.robot, *path, a.rate, path->duration(), a.out);
+    if (w.error) {
+      fmt::print(stderr, "lindelta_ctrl plan: trajectory 'excitation' fails at {}\n", w.error->message());
+      return run::code(run::ExitStatus::Refused);
+    }
+    fmt::print("plan: {} samples of 'excitation' at {} Hz over {} s (payload {} kg; robot '{}') -> {}\n", w.samples,
+               a.rate, path->duration(), setup.robot.m_load, setup.robot.name, a.out);
+    fmt::print("{}", format_summary(w.summary));
+    return run::code(run::ExitStatus::Ok);
+  }
   const auto path_opt = paper_trajectory(a.trajectory);
   if (!path_opt)
     throw run::StatusError(run::ExitStatus::Usage,
@@ -50,7 +64,7 @@ int plan(const Globals& g, const PlanArgs& a) {
 void add_plan_command(CLI::App& app, Globals& g, Action& action) {
   auto* sub = app.add_subcommand("plan", "sample a trajectory and write its model torques (CSV)");
   auto a = std::make_shared<PlanArgs>();
-  sub->add_option("--trajectory", a->trajectory, "spiral | load-x | load-y")->required();
+  sub->add_option("--trajectory", a->trajectory, "spiral | load-x | load-y | excitation (for identify)")->required();
   add_number(sub, "--rate", a->rate, "sample rate [Hz]", kSampleRate)->capture_default_str();
   add_number(sub, "--duration", a->duration, "duration [s] (default: the trajectory's)", kPathDuration);
   add_number(sub, "--payload", a->payload, "payload [kg] (default: the trajectory's, else robot.payload)", kPayload);

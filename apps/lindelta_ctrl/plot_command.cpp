@@ -23,8 +23,6 @@ std::string one_line(std::string s) {
   return s;
 }
 
-namespace {
-
 // The plot script: $LINDELTA_PLOT_SCRIPT, else for the binary in the build
 // tree tools/plot_torque.py of its source, else (installed) the data folder
 // beside the binary's bin/ (LINDELTA_DATA_FROM_BIN, set at configure time).
@@ -36,8 +34,6 @@ fs::path plot_script() {
     return fs::path(LINDELTA_SOURCE_DIR) / "tools" / "plot_torque.py";
   return (exe.parent_path() / LINDELTA_DATA_FROM_BIN / "plot_torque.py").lexically_normal();
 }
-
-}  // namespace
 
 int draw_torque_plot(const std::string& dir) {
   const fs::path csv = fs::path(dir) / "run.csv";

@@ -37,6 +37,12 @@ int run_cmd(const Globals& g, RunArgs a) {
   opt.pace = !a.no_pace;
   opt.realtime = !a.no_rt;
   const Setup setup = load_setup(g.config_path);
+  if (opt.trajectory == "excitation") {
+    Setup model = setup;
+    if (opt.payload) model.robot.m_load = *opt.payload;
+    opt.path = excitation_trajectory(model, opt.duration >= 0 ? std::optional<double>(opt.duration) : std::nullopt);
+    opt.duration = -1;  // whole periods: the designed length
+  }
   run::prepare_output_dir(opt.out_dir, a.force);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -70,7 +76,7 @@ void add_run_command(CLI::App& app, Globals& g, Action& action) {
   auto* sub = app.add_subcommand("run", "move the robot along a trajectory and record the load test");
   auto a = std::make_shared<RunArgs>();
   run::RunOptions& o = a->opt;
-  sub->add_option("--trajectory", o.trajectory, "spiral | load-x | load-y")->capture_default_str();
+  sub->add_option("--trajectory", o.trajectory, "spiral | load-x | load-y | excitation (for identify)")->capture_default_str();
   sub->add_option("--mode", a->mode, "csp | cst (default: the config's)")->check(CLI::IsMember({"csp", "cst"}));
   sub->add_option("--bus", o.bus, "sim, or a SocketCAN interface (vcan0, can0)")->capture_default_str();
   sub->add_option("--out", o.out_dir, "output folder (run.csv, report.txt, report.json, torque.png): new or empty, or --force")->capture_default_str();

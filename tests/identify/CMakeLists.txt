@@ -23,3 +23,12 @@ lindelta_add_test(test_identify_sim
 lindelta_add_test(test_sim_plant_config
   SOURCES test_sim_plant_config.cpp
   LIBS lindelta::identify)
+lindelta_add_test(test_stored_log
+  SOURCES test_stored_log.cpp
+  LIBS lindelta::identify)
+lindelta_add_test(test_base_parameters
+  SOURCES test_base_parameters.cpp
+  LIBS lindelta::identify)
+if(TARGET lindelta_ctrl)
+  add_test(NAME identify.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_identify.sh $<TARGET_FILE:lindelta_ctrl> ${PROJECT_SOURCE_DIR})
+endif()

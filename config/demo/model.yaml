@@ -1,0 +1,84 @@
+# The identification demo (docs/identification.md): the shipped model, moving in
+# simulation a machine that is not the model (sim.plant: machine.yaml, masses off
+# by up to ±20 %, other rotor inertias, belt friction) with 5 mN·m torque noise.
+#
+# lindelta controller configuration: what the URDF has no place for.
+# SI units throughout (m, kg, s, rad, N, N·m). Every key is checked: an unknown
+# or misspelt key is an error, as is a value outside its physical range.
+# Read by lindelta::load_setup(); programs default to config/lindelta.yaml.
+
+robot:
+  urdf: ../lindelta.urdf     # geometry and masses; relative to this file's folder
+  payload: 0.0               # [kg] carried at the platform centre P
+  singularity:               # below these the robot is treated as singular
+    min_transmission: 0.2    # min_i e_i·s_i (dead point as it reaches 0)
+    min_det_jx: 0.05         # |det J_x| (links coplanar as it reaches 0)
+
+controller:
+  cycle_rate: 1000           # [Hz] SYNC and control-loop rate
+  mode: csp                  # csp: cyclic synchronous position | cst: cyclic synchronous torque
+  gains:                     # computed torque: d̈_ref + kd ė + kp e; one number or one per axis
+    kp: [2500, 2500, 2500]   # [1/s²]
+    kd: [100, 100, 100]      # [1/s]  (kd² = 4 kp: critically damped)
+
+limits:
+  position: [0.30, 0.90]     # [m] slider travel used by the controller (optional;
+                             #     within each rail's URDF <limit>, which is the default)
+  velocity: 1.0              # [m/s] per slider; at most the URDF rails' <limit velocity>
+  acceleration: 30.0         # [m/s²] per slider
+  torque: 1.91               # [N·m] per motor for any commanded path; at most each axis' max_torque
+  approach_speed: 0.05       # [m/s] platform speed of the move to a path's start
+
+# One entry per rail, in order: axes[0] drives rail_1, axes[1] rail_2, axes[2] rail_3.
+# theta = d / pulley_radius; J_m = rotor + coupling + pulley (about the motor axis).
+# friction (optional, off when absent or zero), in torque units:
+#   tau_f = coulomb·tanh(theta_dot / smoothing) + viscous·theta_dot
+axes:
+  - node_id: 1               # CANopen node id, 1..127
+    pulley_radius: 0.031     # [m] belt pulley pitch radius
+    inertia: {rotor: 0.42e-4, coupling: 0.05e-4, pulley: 1.20e-4}   # [kg·m²]
+    friction: {coulomb: 0.0, viscous: 0.0, smoothing: 0.05}         # [N·m], [N·m·s/rad], [rad/s]
+    counts_per_rev: 1048576  # encoder counts per motor revolution (20-bit)
+    polarity: 1              # 1: +counts moves the slider along +s_i; -1: reversed
+    home_offset: 0.30        # [m] slider position d at encoder count 0
+    rated_torque: 0.64       # [N·m] the drive's 0x6076 (200 W servo)
+    max_torque: 1.91         # [N·m] peak; commanded torque is clamped to it
+  - node_id: 2
+    pulley_radius: 0.031
+    inertia: {rotor: 0.42e-4, coupling: 0.05e-4, pulley: 1.20e-4}
+    friction: {coulomb: 0.0, viscous: 0.0, smoothing: 0.05}
+    counts_per_rev: 1048576
+    polarity: 1
+    home_offset: 0.30
+    rated_torque: 0.64
+    max_torque: 1.91
+  - node_id: 3
+    pulley_radius: 0.031
+    inertia: {rotor: 0.42e-4, coupling: 0.05e-4, pulley: 1.20e-4}
+    friction: {coulomb: 0.0, viscous: 0.0, smoothing: 0.05}
+    counts_per_rev: 1048576
+    polarity: 1
+    home_offset: 0.30
+    rated_torque: 0.64
+    max_torque: 1.91
+
+bus:
+  interface: vcan0           # SocketCAN interface (for --bus other than sim)
+  bitrate: 1000000           # [bit/s] a CiA 301 rate, for the bus budget
+  sdo_timeout: 0.5           # [s] per SDO request
+  boot_timeout: 5.0          # [s] waiting for boot-up after an NMT reset
+  heartbeat_period: 0.05     # [s] producer time written to each drive's 0x1017 (whole ms)
+  heartbeat_timeout: 0.15    # [s] master's consumer time per node (> heartbeat_period)
+  pdo_timeout_cycles: 3      # SYNC cycles without a drive's TPDO before the run stops (optional)
+
+# The simulated robot (--bus sim): how the "measured" plant differs from the model.
+# Optional; absent keys keep these defaults.
+sim:
+  mass_mismatch: 0.0         # relative error of the plant's masses (0.05 = +5 %), > -1
+  friction: false            # plant has friction even when the model has none
+  friction_coulomb: 0.0      # [N·m] plant friction when friction is true
+  friction_viscous: 0.0      # [N·m·s/rad]
+  torque_noise: 0.005        # [N·m] standard deviation of the measured torque
+  substeps: 10               # plant integration steps per control cycle, 1..1000
+  seed: 1                    # noise seed
+  plant: machine.yaml        # the simulated machine (its own YAML + URDF)
