@@ -7,7 +7,22 @@ void SimDrive::inject_fault(std::uint16_t code, bool persistent) noexcept {
   p_->fault_present = persistent;
   p_->enter_fault(code);
 }
-void SimDrive::clear_fault_condition() noexcept { p_->fault_present = false; }
+void SimDrive::clear_fault_condition() noexcept { p_->fault_present = !p_->inj.power_stage; }
+void SimDrive::raise_warning(std::uint16_t code) noexcept { p_->raise_error(code); }
+void SimDrive::set_power_stage(bool on) noexcept {
+  if (on == p_->inj.power_stage) return;
+  p_->inj.power_stage = on;
+  if (on) {
+    p_->fault_present = false;
+    return;
+  }
+  p_->fault_present = true;
+  p_->enter_fault(emcy_code::power_stage);
+}
+void SimDrive::reboot(can::Nanos now) noexcept {
+  p_->now = now;
+  p_->reset(false, now);
+}
 void SimDrive::set_heartbeat(bool on) noexcept { p_->inj.heartbeat = on; }
 void SimDrive::set_boots(bool boots) noexcept { p_->inj.boots = boots; }
 void SimDrive::set_silent(bool s) noexcept { p_->inj.silent = s; }

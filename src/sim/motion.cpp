@@ -9,9 +9,9 @@ namespace lindelta::sim::detail {
 Motion::Motion(const DriveParams& p) noexcept
     : inertia_(p.inertia),
       rad_per_count_(2 * std::numbers::pi / p.counts_per_rev),
-      still_velocity_(p.standstill_velocity),
-      still_time_(p.standstill_time),
-      still_for_(p.standstill_time) {  // at rest since before power-on
+      still_velocity_(p.profile.standstill_velocity),
+      still_time_(p.profile.standstill_time),
+      still_for_(p.profile.standstill_time) {  // at rest since before power-on
   const double wn = 2 * std::numbers::pi * p.bandwidth;
   kp_ = p.inertia * wn * wn;
   kd_ = 2 * p.damping * p.inertia * wn;

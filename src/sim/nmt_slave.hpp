@@ -29,6 +29,11 @@ class NmtSlave {
   // state change is made here, a requested reset is returned for the drive.
   Reset command(const can::Frame& f, std::uint8_t node) noexcept;
 
+  // The NMT state a communication error puts it in (0x1029), once booted.
+  void enter(canopen::NmtState s) noexcept {
+    if (booted()) state_ = s;
+  }
+
   // Producer: true when a heartbeat is due now (and schedules the next).
   bool heartbeat_due(can::Nanos now, std::uint32_t period_ms) noexcept;
   void restart_heartbeat(can::Nanos now, std::uint32_t period_ms) noexcept;

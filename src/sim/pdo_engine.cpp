@@ -42,6 +42,8 @@ std::uint32_t PdoEngine::write(Entry& e, std::uint32_t v, bool mapping_read_only
     const std::uint32_t old = e.u32();
     if (!(old & cob::invalid) && !(v & cob::invalid) && (old & 0x7FF) != (v & 0x7FF)) return ac::bad_value;
   }
+  // Transmission types: 241-251 are reserved, 252-253 (RTR only) not supported.
+  if (is_comm(e.index) && e.sub == 2 && v > 240 && v < 254) return ac::bad_value;
   if (!is_map(e.index)) return 0;
   if (mapping_read_only) return ac::read_only;
   // Mapping changes only while the PDO is invalid, entries only with the count at zero.
@@ -131,9 +133,30 @@ std::size_t PdoEngine::due_tpdos(std::array<Frame, 4>& out) noexcept {
   return n;
 }
 
+std::size_t PdoEngine::event_tpdos(can::Nanos now, std::array<Frame, 4>& out) noexcept {
+  std::size_t n = 0;
+  for (int k = 0; k < 4; ++k) {
+    const auto comm = static_cast<std::uint16_t>(od::tpdo_comm + k);
+    const std::uint32_t id = od_.u32(comm, 1), type = od_.u32(comm, 2);
+    if ((id & cob::invalid) || type < 254) continue;
+    Event& ev = event_[static_cast<std::size_t>(k)];
+    const Frame f = pack_tpdo(k, id);
+    const can::Nanos since = now - ev.at;
+    const can::Nanos inhibit{static_cast<long long>(od_.u32(comm, 3)) * 100'000};
+    const std::uint32_t timer_ms = od_.u32(comm, 5);
+    const bool changed = !ev.sent || f.len != ev.last.len || f.data != ev.last.data;
+    const bool timer = timer_ms && since >= std::chrono::milliseconds(timer_ms);
+    if (!((changed && (!ev.sent || since >= inhibit)) || timer)) continue;
+    ev = {true, f, now};
+    out[n++] = f;
+  }
+  return n;
+}
+
 void PdoEngine::reset() noexcept {
   rx_ = {};
   tx_count_ = {};
+  event_ = {};
 }
 
 }  // namespace lindelta::sim::detail

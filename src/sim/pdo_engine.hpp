@@ -1,7 +1,9 @@
 // The drive's process data (CiA 301 §7.2.2): the rules for changing PDO
 // communication and mapping objects (0x1400-0x1BFF), RPDOs stored and applied
-// (synchronous ones at the next SYNC, asynchronous ones at once) and the
-// synchronous TPDOs due at a SYNC, packed from the dictionary.
+// (synchronous ones at the next SYNC, asynchronous ones at once), the
+// synchronous TPDOs due at a SYNC, and the event-driven ones (types 254, 255)
+// due when their data changes or their event timer runs out, packed from the
+// dictionary.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -25,6 +27,8 @@ class PdoEngine {
   explicit PdoEngine(ObjectDictionary& od) noexcept : od_(od) {}
 
   static bool is_pdo_object(std::uint16_t index) noexcept { return index >= 0x1400 && index < 0x1C00; }
+  // A transmission type this drive supports (CiA 301: RPDO 0-240 synchronous,
+  // 254-255 event-driven, 241-253 reserved; TPDO 252-253, RTR-only, not supported).
   // May `value` be written to PDO object index:sub now? 0 or the abort code.
   // Writes that pass are stored by the caller, except a mapping count, which
   // is checked in place and stored here.
@@ -37,6 +41,10 @@ class PdoEngine {
   bool latch(PdoSink& sink) noexcept;
   // At SYNC: the synchronous TPDOs now due, packed; returns how many.
   std::size_t due_tpdos(std::array<can::Frame, 4>& out) noexcept;
+  // Event-driven TPDOs now due: data changed since the last one sent (and the
+  // inhibit time 0x18xx:03, in 100 µs, passed), or the event timer 0x18xx:05
+  // [ms, 0 = none] ran out. The first is sent at once.
+  std::size_t event_tpdos(can::Nanos now, std::array<can::Frame, 4>& out) noexcept;
   void reset() noexcept;
 
  private:
@@ -51,6 +59,12 @@ class PdoEngine {
   };
   std::array<Rx, 4> rx_{};
   std::array<std::uint32_t, 4> tx_count_{};
+  struct Event {
+    bool sent = false;
+    can::Frame last;
+    can::Nanos at{0};
+  };
+  std::array<Event, 4> event_{};
 };
 
 }  // namespace lindelta::sim::detail

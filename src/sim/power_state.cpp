@@ -14,6 +14,12 @@ canopen::Cia402Transition PowerState::command(std::uint16_t c, bool quick_stop_m
   return t;
 }
 
+canopen::Cia402Transition PowerState::internal(canopen::Cia402Command c) noexcept {
+  const canopen::Cia402Transition t = canopen::device_transition(state_, c, false);
+  state_ = t.to;
+  return t;
+}
+
 void PowerState::power_on() noexcept {
   state_ = Cia402State::NotReadyToSwitchOn;
   last_cw_ = 0;
@@ -35,9 +41,9 @@ void PowerState::quick_stop_done() noexcept {
   if (state_ == Cia402State::QuickStopActive) state_ = Cia402State::SwitchOnDisabled;
 }
 
-std::uint16_t PowerState::statusword(bool voltage) const noexcept {
+std::uint16_t PowerState::statusword(bool voltage, bool warning) const noexcept {
   return static_cast<std::uint16_t>(canopen::statusword_of(state_) | (voltage ? canopen::sw::voltage_enabled : 0) |
-                                    canopen::sw::remote);
+                                    (warning ? canopen::sw::warning : 0) | canopen::sw::remote);
 }
 
 }  // namespace lindelta::sim::detail

@@ -109,8 +109,12 @@ TEST(SimDrive, ObjectDictionaryRules) {
   EXPECT_EQ(b.d.write(0x6041, 0, 5), ac::read_only);
   EXPECT_EQ(b.d.read(0x6099, 0, v), ac::no_object);
   EXPECT_EQ(b.d.read(0x1600, 9, v), ac::no_subindex);
-  EXPECT_EQ(b.d.write(0x6060, 0, 4), ac::bad_value);  // profile torque: not in 0x6502 = 0x3A5
-  EXPECT_EQ(b.d.write(0x6060, 0, 3), 0u);             // profile velocity is
+  // 0x6502 advertises only the modes the drive moves in (issue 14 item 6).
+  EXPECT_EQ(b.d.read(0x6502, 0, v), 0u);
+  EXPECT_EQ(v, supported_mode_bit(mode_csp) | supported_mode_bit(mode_cst));
+  for (std::uint32_t m : {1, 3, 4, 6, 9}) EXPECT_EQ(b.d.write(0x6060, 0, m), ac::bad_value) << "mode " << m;
+  EXPECT_EQ(b.d.write(0x6060, 0, 10), 0u);
+  EXPECT_EQ(b.d.write(0x6060, 0, 8), 0u);
 }
 
 TEST(SimDrive, PdoMappingChecks) {

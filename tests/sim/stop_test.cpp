@@ -98,8 +98,8 @@ double rad_per_s2(double slider_m_per_s2, double r) { return slider_m_per_s2 / r
 TEST(SimStop, QuickStopRampsToStandstillAndHoldsAgainstGravity) {
   const double decel = 5.0;  // [m/s²] slider
   RobotBench b([&](sim::DriveParams& p) {
-    p.quick_stop_option = 6;
-    p.quick_stop_deceleration = rad_per_s2(decel, 0.031);
+    p.profile.quick_stop_option = 6;
+    p.profile.quick_stop_deceleration = rad_per_s2(decel, 0.031);
   });
   b.run_at(0.3, 0.4);
   ASSERT_NEAR(b.plant->dd().dot(b.dir) / 3, 0.3, 0.01);
@@ -135,8 +135,8 @@ TEST(SimStop, QuickStopRampsToStandstillAndHoldsAgainstGravity) {
 TEST(SimStop, QuickStopThenSwitchOnDisabledHeldByTheBrake) {
   for (double delay : {0.0, 0.1}) {
     RobotBench b([&](sim::DriveParams& p) {
-      p.quick_stop_deceleration = rad_per_s2(5.0, 0.031);
-      p.brake_engage_delay = delay;
+      p.profile.quick_stop_deceleration = rad_per_s2(5.0, 0.031);
+      p.profile.brake_engage_delay = delay;
     });
     b.run_at(0.3, 0.4);
     for (std::size_t i = 0; i < 3; ++i) b.master->drive(i).request_quick_stop();
@@ -165,8 +165,8 @@ TEST(SimStop, QuickStopThenSwitchOnDisabledHeldByTheBrake) {
 // the sliders run on (under gravity, faster) until the brake closes.
 TEST(SimStop, QuickStopOptionZeroCoastsUntilTheBrakeCloses) {
   RobotBench b([&](sim::DriveParams& p) {
-    p.quick_stop_option = 0;
-    p.brake_engage_delay = 0.05;
+    p.profile.quick_stop_option = 0;
+    p.profile.brake_engage_delay = 0.05;
   });
   b.run_at(0.3, 0.4);
   const Vec3 before = b.plant->d();
@@ -186,7 +186,7 @@ TEST(SimStop, QuickStopOptionZeroCoastsUntilTheBrakeCloses) {
 // A fault reaction (0x605E = 2) under gravity: the quick-stop ramp to
 // standstill, then Fault, the brake holding.
 TEST(SimStop, FaultReactionRampsThenFaultHeldByTheBrake) {
-  RobotBench b([&](sim::DriveParams& p) { p.quick_stop_deceleration = rad_per_s2(5.0, 0.031); });
+  RobotBench b([&](sim::DriveParams& p) { p.profile.quick_stop_deceleration = rad_per_s2(5.0, 0.031); });
   b.run_at(0.3, 0.4);
   for (int i = 0; i < 3; ++i) b.drive(i).inject_fault(0x2310);
   for (std::size_t i = 0; i < 3; ++i) b.master->drive(i).request_quick_stop();
@@ -206,7 +206,7 @@ TEST(SimStop, FaultReactionRampsThenFaultHeldByTheBrake) {
 
 // A shutdown at standstill (the end of a run): held, brake on, no sinking.
 TEST(SimStop, DisabledAtStandstillDoesNotSink) {
-  RobotBench b([&](sim::DriveParams& p) { p.brake_engage_delay = 0.08; });
+  RobotBench b([&](sim::DriveParams& p) { p.profile.brake_engage_delay = 0.08; });
   b.run_at(0.0, 0.3);  // enabled, holding d0
   const Vec3 start = b.plant->d();
   for (std::size_t i = 0; i < 3; ++i) b.master->drive(i).request_disable();

@@ -29,6 +29,7 @@
 #include "lindelta/can/bus.hpp"
 #include "lindelta/canopen/cia402.hpp"
 #include "lindelta/canopen/objects.hpp"
+#include "lindelta/sim/drive_profile.hpp"
 
 namespace lindelta::sim {
 
@@ -42,24 +43,9 @@ struct DriveParams {
   double coulomb = 0;                 // [N·m]
   double bandwidth = 30;              // [Hz] CSP position loop
   double damping = 1.0;               // CSP loop damping ratio
-  std::uint32_t supported_modes = 0x000003A5;  // PP, PV, HM, CSP, CSV, CST (0x6502)
-  can::Nanos boot_delay = std::chrono::milliseconds(20);  // NMT reset -> boot-up
-  std::uint32_t following_error_window = 20000;  // [counts] 0x6065
-  // Stopping (CiA 402 0x605A / 0x605D / 0x605E, decelerations 0x6084 / 0x6085
-  // on the motor shaft, stored in counts/s²): a ramp to zero speed, then the
-  // position held against the load; 0 = coast (the motor is let go).
-  std::int16_t quick_stop_option = 2;      // 0x605A: 1-4 stop, then switch on disabled; 5-8 stop and stay
-  std::int16_t halt_option = 1;            // 0x605D: 1 slow-down ramp, 2 quick-stop ramp, 3-4 torque limit
-  std::int16_t fault_reaction_option = 2;  // 0x605E: 0 coast, 1 slow-down ramp, 2 quick-stop ramp, 3-4 torque limit
-  double quick_stop_deceleration = 10000;  // [rad/s²] 0x6085 (more than the torque allows: at the torque limit)
-  double profile_deceleration = 5000;      // [rad/s²] 0x6084, the slow-down ramp
-  double standstill_velocity = 0.01;       // [rad/s] a stop is complete below this ...
-  double standstill_time = 0.01;           // [s] ... for this long
-  // Holding brake: closes when the drive stops driving the motor. Disabled at
-  // standstill, the drive holds the position until the brake holds; disabled
-  // while moving (or by a coast option), the motor runs free until then.
-  bool holding_brake = true;
-  double brake_engage_delay = 0;           // [s]
+  std::uint32_t supported_modes = 0x00000280;  // CSP, CST (0x6502): the modes it has the motion for
+  // Timing, rules and stopping; lenient() keeps the drive instant and forgiving.
+  DriveProfile profile = DriveProfile::lenient();
   // Factory PDO mapping: 0 = a typical drive's (RPDO1 controlword, TPDO1 statusword, ...);
   // 8 or 10 = RPDO1/TPDO1 already hold lindelta's CSP or CST mapping (with set_mapping_read_only).
   int fixed_mapping = 0;
@@ -112,6 +98,7 @@ class SimDrive {
   const SyncRecord& last_sync() const noexcept;
   std::uint32_t emcy_sent() const noexcept;
   std::uint32_t rpdos() const noexcept;           // RPDOs received
+  const DriveParams& params() const noexcept;
   // Object dictionary access (as an SDO would; returns the abort code, 0 = ok).
   std::uint32_t read(std::uint16_t index, std::uint8_t sub, std::uint32_t& value) noexcept;
   std::uint32_t write(std::uint16_t index, std::uint8_t sub, std::uint32_t value) noexcept;
@@ -119,6 +106,9 @@ class SimDrive {
   // Fault injection.
   void inject_fault(std::uint16_t emcy_code, bool persistent = false) noexcept;  // persistent: reset does not clear it
   void clear_fault_condition() noexcept;  // a persistent fault can now be reset
+  void raise_warning(std::uint16_t emcy_code) noexcept;  // an EMCY (and 0x1001 / 0x1003) without a fault
+  void set_power_stage(bool on) noexcept;  // off: fault 0x3220, bit 4 clear, until it is back on and reset
+  void reboot(can::Nanos now) noexcept;    // a reset mid-run, as a watchdog would: boot-up after boot_time
   void set_heartbeat(bool on) noexcept;   // stop / resume the heartbeat producer
   void set_boots(bool boots) noexcept;    // false: never sends boot-up after a reset
   void set_silent(bool silent) noexcept;  // ignores every frame, sends nothing
