@@ -9,6 +9,9 @@ namespace {
 
 bool finite(const Vec3& v) noexcept { return v.allFinite(); }
 
+// Sphere centres closer than this [m] (or collinear within it) define no pose.
+constexpr double kDegenerate = 1e-12;
+
 // Divisions are the costly operations here: each is done once, as a
 // reciprocal, and then multiplied.
 
@@ -71,12 +74,12 @@ Status forward_kinematics(const Robot& robot, Data& data, const Vec3& d) noexcep
   // Trilateration in the frame (ex, ey, ez) spanned by the centres.
   const Vec3 c21 = C[1] - C[0], c31 = C[2] - C[0];
   const double d12 = c21.norm();
-  if (!(d12 > 1e-12)) return Status::Inconsistent;
+  if (!(d12 > kDegenerate)) return Status::Inconsistent;
   const Vec3 ex = c21 / d12;
   const double ix = ex.dot(c31);
   Vec3 ey = c31 - ix * ex;
   const double jy = ey.norm();
-  if (!(jy > 1e-12)) return Status::Inconsistent;  // centres collinear
+  if (!(jy > kDegenerate)) return Status::Inconsistent;  // centres collinear
   ey /= jy;
   Vec3 ez = ex.cross(ey);
   const double x = (l1 * l1 - l2 * l2 + d12 * d12) / (2.0 * d12);

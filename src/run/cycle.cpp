@@ -17,7 +17,7 @@ CycleController::CycleController(const Robot& model, const ControllerConfig& cfg
       master_(master),
       logger_(logger),
       period_(1.0 / cfg.cycle_rate),
-      estimator_(1.0 / cfg.cycle_rate, 0.04 * cfg.cycle_rate) {  // 40 Hz at 1 kHz
+      estimator_(VelocityEstimator::for_cycle_rate(cfg.cycle_rate)) {
   for (int i = 0; i < 3; ++i) tau_max_[i] = std::min(cfg.axis[i].max_torque, cfg.limits.max_torque);
 }
 

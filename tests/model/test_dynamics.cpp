@@ -70,6 +70,8 @@ TEST(Dynamics, JointSpaceInertiaIsSymmetricPositiveDefinite) {
       EXPECT_LT((Mt - data.M * R).norm(), 1e-15 * Mt.norm());
       worst_asym_M = std::max(worst_asym_M, (data.M - data.M.transpose()).norm() / data.M.norm());
     }
+    std::printf("[ inertia ] %s: max |M - M^T|/|M| = %.1e (M_d, R M_d R symmetric to 1e-14)\n", robot.name.c_str(),
+                worst_asym_M);
     if (robot.name == "perturbed") EXPECT_GT(worst_asym_M, 1e-2);  // M itself is not symmetric here
     else EXPECT_LT(worst_asym_M, 1e-14);                          // equal radii: M = r M_d is
   }

@@ -1,6 +1,7 @@
 // The two control laws of a cycle (noexcept, allocation-free).
 #pragma once
 #include "lindelta/control/gains.hpp"
+#include "lindelta/control/velocity_estimator.hpp"
 #include "lindelta/model/data.hpp"
 #include "lindelta/model/robot.hpp"
 #include "lindelta/trajectory/torque_sample.hpp"
@@ -22,21 +23,5 @@ Status computed_torque(const Robot& robot, Data& data, const TorqueSample& ref, 
 // CSP: the drive follows d_ref with its own loop; the model adds the feedforward
 // torque offset τ(d_ref, ḋ_ref, d̈_ref), clamped to ±tau_max.
 Vec3 csp_feedforward(const TorqueSample& ref, const Vec3& tau_max, bool* clamped = nullptr) noexcept;
-
-// Joint velocity from positions only (no velocity PDO at 1 kHz): an α-β-γ
-// tracker (triple pole at the bandwidth), whose velocity estimate has no
-// steady-state lag at constant velocity or constant acceleration.
-class VelocityEstimator {
- public:
-  VelocityEstimator(double dt, double bandwidth_hz) noexcept;  // bandwidth capped for stability
-  void reset(const Vec3& d, const Vec3& d_dot = Vec3::Zero()) noexcept;
-  void update(const Vec3& d_measured) noexcept;
-  const Vec3& position() const noexcept { return d_; }
-  const Vec3& velocity() const noexcept { return v_; }
-
- private:
-  double dt_, alpha_, beta_, gamma_;
-  Vec3 d_ = Vec3::Zero(), v_ = Vec3::Zero(), a_ = Vec3::Zero();
-};
 
 }  // namespace lindelta
