@@ -1,4 +1,4 @@
-// The CAN bus budget of a PDO layout (CANOPEN.md): classic CAN, 11-bit ids,
+// The CAN bus budget of a PDO layout (docs/canopen.md): classic CAN, 11-bit ids,
 // frame bits = 44 + 8n + 3 interframe, plus up to floor((34 + 8n - 1)/4)
 // stuff bits. Pure arithmetic, usable at compile time. Counts the per-cycle
 // frames only; the heartbeats (master and drives, 1-byte frames every 50 ms by

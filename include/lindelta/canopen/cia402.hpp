@@ -1,5 +1,5 @@
 // The CiA 402 power state machine seen from the master: decode the state from
-// the statusword (mask -> value table of CANOPEN.md), and compute, every
+// the statusword (mask -> value table of docs/canopen.md), and compute, every
 // cycle and without waiting, the controlword that walks the drive one step
 // toward the wanted state (ICube's shape: decode, decide, never block).
 #pragma once

@@ -1,6 +1,6 @@
 // Process data objects: what a PDO carries (its mapping), the default mapping
 // lindelta configures for CSP and CST (one 8-byte RPDO and one 8-byte TPDO per
-// drive, CANOPEN.md's bus budget), and little-endian packing of mapped values.
+// drive, docs/canopen.md's bus budget), and little-endian packing of mapped values.
 #pragma once
 #include <array>
 #include <cstdint>

@@ -1,4 +1,4 @@
-// The paper's demonstration paths with exact analytic derivatives (MODEL.md §5).
+// The paper's demonstration paths with exact analytic derivatives (docs/model.md §11).
 #pragma once
 #include <optional>
 #include <string_view>
