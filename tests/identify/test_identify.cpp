@@ -66,6 +66,24 @@ TEST(Identify, RecoversTheHiddenMachineAtFiveMilliNewtonMetresNoise) {
   for (int i = 0; i < 3; ++i) EXPECT_LT(id.rms_identified[i], 0.005 * 0.4);
 }
 
+TEST(Identify, AtTwentyMilliNewtonMetresTheStandardDeviationsGrowHonestly) {
+  // Four times the noise: each σ about four times larger, the errors still within 4 σ,
+  // the strongly excited masses and rotor inertias still within 2 %.
+  const Robot truth = test::hidden_machine(setup().robot);
+  const Identification lo = fit(setup().robot, {test::synthetic_log(truth, excitation(), 0.005, 12)}, {});
+  const Identification hi = fit(setup().robot, {test::synthetic_log(truth, excitation(), 0.02, 12)}, {});
+  DynParams t = dyn_params(truth);
+  t[0] = truth.m_p;
+  for (std::size_t k = 0; k < hi.estimates.size(); ++k) {
+    const Estimate& e = hi.estimates[k];
+    EXPECT_NEAR(e.stddev / lo.estimates[k].stddev, 4.0, 0.8) << e.name;
+    EXPECT_LT(std::abs(e.value - t[e.index]), 4 * e.stddev) << e.name;
+    if (e.index < DynParamIndex::link || (e.index >= DynParamIndex::rotor && e.index < DynParamIndex::coulomb)) {
+      EXPECT_LT(std::abs(e.value - t[e.index]), 0.02 * t[e.index]) << e.name;
+    }
+  }
+}
+
 TEST(Identify, PayloadOnly) {
   Robot truth = setup().robot;
   truth.m_load = 0.237;  // a new gripper the model does not know yet
