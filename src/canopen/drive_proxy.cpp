@@ -18,7 +18,7 @@ void DriveProxy::request_fault_reset() noexcept {
 }
 
 void DriveProxy::clear_events() noexcept {
-  health_.emcy = health_.rebooted = health_.malformed = health_.reset_failed = false;
+  health_.emcy = health_.emcy_warning = health_.rebooted = health_.malformed = health_.reset_failed = false;
   reason_[0] = '\0';  // live conditions set it again on the next read()
 }
 
@@ -58,9 +58,16 @@ void DriveProxy::on_tpdo2(const can::Frame& f) noexcept {
   fb_.velocity = scale_.to_metres_per_s(static_cast<std::int32_t>(get_le(&f.data[0], 4)));
 }
 
-void DriveProxy::on_emcy(const Emcy& e) noexcept {
+void DriveProxy::on_emcy(const Emcy& e, bool stops) noexcept {
   emcy_ = e;
-  if (e.code == 0) return;  // error reset
+  if (e.code == 0x0000) {  // error reset: the drive has no error left; a stop already begun stays
+    health_.emcy_warning = false;
+    return;
+  }
+  if (!stops) {
+    health_.emcy_warning = true;
+    return;
+  }
   health_.emcy = true;
   detail::set_first(reason_, "node {}: EMCY 0x{:04X} {} (error register 0x{:02X})", node_, e.code, describe_emcy(e.code),
                     e.register_);

@@ -109,7 +109,11 @@ void Master::dispatch(const can::Frame& f, can::Nanos now) noexcept {
       if (!d) break;
       Emcy e;
       if (!decode_emcy(f, e)) return malformed();
-      return d->on_emcy(e);
+      const bool in_fault = d->fb_.state == Cia402State::Fault || d->fb_.state == Cia402State::FaultReactionActive;
+      const bool stops = emcy_stops(cfg_.emcy, e, in_fault);
+      if (emcy_count_ < emcy_log_capacity) emcy_log_[emcy_count_] = {now, d->node_, e, stops};
+      ++emcy_count_;
+      return d->on_emcy(e, stops);
     }
     case Function::SdoTx:
       if (d && sdo_.state() == SdoState::Busy && sdo_.node() == c.node) return sdo_.on_frame(f, now);

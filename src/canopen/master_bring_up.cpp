@@ -70,6 +70,7 @@ void Master::configure() {
   running_ = false;
   heartbeat_on_ = false;
   cleared_.clear();
+  emcy_count_ = 0;
   needs_release_ = true;
   reset_nodes();
   try {

@@ -205,4 +205,25 @@ const char* to_string(BringUpFailure f) noexcept {
   return "invalid";
 }
 
+const char* to_string(EmcyClass c) noexcept {
+  switch (c) {
+    case EmcyClass::ErrorReset: return "error reset";
+    case EmcyClass::Generic: return "generic";
+    case EmcyClass::Current: return "current";
+    case EmcyClass::Voltage: return "voltage";
+    case EmcyClass::Temperature: return "temperature";
+    case EmcyClass::DeviceHardware: return "device hardware";
+    case EmcyClass::DeviceSoftware: return "device software";
+    case EmcyClass::AdditionalModules: return "additional modules";
+    case EmcyClass::Monitoring: return "monitoring";
+    case EmcyClass::Communication: return "communication";
+    case EmcyClass::Protocol: return "protocol";
+    case EmcyClass::External: return "external";
+    case EmcyClass::AdditionalFunctions: return "additional functions";
+    case EmcyClass::DeviceSpecific: return "device specific";
+    case EmcyClass::Unknown: return "unknown";
+  }
+  return "invalid";
+}
+
 }  // namespace lindelta::canopen

@@ -19,6 +19,9 @@ TEST(Allocations, CountingWorks) {
 }
 
 TEST(Allocations, NoneOverTenThousandCyclesIncludingAFaultAndReset) {
+  canopen::Emcy warning;
+  warning.code = 0x4210;
+  warning.register_ = canopen::error_register::temperature;
   Rig rig(rig_config(DriveMode::Csp));
   rig.bring_up();
   ASSERT_GE(rig.enable_all(), 0);
@@ -28,6 +31,8 @@ TEST(Allocations, NoneOverTenThousandCyclesIncludingAFaultAndReset) {
     if (k == 3000) rig.drive(1).inject_fault(0x2310);
     if (k == 3010) rig.proxy(1).request_fault_reset();
     if (k == 3020) rig.proxy(1).request_enable();
+    if (k == 5000) rig.master_ep.deliver(canopen::encode_emcy(1, warning));   // recorded, not fatal
+    if (k == 5001) rig.master_ep.deliver(canopen::encode_emcy(1, canopen::Emcy{}));  // error reset
     if (k == 6000) rig.drive(2).set_heartbeat(false);
     rig.cycle([&] {
       for (std::size_t i = 0; i < rig.master->size(); ++i)
@@ -42,4 +47,6 @@ TEST(Allocations, NoneOverTenThousandCyclesIncludingAFaultAndReset) {
   EXPECT_TRUE(rig.proxy(0).healthy()) << rig.proxy(0).reason();
   EXPECT_TRUE(rig.proxy(1).enabled());
   EXPECT_TRUE(rig.proxy(2).health().heartbeat_lost);
+  EXPECT_GE(rig.master->emcy_count(), 4u);  // the fault's, its reset's, the warning, its reset
+  EXPECT_FALSE(rig.proxy(0).health().emcy_warning);
 }

@@ -36,10 +36,11 @@ struct Health {
   bool following_error = false;  // live: statusword bit 13 while enabled in CSP
   bool not_following = false;    // live: bit 12 clear for several cycles while enabled
   bool pdo_timeout = false;      // live: no TPDO for several cycles
-  bool emcy = false;             // latched: an EMCY with a nonzero error code
+  bool emcy = false;             // latched: an EMCY that stops the run (MasterConfig::emcy)
   bool rebooted = false;         // latched: boot-up or a non-operational heartbeat while running
   bool malformed = false;        // latched: a frame from this node with the wrong length
   bool reset_failed = false;     // latched: fault reset did not clear the fault
+  bool emcy_warning = false;     // latched until an EMCY error reset (0x0000): a warning EMCY (not in ok())
   bool ok() const noexcept {
     return !(fault || heartbeat_lost || following_error || not_following || pdo_timeout || emcy ||
              rebooted || malformed || reset_failed);
@@ -96,7 +97,7 @@ class DriveProxy {
   friend class DriveSetup;
   void on_tpdo1(const can::Frame& f, double period) noexcept;
   void on_tpdo2(const can::Frame& f) noexcept;
-  void on_emcy(const Emcy& e) noexcept;
+  void on_emcy(const Emcy& e, bool stops) noexcept;
   void check(can::Nanos now, bool running) noexcept;
   can::Frame make_rpdo(double cycle_period, can::Nanos now) noexcept;
 

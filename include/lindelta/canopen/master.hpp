@@ -15,6 +15,7 @@
 // SYNC, so every axis's setpoint lands in the same SYNC period. The caller
 // schedules write() at fixed absolute times (no drift).
 #pragma once
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -43,6 +44,14 @@ struct ReleaseResult {
   std::vector<SdoError> restore_failed;  // 0x1016 entries that could not be put back
   std::vector<int> nmt_failed;           // nodes the NMT command could not be sent to
   bool ok() const noexcept { return restore_failed.empty() && nmt_failed.empty(); }
+};
+
+// One EMCY as received (the report lists them: time, node, meaning).
+struct EmcyRecord {
+  can::Nanos time{0};  // bus time of the read() that took it
+  int node = 0;
+  Emcy emcy;
+  bool stops = false;  // per MasterConfig::emcy: made the drive unhealthy; else a warning
 };
 
 struct MasterStats {
@@ -91,6 +100,12 @@ class Master {
   DriveProxy& drive(std::size_t i) noexcept { return drives_[i]; }
   const DriveProxy& drive(std::size_t i) const noexcept { return drives_[i]; }
   const MasterStats& stats() const noexcept { return stats_; }
+  // Every EMCY since configure(), in order: the first emcy_log_capacity kept, all counted.
+  static constexpr std::size_t emcy_log_capacity = 64;
+  std::span<const EmcyRecord> emcy_log() const noexcept {
+    return {emcy_log_.data(), std::min<std::size_t>(emcy_count_, emcy_log_capacity)};
+  }
+  std::uint64_t emcy_count() const noexcept { return emcy_count_; }
   const MasterConfig& config() const noexcept { return cfg_; }
   const BusBudget& budget() const noexcept { return budget_; }
   bool running() const noexcept { return running_; }
@@ -157,6 +172,8 @@ class Master {
   };
   std::vector<ConsumerEntry> consumer_;
   std::vector<ClearedFault> cleared_;
+  std::array<EmcyRecord, emcy_log_capacity> emcy_log_{};
+  std::uint64_t emcy_count_ = 0;
   can::Nanos next_hb_{0};
   int guard_node_ = 0;             // the node being configured ...
   std::uint32_t guard_boots_ = 0;  // ... and its boot-up count when that started

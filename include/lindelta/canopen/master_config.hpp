@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "lindelta/canopen/drive_mode.hpp"
+#include "lindelta/canopen/emcy.hpp"
 
 namespace lindelta::canopen {
 
@@ -70,6 +71,7 @@ struct MasterConfig {
   bool produce_heartbeat = true;
   int master_node = 127;  // the master's node id for its heartbeat (not a drive's)
   QuickStopConfig quick_stop;
+  EmcyPolicy emcy;  // which EMCYs make a drive unhealthy; the rest are warnings
   // A drive found in Fault at bring-up: reset it (a real rising edge of bit 7, the
   // cleared 0x603F codes reported in Master::faults_cleared()); false: refuse it
   // (BringUpError DriveInFault with 0x603F).
