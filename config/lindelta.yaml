@@ -16,6 +16,9 @@ controller:
   gains:                     # computed torque: d̈_ref + kd ė + kp e; one number or one per axis
     kp: [2500, 2500, 2500]   # [1/s²]
     kd: [100, 100, 100]      # [1/s]  (kd² = 4 kp: critically damped)
+  following_error:           # CST: |d_ref − d| beyond the window for longer than the time stops the run
+    window: 0.004            # [m]  (CSP: the drive's own following error, 0x6065 / 0x6066, applies)
+    time: 0.01               # [s]
 
 limits:
   position: [0.30, 0.90]     # [m] slider travel used by the controller (optional;
@@ -66,6 +69,23 @@ bus:
   heartbeat_period: 0.05     # [s] producer time written to each drive's 0x1017 (whole ms)
   heartbeat_timeout: 0.15    # [s] master's consumer time per node (> heartbeat_period)
   pdo_timeout_cycles: 3      # SYNC cycles without a drive's TPDO before the run stops (optional)
+
+# The run's lifecycle (optional; these are the defaults): configured → ready →
+# enabling → moving → stopping → disabling → released. Every step has a timeout.
+# A stop (a fault, a signal, or the end of the motion) holds every drive in
+# Quick stop (or at its final pose) until it is at standstill: its speed below
+# standstill_velocity for standstill_cycles consecutive cycles, in a state that
+# produces no motion; then the power goes off (final_state).
+lifecycle:
+  feedback_timeout: 0.5      # [s] first TPDO from every drive once operational
+  settle_time: 0.01          # [s] of fresh TPDOs before the start position is taken
+  enable_timeout: 2.0        # [s] every drive in Operation enabled
+  start_hold: 0.1            # [s] hold the start pose, enabled, before the motion
+  standstill_velocity: 0.002 # [m/s] slider speed estimate counted as at rest ...
+  standstill_cycles: 20      # ... for this many consecutive cycles
+  standstill_timeout: 1.0    # [s] stop command to standstill; then power off anyway (reported)
+  disable_timeout: 0.5       # [s] standstill to the final state
+  final_state: disable_voltage  # disable_voltage: Switch on disabled | shutdown: Ready to switch on
 
 # The simulated robot (--bus sim): how the "measured" plant differs from the model.
 # Optional; absent keys keep these defaults.

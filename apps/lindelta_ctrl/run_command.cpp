@@ -1,41 +1,78 @@
 // lindelta_ctrl run: move the robot along a trajectory and record the load test.
 #include <fmt/format.h>
 
-#include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <memory>
 #include <stdexcept>
 
 #include "command.hpp"
-#include "options.hpp"
 #include "lindelta/config/load.hpp"
 #include "lindelta/io/write_error.hpp"
 #include "lindelta/run/exit_status.hpp"
 #include "lindelta/run/output_dir.hpp"
 #include "lindelta/run/run.hpp"
+#include "lindelta/run/sim_fault.hpp"
+#include "options.hpp"
 
 namespace lindelta_ctrl {
 namespace {
 
 using namespace lindelta;
 
-std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop.store(true); }
+// SIGINT (Ctrl-C), SIGTERM (kill, systemd), SIGHUP (the terminal or the SSH
+// session went away) and SIGQUIT (Ctrl-\) all ask for the same controlled
+// stop; the handler only touches lock-free atomics. Without SA_RESTART a
+// blocking receive returns early, so the run notices at once.
+run::StopRequest g_stop;
+extern "C" void on_signal(int s) { g_stop.request(s); }
+
+void install_signal_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;
+  for (int s : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) sigaction(s, &sa, nullptr);
+  // A closed pipe or terminal makes a write fail instead of killing the process mid-stop.
+  std::signal(SIGPIPE, SIG_IGN);
+}
+
+// Progress output must never end the run: after SIGHUP the terminal is gone.
+void print_line(const std::string& s) {
+  try {
+    fmt::print("{}\n", s);
+    std::fflush(stdout);
+  } catch (...) {
+  }
+}
 
 struct RunArgs {
   run::RunOptions opt;
-  std::string mode, record = "all";
+  std::string mode, record = "all", sim_fault;
+  double sim_sdo_delay = 0;
   bool force = false, no_plot = false, no_pace = false, no_rt = false;
 };
 
 int run_cmd(const Globals& g, RunArgs a) {
+  install_signal_handlers();
   run::RunOptions& opt = a.opt;
   std::string why;
   opt.record = *run::parse_record_choice(a.record, why);  // checked when parsed
   if (!a.mode.empty()) opt.mode = a.mode == "csp" ? DriveMode::Csp : DriveMode::Cst;
-  if (a.no_pace && opt.bus != "sim") throw std::invalid_argument("--no-pace is only for --bus sim");
+  if (a.no_pace && opt.bus != "sim") throw run::StatusError(run::ExitStatus::Usage, "--no-pace is only for --bus sim");
+  if ((!a.sim_fault.empty() || a.sim_sdo_delay > 0) && opt.bus != "sim")
+    throw run::StatusError(run::ExitStatus::Usage, "--sim-fault and --sim-sdo-delay are only for --bus sim");
   opt.pace = !a.no_pace;
   opt.realtime = !a.no_rt;
+  opt.sim_sdo_delay = a.sim_sdo_delay;
+  std::unique_ptr<run::FaultInjector> injector;
+  if (!a.sim_fault.empty()) {
+    try {
+      injector = std::make_unique<run::FaultInjector>(run::parse_sim_fault(a.sim_fault), 0.0);
+    } catch (const std::invalid_argument& e) {
+      throw run::StatusError(run::ExitStatus::Usage, e.what());
+    }
+  }
   const Setup setup = load_setup(g.config_path);
   if (opt.trajectory == "excitation") {
     Setup model = setup;
@@ -44,10 +81,20 @@ int run_cmd(const Globals& g, RunArgs a) {
     opt.duration = -1;  // whole periods: the designed length
   }
   run::prepare_output_dir(opt.out_dir, a.force);
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  if (injector) {
+    *injector = run::FaultInjector(injector->fault(), 1.0 / setup.config.cycle_rate);
+    opt.on_cycle = [&injector](const run::CycleView& v) {
+      if (v.rig && injector->tick(*v.rig, v.cycle, v.state, v.part)) {
+        print_line(fmt::format("sim-fault: {} on axis {} in cycle {}", run::to_string(injector->fault().what),
+                               injector->fault().axis + 1, v.cycle));
+        // An operator stop is a real signal, through the kernel, to this process.
+        if (injector->fault().what == run::FaultClass::Signal) std::raise(SIGINT);
+      }
+    };
+  }
   opt.stop = &g_stop;
-  opt.info = [](const std::string& s) { fmt::print("{}\n", s); };
+  opt.info = print_line;
+  opt.on_phase = [](const std::string& p) { print_line("phase: " + p); };
   run::RunResult r;
   try {
     r = run::run(setup, opt);
@@ -59,14 +106,20 @@ int run_cmd(const Globals& g, RunArgs a) {
     throw;
   } catch (const io::WriteError&) {
     throw;
-  } catch (const std::exception& e) {  // before anything is enabled: the interface or the bring-up
+  } catch (const std::exception& e) {  // before anything is enabled: the interface
     throw run::StatusError(run::ExitStatus::Bus, e.what());
   }
-  fmt::print("{}", run::format_report(r.report));
-  fmt::print("record: {}/run.csv ({} rows), {}/report.txt, {}/report.json\n", opt.out_dir, r.report.rows_written,
-             opt.out_dir, opt.out_dir);
-  if (!a.no_plot && r.report.rows_written > 0 && r.status != run::ExitStatus::WriteError) draw_torque_plot(opt.out_dir);
-  if (!r.completed) fmt::print(stderr, "lindelta_ctrl run: {}\n", one_line(r.error));
+  print_line(run::format_report(r.report));
+  print_line(fmt::format("record: {}/run.csv ({} rows), {}/report.txt, {}/report.json", opt.out_dir,
+                         r.report.rows_written, opt.out_dir, opt.out_dir));
+  if (!a.no_plot && r.report.rows_written > 0 && r.status != run::ExitStatus::WriteError && !g_stop.requested())
+    draw_torque_plot(opt.out_dir);
+  if (!r.completed) {
+    try {
+      fmt::print(stderr, "lindelta_ctrl run: {}\n", one_line(r.error));
+    } catch (...) {
+    }
+  }
   return run::code(r.status);
 }
 
@@ -81,7 +134,7 @@ void add_run_command(CLI::App& app, Globals& g, Action& action) {
   sub->add_option("--bus", o.bus, "sim, or a SocketCAN interface (vcan0, can0)")->capture_default_str();
   sub->add_option("--out", o.out_dir, "output folder (run.csv, report.txt, report.json, torque.png): new or empty, or --force")->capture_default_str();
   add_number(sub, "--duration", o.duration, "path duration [s] (default: the trajectory's)", kPathDuration);
-  add_number(sub, "--dwell", o.dwell, "hold the final pose this long before disabling [s]", kHoldTime)
+  add_number(sub, "--dwell", o.dwell, "hold the final pose this long before stopping [s]", kHoldTime)
       ->capture_default_str();
   add_number(sub, "--payload", o.payload, "payload [kg] (default: the trajectory's, else robot.payload)", kPayload);
   sub->add_option("--record", a->record, "what run.csv holds: all | path | every=N (the report sees every cycle)")
@@ -97,6 +150,12 @@ void add_run_command(CLI::App& app, Globals& g, Action& action) {
   sub->add_flag("--no-plot", a->no_plot, "do not draw torque.png");
   sub->add_flag("--no-pace", a->no_pace, "sim only: run cycles back to back instead of at the cycle rate");
   sub->add_flag("--no-realtime", a->no_rt, "skip mlockall and SCHED_FIFO");
+  sub->add_option("--sim-fault", a->sim_fault,
+                  "sim only: inject one fault, CLASS[:AXIS]@PHASE[+SECONDS]; CLASS emcy, heartbeat, silent, short-tpdo, "
+                  "following, bus-off, workspace, signal; PHASE bring-up, enabling, approach, path, stop");
+  add_number(sub, "--sim-sdo-delay", a->sim_sdo_delay,
+             "sim only: the simulated drives answer every SDO this late, and the bring-up runs in real time [s]",
+             kHoldTime);
   sub->callback([&g, &action, a] { action = [&g, a] { return run_cmd(g, *a); }; });
 }
 

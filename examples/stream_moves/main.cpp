@@ -52,26 +52,34 @@ int main(int argc, char** argv) {
     canopen::Master master(rig.master_bus(), master_config(setup.config));
     master.configure();
     master.start();
-    run::CycleController ctl(setup.robot, setup.config, master, nullptr);
+    // The lifecycle decides every drive's goal; this program only says when to enable and when the moves are done.
+    run::Lifecycle lifecycle(setup.config.lifecycle, T,
+                             {master.drive(0).node(), master.drive(1).node(), master.drive(2).node()});
+    lifecycle.configured(rig.hub().now());
+    run::CycleController ctl(setup.robot, setup.config, master, nullptr, lifecycle);
     run::MoveStream stream(pick);
     ctl.set_motion(&stream);
 
     double t = 0;
     rt::PeriodicClock clock(static_cast<std::int64_t>(T * 1e9 + 0.5));
     clock.start(rt::monotonic_ns());
-    const auto tick = [&]() -> const run::CycleState& {  // one control cycle: noexcept work only
+    const auto tick = [&](bool moves_done = false) -> const run::CycleState& {  // one control cycle: noexcept work only
       if (pace) clock.wait();
       stream.advance(t + T);
-      const run::CycleState& st = ctl.step(rig.hub().now(), t, 0);
+      run::CycleInput in;
+      in.now = rig.hub().now();
+      in.t = t;
+      in.motion_done = moves_done;
+      const run::CycleState& st = ctl.step(in);
       rig.advance(T);
       t += T;
       return st;
     };
-    for (int k = 0; k < 50 && !ctl.state().feedback; ++k) tick();
-    ctl.command(run::Command::Enable);
-    for (int k = 0; k < 500 && !ctl.state().all_enabled; ++k) tick();
-    if (!ctl.state().all_enabled) throw std::runtime_error("the simulated drives did not enable");
-    ctl.command(run::Command::Move);
+    for (int k = 0; k < 100 && !lifecycle.settled(); ++k) tick();
+    if (!lifecycle.ready(rig.hub().now()) || !lifecycle.enable(rig.hub().now()))
+      throw std::runtime_error("no feedback from the simulated drives");
+    for (int k = 0; k < 500 && lifecycle.state() != run::LifecycleState::Moving; ++k) tick();
+    if (lifecycle.state() != run::LifecycleState::Moving) throw std::runtime_error("the simulated drives did not enable");
 
     // The planner: place points along a row, each half-cycle planned from
     // where the previous move ends, while the loop runs.
@@ -117,8 +125,7 @@ int main(int argc, char** argv) {
     }
     const double busy = t - t_begin;
     planner.join();
-    ctl.command(run::Command::Disable);
-    for (int k = 0; k < 500 && !ctl.state().all_disabled; ++k) tick();
+    while (!lifecycle.finished()) tick(true);  // hold the last pose to standstill, then power off
     if (!error.empty()) {
       std::fprintf(stderr, "stream_moves: %s\n", error.c_str());
       return 1;

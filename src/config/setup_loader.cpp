@@ -82,6 +82,33 @@ void read_plant(const Map& s, const std::string& file, sim::PlantConfig& sim) {
   sim.machine_setup = path;
 }
 
+// controller.following_error: the CST supervision window (CSP: the drive's own).
+void read_following_error(const Map& f, FollowingErrorLimit& fe) {
+  fe.window = f.number_or("window", positive(1.0), fe.window);
+  fe.time = f.number_or("time", non_negative(10.0), fe.time);
+}
+
+// lifecycle: the run's timeouts, standstill and the final power state; every key optional.
+void read_lifecycle(const Map& top, LifecycleConfig& lc) {
+  const Map m = top.map("lifecycle", {"feedback_timeout", "settle_time", "enable_timeout", "start_hold",
+                                      "standstill_velocity", "standstill_cycles", "standstill_timeout",
+                                      "disable_timeout", "final_state"});
+  lc.feedback_timeout = m.number_or("feedback_timeout", positive(600), lc.feedback_timeout);
+  lc.settle_time = m.number_or("settle_time", non_negative(10), lc.settle_time);
+  lc.enable_timeout = m.number_or("enable_timeout", positive(600), lc.enable_timeout);
+  lc.start_hold = m.number_or("start_hold", non_negative(60), lc.start_hold);
+  lc.standstill_velocity = m.number_or("standstill_velocity", positive(1.0), lc.standstill_velocity);
+  lc.standstill_cycles = static_cast<int>(m.integer_or("standstill_cycles", 1, 100000, lc.standstill_cycles));
+  lc.standstill_timeout = m.number_or("standstill_timeout", positive(600), lc.standstill_timeout);
+  lc.disable_timeout = m.number_or("disable_timeout", positive(600), lc.disable_timeout);
+  if (m.has("final_state")) {
+    const std::string f = m.string("final_state");
+    if (f == "disable_voltage") lc.final_state = FinalState::DisableVoltage;
+    else if (f == "shutdown") lc.final_state = FinalState::Shutdown;
+    else m.fail("final_state", "must be disable_voltage (Switch on disabled) or shutdown (Ready to switch on), got '" + f + "'");
+  }
+}
+
 Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
   Setup setup;
   Robot& robot = setup.robot;
@@ -89,7 +116,7 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
   cfg.config_path = file;
   if (root.IsNull() || !root.IsDefined())
     fail_at(file, root.Mark(), "", "empty: expected the keys robot, controller, limits, axes, bus");
-  const Map top(file, root, "", {"robot", "controller", "limits", "axes", "bus", "sim"});
+  const Map top(file, root, "", {"robot", "controller", "limits", "axes", "bus", "sim", "lifecycle"});
 
   // robot: the URDF and what URDF has no place for.
   const Map r = top.map("robot", {"urdf", "payload", "singularity"});
@@ -111,7 +138,7 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
   singular.min_transmission = sing.number("min_transmission", Range{0, 1, true, true});
   singular.min_det_Jx = sing.number("min_det_jx", Range{0, 1, true, true});
 
-  const Map c = top.map("controller", {"cycle_rate", "mode", "gains"});
+  const Map c = top.map("controller", {"cycle_rate", "mode", "gains", "following_error"});
   cfg.cycle_rate = c.number("cycle_rate", positive(1e5));
   const std::string mode = c.string("mode");
   if (mode == "csp")
@@ -124,6 +151,7 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
   const Map g = c.map("gains", {"kp", "kd"});
   cfg.gains.kp = g.vec3("kp", positive(1e8));
   cfg.gains.kd = g.vec3("kd", non_negative(1e5));
+  if (c.has("following_error")) read_following_error(c.map("following_error", {"window", "time"}), cfg.following_error);
 
   const Map l = top.map("limits", {"position", "velocity", "acceleration", "torque", "approach_speed"});
   cfg.limits.max_velocity = l.number("velocity", positive(100));
@@ -174,6 +202,8 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
     b.fail("heartbeat_timeout", "must exceed heartbeat_period " + num(cfg.bus.heartbeat_period) +
                                     " s, or every drive times out (got " +
                                     num(cfg.bus.heartbeat_timeout) + " s)");
+
+  if (top.has("lifecycle")) read_lifecycle(top, cfg.lifecycle);
 
   if (top.has("sim")) {
     const Map s = top.map("sim", {"mass_mismatch", "friction", "friction_coulomb",

@@ -20,9 +20,12 @@ std::string segment_of(const Trajectory& m, double t) {
   return part.empty() ? std::string(m.name()) : part;
 }
 
+// How many samples between two polls of the cancel hook (~1 ms of work).
+constexpr long kCancelPollSamples = 4096;
+
 std::optional<MotionViolation> check_range(const Robot& robot, const Trajectory& motion, double rate,
                                            const MotionLimits& limits, const Vec3& tau_max, double t0,
-                                           double t1, bool include_end = false) {
+                                           double t1, const PlanCancel& cancel, bool include_end = false) {
   // The samples k / rate in [t0, t1) (or [t0, t1]), the same grid the run uses.
   // Before any conversion to an integer: an absurd duration is refused, not wrapped.
   if (!(std::isfinite(t0) && std::isfinite(t1) && std::abs(t0 * rate) < 1e10 && std::abs(t1 * rate) < 1e10))
@@ -35,6 +38,7 @@ std::optional<MotionViolation> check_range(const Robot& robot, const Trajectory&
   const long k1 = include_end ? static_cast<long>(std::floor(t1 * rate + 1e-9)) + 1
                               : static_cast<long>(std::ceil(t1 * rate - 1e-9));
   for (long k = k0; k < k1; ++k) {
+    if (cancel && (k - k0) % kCancelPollSamples == 0 && cancel()) throw PlanCancelled();
     const double t = static_cast<double>(k) / rate;
     const Status st = evaluate(robot, data, motion.sample(t), s);
     MotionViolation v{t, data.chain, "", ""};
@@ -84,12 +88,13 @@ ScalingLimits scaling_limits(const MotionLimits& limits, const Vec3& tau_max) no
 }
 
 std::optional<MotionViolation> check_motion(const Robot& robot, const Trajectory& motion, double rate,
-                                            const MotionLimits& limits, const Vec3& tau_max) {
-  return check_range(robot, motion, rate, limits, tau_max, 0.0, motion.duration(), true);
+                                            const MotionLimits& limits, const Vec3& tau_max,
+                                            const PlanCancel& cancel) {
+  return check_range(robot, motion, rate, limits, tau_max, 0.0, motion.duration(), cancel, true);
 }
 
 Motion plan_motion(const Robot& robot, const Vec3& start, std::shared_ptr<const Trajectory> path, double duration,
-                   double rate, const MotionLimits& limits, const Vec3& tau_max) {
+                   double rate, const MotionLimits& limits, const Vec3& tau_max, const PlanCancel& cancel) {
   if (!start.allFinite()) throw MotionError({0, -1, "start pose is not finite", "approach"});
   if (!path) throw std::invalid_argument("plan_motion: no path");
   if (duration < 0) duration = path->duration();
@@ -113,26 +118,26 @@ Motion plan_motion(const Robot& robot, const Vec3& start, std::shared_ptr<const 
   std::optional<MotionViolation> v;
   for (int attempt = 0; attempt < 6; ++attempt, T *= 1.5) {
     m.approach = make_quintic(rest, entry_point, T);
-    v = check_range(robot, m, rate, limits, tau_max, 0.0, m.t_entry());
+    v = check_range(robot, m, rate, limits, tau_max, 0.0, m.t_entry(), cancel);
     if (!v) break;
     if (v->what.find("limit") == std::string::npos) break;  // not a matter of time: unreachable etc.
   }
   if (v) throw MotionError(*v);
-  v = check_range(robot, m, rate, limits, tau_max, m.t_entry(), m.t_path());
+  v = check_range(robot, m, rate, limits, tau_max, m.t_entry(), m.t_path(), cancel);
   if (v) throw MotionError(*v);
-  v = check_range(robot, m, rate, limits, tau_max, m.t_path(), m.t_stop());
+  v = check_range(robot, m, rate, limits, tau_max, m.t_path(), m.t_stop(), cancel);
   if (v) throw MotionError(*v);
   // The shortest stop that respects every limit (longer stops travel further);
   // none for a path that ends at rest.
   if (last.v.norm() + last.a.norm() < 1e-12) {
     m.stop = make_stop(last, 0.0);
-    v = check_range(robot, m, rate, limits, tau_max, m.t_stop(), m.t_end(), true);
+    v = check_range(robot, m, rate, limits, tau_max, m.t_stop(), m.t_end(), cancel, true);
     if (v) throw MotionError(*v);
     return m;
   }
   for (double Ts = 0.1; Ts <= 2.0 + 1e-9; Ts += 0.05) {
     m.stop = make_stop(last, Ts);
-    v = check_range(robot, m, rate, limits, tau_max, m.t_stop(), m.t_end(), true);
+    v = check_range(robot, m, rate, limits, tau_max, m.t_stop(), m.t_end(), cancel, true);
     if (!v) return m;
   }
   throw MotionError(*v);

@@ -1,6 +1,7 @@
 #include "lindelta/run/cycle.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "lindelta/model/dynamics.hpp"
@@ -10,14 +11,42 @@ namespace lindelta::run {
 
 using canopen::Cia402State;
 
+namespace {
+
+bool is_fault_cause(Cause c) noexcept { return c != Cause::None && c != Cause::Completed && c != Cause::Operator; }
+
+}  // namespace
+
+Event health_event(const canopen::Master& m) noexcept {
+  if (m.stats().bus_off) return Event{Cause::BusOff, 0, "CAN bus-off"};
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    const canopen::DriveProxy& d = m.drive(i);
+    if (d.healthy()) continue;
+    const canopen::Health& h = d.health();
+    // The most specific condition names the class; the text is the drive's first cause.
+    const Cause c = h.following_error ? Cause::FollowingError
+                    : h.not_following ? Cause::NotFollowing
+                    : h.malformed     ? Cause::Malformed
+                    : h.pdo_timeout   ? Cause::PdoTimeout
+                    : h.heartbeat_lost ? Cause::HeartbeatLost
+                    : h.rebooted      ? Cause::Rebooted
+                    : h.emcy          ? Cause::Emcy
+                                      : Cause::DriveFault;
+    return Event{c, d.node(), d.reason()};
+  }
+  return Event{};
+}
+
 CycleController::CycleController(const Robot& model, const ControllerConfig& cfg, canopen::Master& master,
-                                 RecordLogger* logger)
+                                 RecordLogger* logger, Lifecycle& lifecycle)
     : robot_(model),
       cfg_(cfg),
       master_(master),
       logger_(logger),
+      lc_(lifecycle),
       period_(1.0 / cfg.cycle_rate),
-      estimator_(VelocityEstimator::for_cycle_rate(cfg.cycle_rate)) {
+      estimator_(VelocityEstimator::for_cycle_rate(cfg.cycle_rate)),
+      following_(cfg.following_error, 1.0 / cfg.cycle_rate) {
   for (int i = 0; i < 3; ++i) tau_max_[i] = std::min(cfg.axis[i].max_torque, cfg.limits.max_torque);
 }
 
@@ -25,15 +54,6 @@ Vec3 CycleController::measured_position() const noexcept {
   Vec3 d;
   for (int i = 0; i < 3; ++i) d[i] = master_.drive(i).feedback().position;
   return d;
-}
-
-void CycleController::fault(const char* reason) noexcept {
-  if (!st_.fault) {
-    st_.fault = true;
-    std::snprintf(reason_, sizeof reason_, "%s", reason);
-    st_.reason = reason_;
-  }
-  cmd_ = Command::QuickStop;
 }
 
 void CycleController::set_motion(const Trajectory* motion, PathSpan span) noexcept {
@@ -56,13 +76,85 @@ bool CycleController::evaluate_at(double t, TorqueSample& out) noexcept {
   return evaluate(robot_, ref_data_, motion_->sample(std::clamp(t, 0.0, t_end_)), out) == Status::Ok;
 }
 
-const CycleState& CycleController::step(can::Nanos now, double t, std::int64_t latency_ns) noexcept {
+void CycleController::seen(Event& ev, Cause cause, int node, const char* text) noexcept {
+  if (ev.cause != Cause::None) return;
+  std::snprintf(text_, sizeof text_, "%s", text);
+  ev = Event{cause, node, text_};
+}
+
+// The reference for the record, and the checks on the measured state.
+void CycleController::supervise(CycleRecord& rec, bool all_fresh, Event& ev) noexcept {
+  TorqueSample at_meas;
+  // The reference at the sampling instant, and the model torque at the middle
+  // of the period the drive averaged its torque over.
+  if (!evaluate_at(rec.t, at_meas)) seen(ev, Cause::ControlLaw, 0, "reference evaluation failed (model status not ok)");
+  rec.ref = at_meas.ref.p;
+  rec.d_ref = at_meas.d;
+  if (!evaluate_at(rec.t - 0.5 * period_, at_meas))
+    seen(ev, Cause::ControlLaw, 0, "reference evaluation failed (model status not ok)");
+  rec.tau_model = at_meas.tau;
+  if (!all_fresh) return;
+
+  // The measured state leaving the workspace is a fault even if the drives are fine.
+  const Status ms = joint_state(robot_, meas_data_, rec.d, estimator_.velocity());
+  if (ms != Status::Ok) {
+    char text[128];
+    const int chain = meas_data_.chain;
+    if (chain >= 0)
+      std::snprintf(text, sizeof text, "measured state: %s (chain %d)", to_string(ms).data(), chain + 1);
+    else
+      std::snprintf(text, sizeof text, "measured state: %s", to_string(ms).data());
+    seen(ev, Cause::Workspace, chain >= 0 ? master_.drive(static_cast<std::size_t>(chain)).node() : 0, text);
+  }
+
+  // In CST nobody else watches the following error: the drive only applies torque.
+  if (cfg_.mode == DriveMode::Cst) {
+    const int axis = following_.update(rec.d_ref, rec.d);
+    if (axis >= 0) {
+      char text[160];
+      const int node = master_.drive(static_cast<std::size_t>(axis)).node();
+      std::snprintf(text, sizeof text, "node %d: following error %.2f mm > window %.2f mm for more than %.0f ms (CST)",
+                    node, following_.error(axis) * 1e3, following_.limit().window * 1e3, following_.limit().time * 1e3);
+      seen(ev, Cause::FollowingError, node, text);
+    }
+  }
+}
+
+// This cycle's setpoints (sent only if the lifecycle still follows).
+void CycleController::command(CycleRecord& rec, double t, Event& ev) noexcept {
+  TorqueSample& target = target_;
+  bool clamped = false;
+  target_ok_ = false;
+  if (cfg_.mode == DriveMode::Csp) {
+    // The drive interpolates to its target over the coming period.
+    if (!evaluate_at(t + period_, target)) return seen(ev, Cause::ControlLaw, 0, "reference evaluation failed (model status not ok)");
+    rec.tau_cmd = csp_feedforward(target, tau_max_, &clamped);
+  } else {
+    // Computed torque on the state predicted to now (the TPDO is one period old).
+    if (!evaluate_at(t, target)) return seen(ev, Cause::ControlLaw, 0, "reference evaluation failed (model status not ok)");
+    const Vec3 dd = estimator_.velocity();
+    const Vec3 d_now = rec.d + period_ * dd;
+    const Status cs =
+        computed_torque(robot_, meas_data_, target, d_now, dd, cfg_.gains, tau_max_, rec.tau_cmd, &clamped);
+    if (cs == Status::NonFinite || cs == Status::Inconsistent) {
+      rec.tau_cmd.setZero();
+      return seen(ev, Cause::ControlLaw, 0, "computed-torque law: measured state unusable");
+    }
+  }
+  clamped_ += clamped;
+  target_ok_ = true;
+}
+
+const CycleState& CycleController::step(const CycleInput& in) noexcept {
   ++cycle_;
-  master_.read(now);
+  master_.read(in.now);
 
   CycleRecord rec;
   rec.cycle = cycle_;
-  rec.latency_ns = latency_ns;
+  rec.latency_ns = in.latency_ns;
+  Observation o;
+  o.cycle = cycle_;
+  o.now = in.now;
   bool all_fresh = true;
   for (int i = 0; i < 3; ++i) {
     const canopen::Feedback& fb = master_.drive(i).feedback();
@@ -70,13 +162,11 @@ const CycleState& CycleController::step(can::Nanos now, double t, std::int64_t l
     rec.tau_meas[i] = fb.torque;
     rec.statusword[i] = fb.statusword;
     all_fresh = all_fresh && fb.tpdos > 0;
+    o.drive[static_cast<std::size_t>(i)].state = fb.state;
+    o.drive[static_cast<std::size_t>(i)].fresh = fb.fresh;
   }
   st_.feedback = all_fresh;
-
-  // Health first: any drive fault, lost heartbeat, following error or bus-off
-  // stops every axis in this same cycle's write.
-  if (all_fresh && cmd_ != Command::Idle && !master_.healthy()) fault(master_.reason());
-
+  o.feedback = all_fresh;
   if (all_fresh) {
     if (!estimator_ready_) {
       estimator_.reset(rec.d);
@@ -85,99 +175,71 @@ const CycleState& CycleController::step(can::Nanos now, double t, std::int64_t l
       estimator_.update(rec.d);
     }
   }
+  for (int i = 0; i < 3; ++i)
+    o.drive[static_cast<std::size_t>(i)].speed = estimator_ready_ ? std::abs(estimator_.velocity()[i])
+                                                                  : std::abs(master_.drive(i).feedback().velocity);
 
-  const bool moving = cmd_ == Command::Move && motion_ != nullptr;
-  TorqueSample at_meas, target;
-  const double tm = t - period_;  // the instant the TPDO describes
+  // What the drives and the bus report (drive fault, EMCY, heartbeat, ...).
+  Event ev;
+  if (all_fresh) ev = health_event(master_);
+
+  const bool following = lc_.following() && motion_ != nullptr;
+  const double tm = in.t - period_;  // the instant the TPDO describes
   rec.t = tm;
-  rec.phase = moving ? (tm < 0 ? Phase::Hold : tm < path_begin_ ? Phase::Approach
-                        : tm < path_end_ ? Phase::Path : tm <= t_end_ ? Phase::Stop : Phase::Halt)
-                     : (cmd_ == Command::QuickStop ? Phase::Fault : Phase::Hold);
-  if (moving && !st_.fault) {
-    // For the record: the reference at the sampling instant, and the model
-    // torque at the middle of the period the drive averaged its torque over.
-    if (!evaluate_at(tm, at_meas)) fault("reference evaluation failed (model status not ok)");
-    rec.ref = at_meas.ref.p;
-    rec.d_ref = at_meas.d;
-    if (!evaluate_at(tm - 0.5 * period_, at_meas)) fault("reference evaluation failed (model status not ok)");
-    rec.tau_model = at_meas.tau;
+  if (following) {
+    // The measured state leaving the workspace names the cause even when a
+    // drive reports the consequence (its following error) in the same TPDO.
+    Event sup;
+    supervise(rec, all_fresh, sup);
+    if (sup.cause == Cause::Workspace || ev.cause == Cause::None) ev = sup;
+    command(rec, in.t, ev);
+    rec.phase = tm < 0 ? Phase::Hold : tm < path_begin_ ? Phase::Approach : tm < path_end_ ? Phase::Path
+              : tm <= t_end_ ? Phase::Stop : Phase::Halt;
+  } else {
+    following_.reset();
   }
+  if (ev.cause == Cause::None) ev = in.fault;  // the simulated robot
+  // A record that cannot be written stops the motion: nothing may go unlogged.
+  if (ev.cause == Cause::None && logger_ && logger_->failed()) ev = Event{Cause::Logger, 0, "run.csv not written (the logger failed)"};
+  o.fault = ev;
+  o.signal = in.signal;
+  o.signals = in.signals;
+  o.motion_done = in.motion_done;
+  o.part = rec.phase;
 
-  // Measured state leaving the workspace is a fault even if the drives are fine.
-  if (moving && all_fresh && !st_.fault) {
-    const Status ms = joint_state(robot_, meas_data_, rec.d, estimator_.velocity());
-    if (ms != Status::Ok) {
-      char text[96];
-      if (meas_data_.chain >= 0)
-        std::snprintf(text, sizeof text, "measured state: %s (chain %d)", to_string(ms).data(), meas_data_.chain + 1);
-      else
-        std::snprintf(text, sizeof text, "measured state: %s", to_string(ms).data());
-      fault(text);
+  const Decision& dec = lc_.update(o);
+  if (dec.follow && following && target_ok_) {
+    const TorqueSample& target = target_;
+    for (int i = 0; i < 3; ++i) {
+      if (cfg_.mode == DriveMode::Csp) master_.drive(i).set_position(target.d[i], rec.tau_cmd[i]);
+      else master_.drive(i).set_torque(rec.tau_cmd[i]);
     }
   }
+  for (std::size_t i = 0; i < 3; ++i) master_.drive(i).set_goal(dec.goal[i]);
+  master_.write(in.now);  // RPDOs, then SYNC
 
-  if (moving && !st_.fault) {
-    bool clamped = false;
-    if (cfg_.mode == DriveMode::Csp) {
-      // The drive interpolates to its target over the coming period.
-      if (!evaluate_at(t + period_, target)) {
-        fault("reference evaluation failed (model status not ok)");
-      } else {
-        rec.tau_cmd = csp_feedforward(target, tau_max_, &clamped);
-        for (int i = 0; i < 3; ++i) master_.drive(i).set_position(target.d[i], rec.tau_cmd[i]);
-      }
-    } else {
-      // Computed torque on the state predicted to now (the TPDO is one period old).
-      if (!evaluate_at(t, target)) {
-        fault("reference evaluation failed (model status not ok)");
-      } else {
-        const Vec3 dd = estimator_.velocity();
-        const Vec3 d_now = rec.d + period_ * dd;
-        const Status cs = computed_torque(robot_, meas_data_, target, d_now, dd, cfg_.gains, tau_max_, rec.tau_cmd,
-                                          &clamped);
-        if (cs == Status::NonFinite || cs == Status::Inconsistent) {
-          fault("computed-torque law: measured state unusable");
-          rec.tau_cmd.setZero();
-        }
-        for (int i = 0; i < 3; ++i) master_.drive(i).set_torque(rec.tau_cmd[i]);
-      }
-    }
-    clamped_ += clamped;
-  }
-  // Goals last: a fault found above has turned the command into QuickStop.
-  for (int i = 0; i < 3; ++i) {
-    canopen::DriveProxy& dr = master_.drive(i);
-    switch (cmd_) {
-      case Command::Idle:
-        break;
-      case Command::Enable:
-      case Command::Move:
-        dr.request_enable();
-        break;
-      case Command::Disable:
-        dr.request_disable();
-        break;
-      case Command::QuickStop:
-        dr.request_quick_stop();
-        break;
-    }
-  }
-
-  master_.write(now);  // RPDOs, then SYNC
-
-  bool enabled = true, disabled = true, stopped = true;
+  const LifecycleState ls = lc_.state();
+  if (!dec.follow) rec.phase = lc_.quick_stop() ? Phase::Fault : lc_.stop_cycle() ? Phase::Halt : Phase::Hold;
+  part_ = rec.phase;
+  bool enabled = true, disabled = true;
   for (int i = 0; i < 3; ++i) {
     const Cia402State s = master_.drive(i).state();
     enabled = enabled && s == Cia402State::OperationEnabled;
     disabled = disabled && (s == Cia402State::SwitchOnDisabled || s == Cia402State::ReadyToSwitchOn ||
                             s == Cia402State::SwitchedOn);
-    stopped = stopped && (s != Cia402State::OperationEnabled && s != Cia402State::FaultReactionActive);
   }
   st_.all_enabled = all_fresh && enabled;
   st_.all_disabled = all_fresh && disabled;
-  st_.all_stopped = all_fresh && stopped;
+  st_.lifecycle = ls;
+  const Outcome& out = lc_.outcome();
+  if (is_fault_cause(out.cause) && !st_.fault) {
+    st_.fault = true;
+    std::snprintf(reason_, sizeof reason_, "%s", out.text);
+    st_.reason = reason_;
+  }
 
-  if (logger_ && cmd_ != Command::Idle) logger_->push(rec);
+  // Rows from the moment anything may be enabled to the end of the stop.
+  if (logger_ && ls >= LifecycleState::Enabling && ls != LifecycleState::Aborted) logger_->push(rec);
   return st_;
 }
 

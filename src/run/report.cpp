@@ -52,6 +52,7 @@ std::string format_report(const RunReport& r) {
   if (!r.realtime.empty()) s += fmt::format("real-time: {}\n", r.realtime);
   if (!r.bus_budget.empty()) s += fmt::format("bus budget: {}\n", r.bus_budget);
   s += fmt::format("payload: {} kg ({})\n", r.payload_kg, r.payload_source);
+  s += format_lifecycle(r.lifecycle);
   s += table("measured vs model torque, path", r.path);
   s += table("measured vs model torque, whole motion (approach, path, stop)", r.motion);
   const CycleStats& c = r.cycles;
@@ -76,6 +77,7 @@ std::string report_json(const RunReport& r) {
       "{{\n  \"trajectory\": \"{}\", \"mode\": \"{}\", \"bus\": \"{}\", \"rate_hz\": {},\n"
       "  \"completed\": {}, \"outcome\": \"{}\", \"realtime\": \"{}\", \"bus_budget\": \"{}\",\n"
       "  \"payload_kg\": {}, \"payload_source\": \"{}\", \"record\": \"{}\", \"rows_written\": {}, \"rows_seen\": {},\n"
+      "  \"lifecycle\": {},\n"
       "  \"path\": {},\n  \"motion\": {},\n"
       "  \"cycles\": {{\"count\": {}, \"latency_p50_us\": {:.3f}, \"latency_p99_us\": {:.3f}, \"latency_max_us\": {:.3f}, "
       "\"latency_p999_us\": {:.3f}, \"latency_mean_us\": {:.3f}, \"overruns\": {}, \"ring_drops\": {}, \"torque_clamped\": {}, \"bus_tx_full\": {}, "
@@ -83,7 +85,7 @@ std::string report_json(const RunReport& r) {
       "\"malformed_frames\": {}}}\n}}\n",
       escape(r.trajectory), escape(r.mode), escape(r.bus), r.rate, r.completed ? "true" : "false", escape(r.outcome),
       escape(r.realtime), escape(r.bus_budget), r.payload_kg, escape(r.payload_source), escape(r.record), r.rows_written,
-      r.rows_seen, json_cmp(r.path), json_cmp(r.motion), c.cycles, c.latency_p50_us,
+      r.rows_seen, lifecycle_json(r.lifecycle), json_cmp(r.path), json_cmp(r.motion), c.cycles, c.latency_p50_us,
       c.latency_p99_us, c.latency_max_us, c.latency_p999_us, c.latency_mean_us, c.overruns, c.ring_drops, c.torque_clamped, c.bus_tx_full,
       c.bus_tx_errors, c.bus_rx_errors, c.bus_error_frames, c.unexpected_frames, c.malformed_frames);
 }

@@ -3,278 +3,381 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
+#include <thread>
 
+#include "background_plan.hpp"
 #include "lindelta/can/socketcan_bus.hpp"
-#include "lindelta/model/kinematics.hpp"
 #include "lindelta/control/motion_check.hpp"
-#include "lindelta/rt/latency_histogram.hpp"
-#include "lindelta/rt/periodic.hpp"
-#include "lindelta/rt/realtime.hpp"
 #include "lindelta/io/write_error.hpp"
+#include "lindelta/model/kinematics.hpp"
+#include "lindelta/rt/realtime.hpp"
 #include "lindelta/run/cycle.hpp"
 #include "lindelta/run/torque_stats.hpp"
+#include "lindelta/trajectory/paper_trajectory.hpp"
 #include "lindelta/trajectory/payload.hpp"
+#include "run_loop.hpp"
 
 namespace lindelta::run {
 
 namespace {
 
+// Rows the ring holds before the logger thread must have written them: 32 s at 1 kHz.
+constexpr std::size_t kRingCapacity = 1u << 15;
+// SCHED_FIFO priority of the control thread (when permitted).
+constexpr int kRealtimePriority = 80;
+// How often an unpaced run (virtual time: no cycle needed) looks at the planner and the signals.
+constexpr auto kPlanPoll = std::chrono::milliseconds(1);
+
 const char* mode_name(DriveMode m) { return m == DriveMode::Csp ? "csp" : "cst"; }
 
-struct Loop {
-  const RunOptions& opt;
-  const RecordLogger* logger = nullptr;  // polled every cycle: a write error stops the motion
-  CycleController& ctl;
-  can::Bus& bus;
-  SimRig* rig;
-  double period;
-  rt::PeriodicClock clock;
-  rt::LatencyHistogram latency;
-  std::string plant_error;
+bool is_fault(Cause c) { return c != Cause::None && c != Cause::Completed && c != Cause::Operator; }
 
-  Loop(const RunOptions& o, CycleController& c, can::Bus& b, SimRig* r, double T)
-      : opt(o), ctl(c), bus(b), rig(r), period(T), clock(static_cast<std::int64_t>(T * 1e9 + 0.5)) {
-    clock.start(rt::monotonic_ns() + clock.period());
-  }
+// One run, phase by phase; each phase returns false once the run is over.
+class Runner {
+ public:
+  Runner(const Setup& setup, const RunOptions& opt);
+  RunResult run();
 
-  const CycleState& cycle(double t) {
-    const std::int64_t late = opt.pace ? clock.wait() : 0;
-    const can::Nanos now = rig ? rig->hub().now() : bus.now();
-    const bool stop = (opt.stop && opt.stop->load(std::memory_order_relaxed)) || (logger && logger->failed());
-    // Only a moving (or enabling) run is stopped: the stop sequence's own Disable must stand.
-    if (stop && (ctl.current_command() == Command::Move || ctl.current_command() == Command::Enable))
-      ctl.command(Command::QuickStop);
-    const CycleState& st = ctl.step(now, t, late);
-    if (opt.pace) latency.add(late);
-    if (rig) {
-      const Status ps = rig->advance(period);
-      if (ps != Status::Ok && plant_error.empty()) plant_error = fmt::format("simulated robot: {}", to_string(ps));
-    }
-    if (opt.on_cycle) opt.on_cycle(ctl.cycles(), t, rig);
-    return st;
+ private:
+  void say(const std::string& s) const {
+    if (opt_.info) opt_.info(s);
   }
+  void enter(const std::string& stage) {
+    stage_ = stage;
+    if (opt_.on_phase) opt_.on_phase(stage);
+  }
+  int signal() const { return opt_.stop ? opt_.stop->signal.load() : 0; }
+  bool abort(Cause cause, int node, const std::string& text);
+  bool bring_up();
+  bool read_start(Vec3& P0);
+  bool plan(const Vec3& P0);
+  void move();
+  RunResult finish();
+  std::string phase_words() const;
 
-  // Runs cycles (motion time fixed at t) until done() or `seconds` pass; true if done.
-  template <typename Done>
-  bool until(double seconds, double t, Done done) {
-    const long n = static_cast<long>(seconds / period) + 1;
-    for (long k = 0; k < n; ++k)
-      if (done(cycle(t))) return true;
-    return false;
-  }
+  const RunOptions& opt_;
+  Robot robot_;
+  ControllerConfig cfg_;
+  std::shared_ptr<const Trajectory> path_;
+  double period_, duration_;
+  RunResult res_;
+  std::string stage_ = "bring-up", detail_;
+  std::unique_ptr<SimRig> rig_;
+  std::unique_ptr<can::SocketCanBus> socket_;
+  can::Bus* bus_ = nullptr;
+  std::unique_ptr<canopen::Master> master_;
+  std::unique_ptr<Lifecycle> lc_;
+  std::unique_ptr<RecordLogger> logger_;
+  std::unique_ptr<CycleController> ctl_;
+  std::unique_ptr<detail::Loop> loop_;
+  std::unique_ptr<Motion> motion_;
+  can::Nanos t0_{0};
 };
 
-}  // namespace
-
-RunResult run(const Setup& setup, const RunOptions& opt) {
-  std::shared_ptr<const Trajectory> path = opt.path;
-  if (!path) {
+Runner::Runner(const Setup& setup, const RunOptions& opt) : opt_(opt), robot_(setup.robot), cfg_(setup.config) {
+  path_ = opt.path;
+  if (!path_) {
     const auto named = paper_trajectory(opt.trajectory);
     if (!named) throw std::invalid_argument(fmt::format("unknown trajectory '{}' (known: spiral, load-x, load-y)", opt.trajectory));
     SpiralPath p = *named;
     if (opt.duration >= 0) p.T = opt.duration;
-    path = std::make_shared<const SpiralPath>(p);
+    path_ = std::make_shared<const SpiralPath>(p);
   }
-  Robot robot = setup.robot;
-  const EffectivePayload payload = effective_payload(opt.payload, *path, robot.m_load);
-  robot.m_load = payload.kg;
+  const EffectivePayload payload = effective_payload(opt.payload, *path_, robot_.m_load);
+  robot_.m_load = payload.kg;
   for (const double v : {opt.duration, opt.dwell})
-    if (!std::isfinite(v) || v > 86400) throw std::invalid_argument(fmt::format("duration or dwell {:.6g} s: must be finite and at most 86400 s", v));
-  ControllerConfig cfg = setup.config;
+    if (!std::isfinite(v) || v > 86400)
+      throw std::invalid_argument(fmt::format("duration or dwell {:.6g} s: must be finite and at most 86400 s", v));
   // A simulated machine of its own carries the payload given or named by the
   // path; the model's robot.payload is the model's belief, not the machine's.
-  if (cfg.sim.machine && std::string_view(payload.source) != "robot.payload") cfg.sim.machine->m_load = payload.kg;
-  if (opt.mode) cfg.mode = *opt.mode;
-  const double period = 1.0 / cfg.cycle_rate;
-  const double duration = opt.duration >= 0 ? opt.duration : path->duration();
-  const auto say = [&](const std::string& s) {
-    if (opt.info) opt.info(s);
-  };
-
+  if (cfg_.sim.machine && std::string_view(payload.source) != "robot.payload") cfg_.sim.machine->m_load = payload.kg;
+  if (opt.mode) cfg_.mode = *opt.mode;
+  period_ = 1.0 / cfg_.cycle_rate;
+  duration_ = opt.duration >= 0 ? opt.duration : path_->duration();
   std::filesystem::create_directories(opt.out_dir);
-  RunResult res;
-  RunReport& rep = res.report;
-  rep.trajectory = opt.path ? std::string(path->name()) : opt.trajectory;
-  rep.mode = mode_name(cfg.mode);
+  RunReport& rep = res_.report;
+  rep.trajectory = opt.path ? std::string(path_->name()) : opt.trajectory;
+  rep.mode = mode_name(cfg_.mode);
   rep.bus = opt.bus;
-  rep.rate = cfg.cycle_rate;
+  rep.rate = cfg_.cycle_rate;
   rep.payload_kg = payload.kg;
   rep.payload_source = payload.source;
   rep.record = opt.record.describe();
   say(fmt::format("payload: {} kg ({})", payload.kg, payload.source));
 
   // The bus: simulated drives and robot, or a SocketCAN interface.
-  std::unique_ptr<SimRig> rig;
-  std::unique_ptr<can::SocketCanBus> socket;
   if (opt.bus == "sim") {
-    rig = std::make_unique<SimRig>(robot, cfg, opt.sim_start);
+    rig_ = std::make_unique<SimRig>(robot_, cfg_, opt.sim_start);
+    if (opt.sim_sdo_delay > 0) rig_->slow_setup(opt.sim_sdo_delay, opt.pace);
   } else {
-    socket = std::make_unique<can::SocketCanBus>(opt.bus);
+    if (opt.sim_sdo_delay > 0) throw std::invalid_argument("sim_sdo_delay is only for the simulated bus");
+    socket_ = std::make_unique<can::SocketCanBus>(opt.bus);
   }
-  can::Bus& bus = rig ? rig->master_bus() : *socket;
+  bus_ = rig_ ? &rig_->master_bus() : socket_.get();
+  master_ = std::make_unique<canopen::Master>(*bus_, master_config(cfg_));
+  // Every blocking wait of the bring-up ends within 10 ms of bus time of a signal.
+  if (opt.stop) master_->set_cancel(&opt.stop->flag);
+  std::array<int, 3> nodes{};
+  for (std::size_t i = 0; i < 3; ++i) nodes[i] = master_->drive(i).node();
+  lc_ = std::make_unique<Lifecycle>(cfg_.lifecycle, period_, nodes);
+  t0_ = bus_->now();
 
-  canopen::Master master(bus, master_config(cfg));
-  const canopen::BusBudget& b = master.budget();
+  const canopen::BusBudget& b = master_->budget();
   rep.bus_budget = fmt::format("{} frames, {} bits nominal / {} worst per cycle = {:.1f} % / {:.1f} % of {} bit/s at {} Hz",
                                b.frames, b.bits_nominal, b.bits_worst, 100 * b.load_nominal, 100 * b.load_worst,
-                               cfg.bus.bitrate, cfg.cycle_rate);
+                               cfg_.bus.bitrate, cfg_.cycle_rate);
   say("bus budget: " + rep.bus_budget);
   if (!b.fits())
     throw std::runtime_error(fmt::format("bus budget exceeded: worst case {:.1f} % of the bus (> 100 %): lower the cycle rate or the PDO sizes",
                                          100 * b.load_worst));
   if (b.load_worst > 0.9) say(fmt::format("warning: worst-case bus load {:.1f} % is above 90 %", 100 * b.load_worst));
+}
 
-  // Set-up: may block and throw (nothing is enabled yet).
-  master.configure();
-  master.start();
-  say(fmt::format("{} drives configured ({}), operational", master.size(), rep.mode));
+// Ends a run before any drive was enabled.
+bool Runner::abort(Cause cause, int node, const std::string& text) {
+  detail_ = text;
+  lc_->abort(Event{cause, node, text.c_str()}, bus_->now(), cause == Cause::Operator ? signal() : 0);
+  return false;
+}
 
-  RecordLogger logger(opt.out_dir + "/run.csv", 1 << 15, opt.keep_rows, opt.record);
-  if (opt.realtime) {
-    const rt::RealtimeReport rr = rt::make_thread_realtime(80);
-    rep.realtime = fmt::format("memory {}, {}", rr.memory_locked ? "locked" : "not locked",
-                               rr.fifo ? fmt::format("SCHED_FIFO {}", rr.priority) : std::string("normal scheduling"));
+// NMT reset, boot-up, SDO configuration, NMT start: blocking, cancelled by a signal.
+bool Runner::bring_up() {
+  enter("bring-up");
+  if (signal()) return abort(Cause::Operator, 0, "stopped by the operator before motion");
+  try {
+    say(fmt::format("bring-up: resetting and configuring {} drives", master_->size()));
+    master_->configure();
+    enter("start");
+    master_->start();
+  } catch (const std::exception& e) {
+    if (signal()) return abort(Cause::Operator, 0, "stopped by the operator before motion");
+    return abort(Cause::BringUp, 0, e.what());
+  }
+  if (signal()) return abort(Cause::Operator, 0, "stopped by the operator before motion");
+  say(fmt::format("{} drives configured ({}), operational", master_->size(), res_.report.mode));
+  lc_->configured(bus_->now());
+
+  logger_ = std::make_unique<RecordLogger>(opt_.out_dir + "/run.csv", kRingCapacity, opt_.keep_rows, opt_.record);
+  if (opt_.realtime) {
+    const rt::RealtimeReport rr = rt::make_thread_realtime(kRealtimePriority);
+    res_.report.realtime = fmt::format("memory {}, {}", rr.memory_locked ? "locked" : "not locked",
+                                       rr.fifo ? fmt::format("SCHED_FIFO {}", rr.priority) : std::string("normal scheduling"));
     for (const auto& w : rr.warnings) say("warning: " + w);
   } else {
-    rep.realtime = "not requested";
+    res_.report.realtime = "not requested";
   }
+  ctl_ = std::make_unique<CycleController>(robot_, cfg_, *master_, logger_.get(), *lc_);
+  loop_ = std::make_unique<detail::Loop>(opt_, *ctl_, *bus_, rig_.get(), period_);
+  return true;
+}
 
-  CycleController ctl(robot, cfg, master, &logger);
-  Loop loop(opt, ctl, bus, rig.get(), period);
-  loop.logger = &logger;
-  std::unique_ptr<Motion> motion;
-
-  const auto finish = [&](const std::string& error) {
-    if (!error.empty() && res.error.empty()) res.error = error;
-    logger.finish();
-    if (logger.failed() && res.error.empty()) res.error = std::string("run.csv not written: ") + logger.error();
-    res.rows = logger.rows();
-    res.completed = res.error.empty();
-    rep.completed = res.completed;
-    rep.outcome = res.completed ? "completed" : res.error;
-    rep.path = logger.path_stats().result();
-    rep.motion = logger.motion_stats().result();
-    rep.rows_written = logger.rows_written();
-    rep.rows_seen = logger.rows_seen();
-    if (res.completed)
-      res.status = ExitStatus::Ok;
-    else if (logger.failed())
-      res.status = ExitStatus::WriteError;
-    else if (!res.moved)
-      res.status = ExitStatus::Refused;
-    else if (opt.stop && opt.stop->load())
-      res.status = ExitStatus::OperatorStop;
-    else
-      res.status = ExitStatus::FaultStop;
-    CycleStats& cs = rep.cycles;
-    cs.cycles = ctl.cycles();
-    cs.latency_p50_us = loop.latency.quantile_ns(0.5) * 1e-3;
-    cs.latency_p99_us = loop.latency.quantile_ns(0.99) * 1e-3;
-    cs.latency_p999_us = loop.latency.quantile_ns(0.999) * 1e-3;
-    cs.latency_max_us = loop.latency.max_ns() * 1e-3;
-    cs.latency_mean_us = loop.latency.mean_ns() * 1e-3;
-    cs.overruns = loop.clock.overruns();
-    cs.ring_drops = logger.dropped();
-    cs.torque_clamped = ctl.clamped_cycles();
-    const canopen::MasterStats& ms = master.stats();
-    cs.bus_tx_full = ms.tx_full;
-    cs.bus_tx_errors = ms.tx_errors;
-    cs.bus_rx_errors = ms.rx_errors;
-    cs.bus_error_frames = ms.error_frames;
-    cs.unexpected_frames = ms.unexpected;
-    cs.malformed_frames = ms.malformed;
-    try {
-      write_report_files(rep, opt.out_dir);
-    } catch (const io::WriteError& e) {  // the drives are already stopped: say so, exit 8
-      if (res.completed) res.error = fmt::format("report not written: {}", e.what());
-      res.completed = false;
-      res.status = ExitStatus::WriteError;
-      say(fmt::format("error: report not written: {}", e.what()));
-    }
-    const canopen::ReleaseResult rel = master.release();  // 0x1016 put back, NMT pre-operational
-    for (const auto& e : rel.restore_failed) say(fmt::format("warning: leaving the bus: {}", e.what()));
-    for (int node : rel.nmt_failed) say(fmt::format("warning: leaving the bus: node {}: NMT not sent", node));
-    return res;
-  };
-
-  // Read where the robot is: PDO exchange with the drives still disabled.
-  ctl.command(Command::Idle);
-  if (!loop.until(0.5, 0.0, [](const CycleState& s) { return s.feedback; }))
-    return finish("no TPDO from every drive within 0.5 s: check PDO mapping and wiring");
-  loop.until(0.01, 0.0, [](const CycleState&) { return false; });  // a few fresh samples
-  if (!master.healthy()) return finish(fmt::format("refusing to move: {}", master.reason()));
-  for (int i = 0; i < 3; ++i) {
-    const canopen::Cia402State s = master.drive(i).state();
-    if (s == canopen::Cia402State::Fault || s == canopen::Cia402State::FaultReactionActive)
-      return finish(fmt::format("refusing to move: drive {} (node {}) is in fault", i + 1, master.drive(i).node()));
-  }
-  const Vec3 d0 = ctl.measured_position();
+// Exchanges PDOs with the drives disabled until every position is fresh; refuses
+// to move from a state that is outside travel or where FK fails.
+bool Runner::read_start(Vec3& P0) {
+  enter("reading the start position");
+  while (!lc_->settled() && !lc_->finished()) loop_->cycle(0.0, false);
+  if (lc_->finished()) return false;
+  const Vec3 d0 = ctl_->measured_position();
   Data data;
-  const Status fk = joint_state(robot, data, d0, Vec3::Zero());
-  if (fk != Status::Ok)
-    return finish(fmt::format("refusing to move: actual slider positions ({:.4f}, {:.4f}, {:.4f}) m: {}{}", d0[0], d0[1],
-                              d0[2], to_string(fk), data.chain >= 0 ? fmt::format(" (chain {})", data.chain + 1) : ""));
-  const Vec3 P0 = data.P;
+  const Status fk = joint_state(robot_, data, d0, Vec3::Zero());
+  if (fk != Status::Ok) {
+    const int chain = data.chain;
+    return abort(Cause::Refused, chain >= 0 ? master_->drive(static_cast<std::size_t>(chain)).node() : 0,
+                 fmt::format("actual slider positions ({:.4f}, {:.4f}, {:.4f}) m: {}{}", d0[0], d0[1], d0[2],
+                             to_string(fk), chain >= 0 ? fmt::format(" (chain {})", chain + 1) : ""));
+  }
+  P0 = data.P;
   say(fmt::format("robot at ({:.4f}, {:.4f}, {:.4f}) m", P0.x(), P0.y(), P0.z()));
+  return true;
+}
 
-  // Check the whole commanded motion before anything moves.
+// Plans and checks the whole motion on a worker thread; meanwhile a paced run
+// keeps cycling (heartbeat, PDOs, health), so a fault or a signal ends it.
+bool Runner::plan(const Vec3& P0) {
+  enter("planning");
+  const Vec3 tau_max = ctl_->torque_limit();
+  detail::BackgroundPlan job([&, tau_max](const PlanCancel& cancel) {
+    return plan_motion(robot_, P0, path_, duration_, cfg_.cycle_rate, cfg_.limits, tau_max, cancel);
+  });
+  while (!job.done() && !lc_->finished()) {
+    if (opt_.pace) {
+      loop_->cycle(0.0, false);
+    } else {
+      if (signal()) abort(Cause::Operator, 0, "stopped by the operator before motion");
+      std::this_thread::sleep_for(kPlanPoll);
+    }
+  }
+  if (lc_->finished()) {
+    job.cancel();
+    return false;
+  }
   try {
-    motion = std::make_unique<Motion>(plan_motion(robot, P0, path, duration, cfg.cycle_rate, cfg.limits, ctl.torque_limit()));
+    motion_ = job.take();
   } catch (const MotionError& e) {
-    return finish(fmt::format("refusing to move: {}", e.what()));
+    return abort(Cause::Refused, e.violation.chain >= 0 ? master_->drive(static_cast<std::size_t>(e.violation.chain)).node() : 0,
+                 e.what());
+  } catch (const PlanCancelled&) {
+    return abort(Cause::Operator, 0, "stopped by the operator before motion");
   }
-  say(fmt::format("motion: approach {:.3f} s, {} {:.3f} s, stop {:.3f} s", motion->approach.T, rep.trajectory,
-                  motion->path_duration, motion->stop.T));
-  ctl.set_motion(motion.get());
-  {
-    const double rows_per_s = opt.record.kind == RecordChoice::Kind::Every ? cfg.cycle_rate / opt.record.every : cfg.cycle_rate;
-    const double bytes_per_s = rows_per_s * static_cast<double>(RecordLogger::typical_row_bytes());
-    const double seconds = motion->t_end() + 0.1 + opt.dwell;
-    say(fmt::format("record: {} (--record {}) grows about {:.0f} kB/s{}, about {:.1f} MB for this {:.1f} s motion",
-                    logger.path(), opt.record.describe(), bytes_per_s / 1e3,
-                    opt.record.kind == RecordChoice::Kind::Path ? " while on the path" : "", bytes_per_s * seconds / 1e6,
-                    seconds));
+  if (signal()) return abort(Cause::Operator, 0, "stopped by the operator before motion");
+  say(fmt::format("motion: approach {:.3f} s, {} {:.3f} s, stop {:.3f} s", motion_->approach.T, res_.report.trajectory,
+                  motion_->path_duration, motion_->stop.T));
+  ctl_->set_motion(motion_.get());
+  const RecordChoice& rc = opt_.record;
+  const double rows_per_s = rc.kind == RecordChoice::Kind::Every ? cfg_.cycle_rate / rc.every : cfg_.cycle_rate;
+  const double bytes_per_s = rows_per_s * static_cast<double>(RecordLogger::typical_row_bytes());
+  const double seconds = motion_->t_end() + cfg_.lifecycle.start_hold + opt_.dwell;
+  say(fmt::format("record: {} (--record {}) grows about {:.0f} kB/s{}, about {:.1f} MB for this {:.1f} s motion",
+                  logger_->path(), rc.describe(), bytes_per_s / 1e3,
+                  rc.kind == RecordChoice::Kind::Path ? " while on the path" : "", bytes_per_s * seconds / 1e6, seconds));
+  return lc_->ready(bus_->now());
+}
+
+// Enabling, moving, stopping, disabling: the lifecycle decides, the loop cycles
+// until it reaches a final state (every state on the way has a timeout).
+void Runner::move() {
+  lc_->enable(bus_->now());
+  const long hold = std::lround(cfg_.lifecycle.start_hold / period_);
+  const double t_done = motion_->t_end() + std::max(0.0, opt_.dwell);
+  long k = -hold;  // motion time k·T: the start is held `hold` cycles first
+  LifecycleState last = LifecycleState::Ready;
+  while (!lc_->finished()) {
+    if (lc_->state() != last) {
+      last = lc_->state();
+      enter(to_string(last));
+    }
+    const bool following = lc_->following();
+    const double t = static_cast<double>(k) * period_;
+    loop_->cycle(t, following && t > t_done);
+    if (following && lc_->following()) ++k;
   }
+  enter(to_string(lc_->state()));
+}
 
-  const auto stop_drives = [&](const std::string& why) {
-    ctl.command(Command::QuickStop);
-    loop.until(1.0, motion->t_end(), [](const CycleState& s) { return s.all_stopped; });
-    ctl.command(Command::Disable);
-    loop.until(1.0, motion->t_end(), [](const CycleState& s) { return s.all_disabled; });
-    return finish(why);
-  };
-  const auto fault_text = [&](const CycleState& s) {
-    if (!loop.plant_error.empty()) return loop.plant_error;
-    if (logger.failed()) return std::string("run.csv not written, motion stopped: ") + logger.error();
-    if (opt.stop && opt.stop->load()) return std::string("stopped by the operator (quick stop)");
-    return std::string(s.reason && *s.reason ? s.reason : "quick stop");
-  };
-
-  ctl.command(Command::Enable);
-  res.moved = true;
-  if (!loop.until(2.0, 0.0, [](const CycleState& s) { return s.all_enabled || s.fault; }))
-    return stop_drives("drives did not reach Operation enabled within 2 s");
-  if (ctl.state().fault) return stop_drives(fault_text(ctl.state()));
-
-  // Move: hold the start 0.1 s, run the motion, hold its end for the dwell.
-  ctl.command(Command::Move);
-  const long hold = static_cast<long>(0.1 / period);
-  const long dwell = static_cast<long>(std::max(0.0, opt.dwell) / period);
-  const long n = static_cast<long>(std::ceil(motion->t_end() / period));
-  for (long k = -hold; k <= n + dwell; ++k) {
-    const CycleState& s = loop.cycle(static_cast<double>(k) * period);
-    if (s.fault || ctl.current_command() == Command::QuickStop || !loop.plant_error.empty())
-      return stop_drives(fault_text(s));
+std::string Runner::phase_words() const {
+  const Outcome& o = lc_->outcome();
+  switch (o.state) {
+    case LifecycleState::Unconfigured:
+    case LifecycleState::Configured:
+    case LifecycleState::Ready:
+      return stage_;
+    case LifecycleState::Moving:
+      return fmt::format("moving ({})", to_string(o.part));
+    case LifecycleState::Stopping:
+      return o.moving ? "holding the final pose" : "stopping";
+    default:
+      return to_string(o.state);
   }
-  ctl.command(Command::Disable);
-  if (!loop.until(1.0, motion->t_end(), [](const CycleState& s) { return s.all_disabled || s.fault; }))
-    return stop_drives("drives did not disable within 1 s");
-  say("motion completed; drives disabled");
-  return finish("");
+}
+
+RunResult Runner::finish() {
+  const Outcome& o = lc_->outcome();
+  RunReport& rep = res_.report;
+  if (logger_) {
+    logger_->finish();
+    res_.rows = logger_->rows();
+  }
+  res_.final_state = lc_->state();
+  for (const DriveStop& d : lc_->drives()) res_.moved = res_.moved || d.ever_enabled;
+  res_.cause = o.cause;
+  res_.signal = o.signal;
+  const std::string phase = phase_words();
+  rep.lifecycle = make_lifecycle_report(*lc_, phase, t0_);
+  const bool before_motion = lc_->state() == LifecycleState::Aborted;
+  const std::string text = !detail_.empty() ? detail_ : std::string(o.text);
+  if (o.cause == Cause::Logger) {
+    res_.error = fmt::format("run.csv not written, motion stopped: {}", logger_ ? logger_->error() : "");
+  } else if (o.cause == Cause::Completed && lc_->state() == LifecycleState::Released) {
+    res_.completed = true;
+  } else if (o.cause == Cause::Completed) {
+    res_.error = fmt::format("motion completed, but the stop did not end cleanly: {}",
+                             rep.lifecycle.notes.empty() ? "see the report" : rep.lifecycle.notes.front());
+  } else if (o.cause == Cause::Operator) {
+    res_.error = fmt::format("stopped by the operator ({}) {}{}", signal_name(o.signal),
+                             before_motion ? "before motion, during " : "while ", phase);
+  } else if (before_motion && (is_fault(o.cause) && o.cause != Cause::BringUp)) {
+    res_.error = fmt::format("refusing to move: {}", text);
+  } else {
+    res_.error = before_motion ? text : fmt::format("{}; seen while {}", text, phase);
+  }
+  if (logger_ && logger_->failed() && res_.completed) {  // the motion ended before the write error was seen
+    res_.completed = false;
+    res_.error = std::string("run.csv not written: ") + logger_->error();
+  }
+  rep.completed = res_.completed;
+  rep.outcome = res_.completed ? "completed" : res_.error;
+  if (logger_) {
+    rep.path = logger_->path_stats().result();
+    rep.motion = logger_->motion_stats().result();
+    rep.rows_written = logger_->rows_written();
+    rep.rows_seen = logger_->rows_seen();
+  }
+  res_.status = exit_status(res_);
+  if (logger_ && logger_->failed()) res_.status = ExitStatus::WriteError;
+  CycleStats& cs = rep.cycles;
+  if (ctl_) {
+    cs.cycles = ctl_->cycles();
+    cs.torque_clamped = ctl_->clamped_cycles();
+  }
+  if (loop_) {
+    cs.latency_p50_us = loop_->latency.quantile_ns(0.5) * 1e-3;
+    cs.latency_p99_us = loop_->latency.quantile_ns(0.99) * 1e-3;
+    cs.latency_p999_us = loop_->latency.quantile_ns(0.999) * 1e-3;
+    cs.latency_max_us = loop_->latency.max_ns() * 1e-3;
+    cs.latency_mean_us = loop_->latency.mean_ns() * 1e-3;
+    cs.overruns = loop_->overruns();
+  }
+  if (logger_) cs.ring_drops = logger_->dropped();
+  const canopen::MasterStats& ms = master_->stats();
+  cs.bus_tx_full = ms.tx_full;
+  cs.bus_tx_errors = ms.tx_errors;
+  cs.bus_rx_errors = ms.rx_errors;
+  cs.bus_error_frames = ms.error_frames;
+  cs.unexpected_frames = ms.unexpected;
+  cs.malformed_frames = ms.malformed;
+  try {
+    write_report_files(rep, opt_.out_dir);
+  } catch (const io::WriteError& e) {  // the drives are already stopped: say so, exit 8
+    if (res_.completed) res_.error = fmt::format("report not written: {}", e.what());
+    res_.completed = false;
+    res_.status = ExitStatus::WriteError;
+    say(fmt::format("error: report not written: {}", e.what()));
+  }
+  // 0x1016 put back, NMT pre-operational: on every exit path.
+  const canopen::ReleaseResult rel = master_->release();
+  for (const auto& e : rel.restore_failed) say(fmt::format("warning: leaving the bus: {}", e.what()));
+  for (int node : rel.nmt_failed) say(fmt::format("warning: leaving the bus: node {}: NMT not sent", node));
+  say(fmt::format("lifecycle: {} ({})", to_string(lc_->state()), res_.completed ? "completed" : res_.error));
+  return std::move(res_);
+}
+
+RunResult Runner::run() {
+  Vec3 P0;
+  if (bring_up() && read_start(P0) && plan(P0)) move();
+  return finish();
+}
+
+}  // namespace
+
+RunResult run(const Setup& setup, const RunOptions& opt) {
+  Runner r(setup, opt);
+  return r.run();
+}
+
+ExitStatus exit_status(const RunResult& r) noexcept {
+  if (r.completed) return ExitStatus::Ok;
+  switch (r.cause) {
+    case Cause::Operator: return ExitStatus::OperatorStop;
+    case Cause::BringUp: return ExitStatus::Bus;
+    case Cause::Logger: return ExitStatus::WriteError;
+    default: break;
+  }
+  return r.final_state == LifecycleState::Aborted ? ExitStatus::Refused : ExitStatus::FaultStop;
 }
 
 }  // namespace lindelta::run

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <thread>
 #include <stdexcept>
 
 #include "lindelta/model/kinematics.hpp"
@@ -25,6 +26,18 @@ SimRig::SimRig(const Robot& model, const ControllerConfig& cfg, const Vec3& star
   plant_ = std::make_unique<sim::RobotPlant>(model, cfg.sim, cfg.axis);
   plant_->reset(d, ptrs());
   bank_->power_on();
+}
+
+void SimRig::slow_setup(double sdo_delay, bool real_time) {
+  const auto delay = std::chrono::nanoseconds(static_cast<std::int64_t>(sdo_delay * 1e9 + 0.5));
+  for (int i = 0; i < 3; ++i) drive(i).set_sdo_delay(delay);
+  if (!real_time) return;
+  const auto wall0 = std::chrono::steady_clock::now();
+  const can::Nanos virt0 = hub_.now();
+  hub_.set_idle([this, wall0, virt0] {
+    bank_->process(hub_.now());
+    std::this_thread::sleep_until(wall0 + (hub_.now() - virt0));
+  });
 }
 
 Status SimRig::advance(double period) noexcept {

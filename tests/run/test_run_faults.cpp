@@ -1,5 +1,6 @@
 // Unhappy runs: refused before any motion, or stopped on a fault with every
 // drive quick-stopped within a cycle and every row up to it in the log.
+#include <csignal>
 #include <fstream>
 
 #include "lindelta/canopen/cia402.hpp"
@@ -46,7 +47,9 @@ TEST(RunRefuses, APathThatLeavesTheWorkspaceBeforeAnyMotion) {
   auto o = test::fast_options("spiral", DriveMode::Csp, "leaves");
   o.duration = 9.0;  // the spiral keeps descending: singular past t ≈ 5 s
   Watch w;
-  o.on_cycle = [&](std::uint64_t c, double, run::SimRig* rig) { w.see(c, rig); };
+  o.on_cycle = [&](const run::CycleView& v) {
+    const std::uint64_t c = v.cycle;
+    run::SimRig* rig = v.rig; w.see(c, rig); };
   const run::RunResult r = run::run(test::shipped_setup(), o);
   EXPECT_FALSE(r.completed);
   EXPECT_FALSE(r.moved);
@@ -64,7 +67,9 @@ TEST(RunRefuses, APathThatLeavesTheWorkspaceBeforeAnyMotion) {
 TEST(RunRefuses, ADriveInFault) {
   auto o = test::fast_options("load-x", DriveMode::Csp, "prefault");
   Watch w;
-  o.on_cycle = [&](std::uint64_t c, double, run::SimRig* rig) {
+  o.on_cycle = [&](const run::CycleView& v) {
+    const std::uint64_t c = v.cycle;
+    run::SimRig* rig = v.rig;
     if (c == 2) rig->drive(1).inject_fault(0x2310, true);  // overcurrent, persistent
     w.see(c, rig);
   };
@@ -78,7 +83,9 @@ TEST(RunRefuses, ADriveInFault) {
 
 TEST(RunRefuses, SliderPositionsOutsideTheRails) {
   auto o = test::fast_options("load-x", DriveMode::Csp, "travel");
-  o.on_cycle = [&](std::uint64_t c, double, run::SimRig* rig) {
+  o.on_cycle = [&](const run::CycleView& v) {
+    const std::uint64_t c = v.cycle;
+    run::SimRig* rig = v.rig;
     if (c == 1) {  // parked with slider 1 above its soft limit (0.30 m)
       Vec3 d = rig->plant().d();
       d[0] = 0.27;
@@ -94,11 +101,14 @@ TEST(RunRefuses, SliderPositionsOutsideTheRails) {
 
 // Injects `what` once the path is running; the run must end in a quick stop.
 run::RunResult run_with(const char* tag, DriveMode mode, const std::function<void(run::SimRig&)>& what,
-                        Watch& w, std::string& dir, const std::atomic<bool>* stop = nullptr) {
+                        Watch& w, std::string& dir, const run::StopRequest* stop = nullptr) {
   auto o = test::fast_options("load-x", mode, tag);
   dir = o.out_dir;
   o.stop = stop;
-  o.on_cycle = [&](std::uint64_t c, double t, run::SimRig* rig) {
+  o.on_cycle = [&](const run::CycleView& v) {
+    const std::uint64_t c = v.cycle;
+    const double t = v.t;
+    run::SimRig* rig = v.rig;
     if (!w.injected_at && t > 5.5) {  // inside the path (approach ≈ 5 s)
       what(*rig);
       w.injected_at = c;
@@ -156,10 +166,10 @@ TEST(RunStops, OnALostHeartbeat) {
 }
 
 TEST(RunStops, OnCtrlC) {
-  std::atomic<bool> stop{false};
+  run::StopRequest stop;
   Watch w;
   std::string dir;
-  const run::RunResult r = run_with("sigint", DriveMode::Cst, [&](run::SimRig&) { stop = true; }, w, dir, &stop);
+  const run::RunResult r = run_with("sigint", DriveMode::Cst, [&](run::SimRig&) { stop.request(SIGINT); }, w, dir, &stop);
   EXPECT_NE(r.error.find("operator"), std::string::npos) << r.error;
   EXPECT_EQ(r.status, run::ExitStatus::OperatorStop);
   expect_stopped_and_logged(r, w, dir, 2);

@@ -19,7 +19,8 @@ TEST(RunOnAFullDisk, StopsTheMotionAndKeepsWholeRows) {
   o.keep_rows = false;
   bool enabled = false, quick_stopped[3] = {false, false, false};
   std::array<Cia402State, 3> last{};
-  o.on_cycle = [&](std::uint64_t, double, run::SimRig* rig) {
+  o.on_cycle = [&](const run::CycleView& v) {
+    run::SimRig* rig = v.rig;
     for (int i = 0; i < 3; ++i) {
       const sim::SimDrive& d = rig->drive(i);
       enabled = enabled || d.state() == Cia402State::OperationEnabled;

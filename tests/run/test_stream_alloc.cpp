@@ -33,7 +33,9 @@ void stream_moves(DriveMode mode) {
   master.configure();
   master.start();
   run::RecordLogger logger(::testing::TempDir() + "/stream-run.csv", 1 << 16, true);
-  run::CycleController ctl(setup.robot, setup.config, master, &logger);
+  run::Lifecycle lifecycle(setup.config.lifecycle, T, {master.drive(0).node(), master.drive(1).node(), master.drive(2).node()});
+  lifecycle.configured(rig.hub().now());
+  run::CycleController ctl(setup.robot, setup.config, master, &logger, lifecycle);
   run::MoveStream stream(home, 8);
   ctl.set_motion(&stream);
   double t = 0;
@@ -44,11 +46,11 @@ void stream_moves(DriveMode mode) {
     t += T;
     return st;
   };
-  for (int k = 0; k < 50 && !ctl.state().feedback; ++k) tick();
-  ctl.command(run::Command::Enable);
-  for (int k = 0; k < 200 && !ctl.state().all_enabled; ++k) tick();
-  ASSERT_TRUE(ctl.state().all_enabled);
-  ctl.command(run::Command::Move);
+  for (int k = 0; k < 100 && !lifecycle.settled(); ++k) tick();
+  ASSERT_TRUE(lifecycle.ready(rig.hub().now()));
+  ASSERT_TRUE(lifecycle.enable(rig.hub().now()));
+  for (int k = 0; k < 200 && lifecycle.state() != run::LifecycleState::Moving; ++k) tick();
+  ASSERT_EQ(lifecycle.state(), run::LifecycleState::Moving);
   tick();  // the first Move cycle outside the count
 
   // The planner: pick-and-place style moves, each planned from where the

@@ -1,6 +1,7 @@
 // The control cycle on the simulated robot, brought up to the point where it
-// moves: for tests and benchmarks that exercise CycleController::step directly
-// (the run's phases without its loop). Set-up allocates; tick() does not.
+// moves (the lifecycle in Moving): for tests and benchmarks that exercise
+// CycleController::step directly (the run's phases without its loop). Set-up
+// allocates; tick() does not.
 #pragma once
 #include <memory>
 #include <stdexcept>
@@ -19,6 +20,7 @@ struct SimCycleFixture {
   std::unique_ptr<run::SimRig> rig;
   std::unique_ptr<canopen::Master> master;
   std::unique_ptr<run::RecordLogger> logger;
+  std::unique_ptr<run::Lifecycle> lifecycle;
   std::unique_ptr<run::CycleController> ctl;
   Motion motion;
   double T = 1e-3;
@@ -37,16 +39,20 @@ struct SimCycleFixture {
     master->configure();
     master->start();
     logger = std::make_unique<run::RecordLogger>(csv, 1 << 16, keep_rows);
-    ctl = std::make_unique<run::CycleController>(setup.robot, setup.config, *master, logger.get());
-    for (int k = 0; k < 50 && !ctl->state().feedback; ++k) tick(0);
-    if (!ctl->state().feedback) throw std::runtime_error("no feedback from the simulated drives");
+    lifecycle = std::make_unique<run::Lifecycle>(setup.config.lifecycle, T,
+                                                 std::array<int, 3>{master->drive(0).node(), master->drive(1).node(),
+                                                                    master->drive(2).node()});
+    lifecycle->configured(rig->hub().now());
+    ctl = std::make_unique<run::CycleController>(setup.robot, setup.config, *master, logger.get(), *lifecycle);
+    for (int k = 0; k < 100 && !lifecycle->settled(); ++k) tick(0);
+    if (!lifecycle->settled()) throw std::runtime_error("no feedback from the simulated drives");
     motion = plan_motion(setup.robot, start, path, path.duration(), setup.config.cycle_rate, setup.config.limits,
                          ctl->torque_limit());
     ctl->set_motion(&motion);
-    ctl->command(run::Command::Enable);
-    for (int k = 0; k < 200 && !ctl->state().all_enabled; ++k) tick(0);
-    if (!ctl->state().all_enabled) throw std::runtime_error("the simulated drives did not enable");
-    ctl->command(run::Command::Move);
+    lifecycle->ready(rig->hub().now());
+    lifecycle->enable(rig->hub().now());
+    for (int k = 0; k < 200 && lifecycle->state() != run::LifecycleState::Moving; ++k) tick(0);
+    if (lifecycle->state() != run::LifecycleState::Moving) throw std::runtime_error("the simulated drives did not enable");
   }
 
   // One cycle at motion time t, then the simulated drives and robot move on.

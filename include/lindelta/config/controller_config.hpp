@@ -6,6 +6,8 @@
 #include <string>
 
 #include "lindelta/canopen/master_config.hpp"
+#include "lindelta/config/lifecycle_config.hpp"
+#include "lindelta/control/following_error.hpp"
 #include "lindelta/control/gains.hpp"
 #include "lindelta/control/limits.hpp"
 #include "lindelta/model/types.hpp"
@@ -23,6 +25,8 @@ struct ControllerConfig {
   std::array<canopen::AxisConfig, 3> axis{};  // pulley_radius = the robot's drive[i].r
   ControlGains gains;
   MotionLimits limits;
+  FollowingErrorLimit following_error;  // CST supervision by the controller (CSP: the drive's own)
+  LifecycleConfig lifecycle;
   canopen::BusConfig bus;
   sim::PlantConfig sim;
 };

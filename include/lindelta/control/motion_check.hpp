@@ -4,6 +4,7 @@
 // Set-up path (allocates, throws MotionError).
 #pragma once
 #include <concepts>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -34,11 +35,21 @@ class MotionError : public std::runtime_error {
 // the slider speed and acceleration of `limits`.
 ScalingLimits scaling_limits(const MotionLimits& limits, const Vec3& tau_max) noexcept;
 
+// Planning and checking may take long (a tiny approach speed is millions of
+// samples): they poll `cancel` every few thousand samples and throw
+// PlanCancelled once it returns true. Empty: never cancelled.
+using PlanCancel = std::function<bool()>;
+class PlanCancelled : public std::runtime_error {
+ public:
+  PlanCancelled() : std::runtime_error("planning cancelled") {}
+};
+
 // Samples t = k / rate over [0, duration()] (a Motion, or any trajectory the
 // cycle is to follow) and returns the first violation of reachability, rail
 // travel, singularity margins, slider speed and acceleration, or motor torque.
 std::optional<MotionViolation> check_motion(const Robot& robot, const Trajectory& motion, double rate,
-                                            const MotionLimits& limits, const Vec3& tau_max);
+                                            const MotionLimits& limits, const Vec3& tau_max,
+                                            const PlanCancel& cancel = {});
 
 // From rest at `start` (e.g. FK of the measured sliders) through `path` (over
 // `duration`; < 0: its own) to rest: the approach lasts long enough for
@@ -47,13 +58,13 @@ std::optional<MotionViolation> check_motion(const Robot& robot, const Trajectory
 // starting at `start` no approach, one ending at rest no stop.
 // Throws MotionError naming the time, chain and limit when no such motion exists.
 Motion plan_motion(const Robot& robot, const Vec3& start, std::shared_ptr<const Trajectory> path, double duration,
-                   double rate, const MotionLimits& limits, const Vec3& tau_max);
+                   double rate, const MotionLimits& limits, const Vec3& tau_max, const PlanCancel& cancel = {});
 
 // The same for a path held by value (copied into the motion).
 template <std::derived_from<Trajectory> Path>
 Motion plan_motion(const Robot& robot, const Vec3& start, const Path& path, double duration, double rate,
-                   const MotionLimits& limits, const Vec3& tau_max) {
-  return plan_motion(robot, start, std::make_shared<const Path>(path), duration, rate, limits, tau_max);
+                   const MotionLimits& limits, const Vec3& tau_max, const PlanCancel& cancel = {}) {
+  return plan_motion(robot, start, std::make_shared<const Path>(path), duration, rate, limits, tau_max, cancel);
 }
 
 }  // namespace lindelta

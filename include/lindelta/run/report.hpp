@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "lindelta/run/lifecycle_report.hpp"
 #include "lindelta/run/record.hpp"
 #include "lindelta/run/torque_stats.hpp"
 
@@ -28,6 +29,7 @@ struct RunReport {
   double rate = 0;
   bool completed = false;
   std::string outcome;  // "completed" or the fault
+  LifecycleReport lifecycle;  // how the run ended and how each drive stopped
   std::string realtime; // what real-time set-up achieved
   std::string bus_budget;
   double payload_kg = 0;

@@ -1,8 +1,10 @@
-// `lindelta_ctrl run`: bring up the bus and the drives, check the whole
-// commanded motion before anything moves, run it in a fixed-rate loop, stop,
-// and write DIR/run.csv, DIR/report.txt and DIR/report.json.
+// `lindelta_ctrl run`: bring up the bus and the drives, read where the robot
+// is, plan and check the whole commanded motion (while the cycle keeps the bus
+// alive), enable, run it in a fixed-rate loop, stop at a confirmed standstill
+// and take the power off, and write DIR/run.csv, DIR/report.txt and
+// DIR/report.json. The phases are the Lifecycle's (run/lifecycle.hpp); a stop
+// request (a signal) is honoured in every one of them.
 #pragma once
-#include <atomic>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -11,12 +13,23 @@
 
 #include "lindelta/config/load.hpp"
 #include "lindelta/run/exit_status.hpp"
+#include "lindelta/run/lifecycle.hpp"
 #include "lindelta/run/record.hpp"
 #include "lindelta/run/report.hpp"
 #include "lindelta/run/sim_rig.hpp"
 #include "lindelta/trajectory/trajectory.hpp"
+#include "lindelta/run/stop_request.hpp"
 
 namespace lindelta::run {
+
+// What on_cycle sees.
+struct CycleView {
+  std::uint64_t cycle = 0;
+  double t = 0;                 // motion time
+  SimRig* rig = nullptr;        // null unless the bus is "sim"
+  LifecycleState state = LifecycleState::Unconfigured;  // after the cycle
+  Phase part = Phase::Hold;     // the cycle's record phase
+};
 
 struct RunOptions {
   std::string trajectory = "load-x";
@@ -26,24 +39,33 @@ struct RunOptions {
   std::string bus = "sim";          // "sim" or a SocketCAN interface (vcan0, can0)
   std::string out_dir = "out";
   double duration = -1;             // path duration [s]; < 0: the trajectory's own
-  double dwell = 0.1;               // hold the final pose this long before disabling [s]
+  double dwell = 0.1;               // hold the final pose this long before stopping [s]
   std::optional<double> payload;    // [kg]; default: the trajectory's, else robot.payload
   RecordChoice record;              // which rows go to run.csv (the report sees every row)
   bool keep_rows = false;           // tests: RunResult::rows holds every row (memory grows)
   bool pace = true;                 // absolute-time sleeps at the cycle rate (sim may run unpaced)
   bool realtime = true;             // mlockall + SCHED_FIFO when permitted
   Vec3 sim_start{0.0, 0.0, -0.85};  // where the simulated robot stands at power-on
-  const std::atomic<bool>* stop = nullptr;  // set (e.g. by SIGINT) to quick-stop and end the run
-  // Called after every cycle with the cycle count and motion time; the rig is
-  // null unless the bus is "sim". For tests (fault injection).
-  std::function<void(std::uint64_t, double, SimRig*)> on_cycle;
+  const StopRequest* stop = nullptr;  // set (e.g. by a signal handler) to stop the run in any phase
+  // --bus sim: the simulated drives answer every SDO this late [s], and a paced
+  // run's bring-up then takes real time (to reach it with a signal).
+  double sim_sdo_delay = 0;
+  // Called after every cycle (after the simulated drives and robot moved on).
+  // For tests and fault injection (run/sim_fault.hpp).
+  std::function<void(const CycleView&)> on_cycle;
+  // Called on entering each phase ("bring-up", "planning", "enabling", ...),
+  // from the control thread. For tests and progress output.
+  std::function<void(const std::string&)> on_phase;
   std::function<void(const std::string&)> info;  // progress lines (default: none)
 };
 
 struct RunResult {
-  bool completed = false;  // the motion ran to its end and the drives were disabled
-  bool moved = false;      // drives were enabled and a motion commanded
+  bool completed = false;  // the motion ran to its end and the drives were released
+  bool moved = false;      // a drive was enabled
   std::string error;       // why not completed ("" if it did)
+  LifecycleState final_state = LifecycleState::Unconfigured;  // Released, Faulted or Aborted
+  Cause cause = Cause::None;  // why it ended (Completed for a completed run)
+  int signal = 0;             // the operator's signal, if one stopped it
   RunReport report;
   run::ExitStatus status = run::ExitStatus::Ok;  // how lindelta_ctrl ends for this result
   std::vector<CycleRecord> rows;  // every row, with RunOptions::keep_rows only
@@ -52,5 +74,11 @@ struct RunResult {
 // Never throws for a run that goes wrong once the bus is up: the error is in
 // the result and the drives are stopped. Throws for bad options before that.
 RunResult run(const Setup& setup, const RunOptions& opt);
+
+// The documented exit status of a run: Ok (completed), OperatorStop (a signal,
+// in any phase), Bus (bring-up failed), Refused (nothing enabled: a drive in
+// fault, outside travel, the motion fails a check), WriteError (the record),
+// FaultStop (stopped by a fault once enabling began).
+ExitStatus exit_status(const RunResult& r) noexcept;
 
 }  // namespace lindelta::run

@@ -19,12 +19,18 @@ class SimRig {
   SimRig(const Robot& model, const ControllerConfig& cfg, const Vec3& start_pose);
 
   can::Bus& master_bus() noexcept { return *master_; }
+  can::InProcEndpoint& master_endpoint() noexcept { return *master_; }  // e.g. to deliver an error frame
   can::InProcBus& hub() noexcept { return hub_; }
   sim::SimDrive& drive(int i) noexcept { return (*bank_)[static_cast<std::size_t>(i)]; }
   sim::RobotPlant& plant() noexcept { return *plant_; }
 
   // Puts the robot at rest at slider positions d (e.g. beyond a soft limit).
   void place(const Vec3& d) noexcept { plant_->reset(d, ptrs()); }
+
+  // Every drive answers SDOs `sdo_delay` [s] late; with `real_time` the
+  // bus's virtual clock is held to the wall clock while the master waits in
+  // set-up, so the bring-up lasts as long as it would on a real bus.
+  void slow_setup(double sdo_delay, bool real_time);
 
   // After the master's write(): the drives take their frames (RPDOs latched at
   // SYNC, TPDOs sent), the robot moves one period, virtual time advances.
