@@ -1,9 +1,10 @@
 // The peer benchmark (issue 6): the same per-sample job — platform P, Ṗ, P̈ in,
-// three motor torques out — done by lindelta, by the same equations with
-// dynamic-size Eigen (naive), and by Pinocchio's C++ API on a tree-plus-closures
+// three motor torques out — done by lindelta, by the paper's link-Jacobian
+// form with dynamic-size Eigen (naive, tests/support), and by Pinocchio's C++ API on a tree-plus-closures
 // model of the robot (forward kinematics, closure Jacobian, constrained q̇ and
 // q̈, RNEA, a fixed 12×12 solve; everything preallocated).
-// bench/pinocchio/peer_table.py runs it and prints the table with ratios.
+// bench/table.py runs it and prints the table (min / median / max, ratios):
+//   bench/table.py build/bench/pinocchio/bench_peer --repetitions 10 --ratio-to Lindelta
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
