@@ -1,6 +1,6 @@
 <?xml version="1.0" ?>
 <!--
-  lindelta-ref: the reference linear delta robot (MODEL.md §4), SI units.
+  lindelta-ref: the reference linear delta robot (docs/model.md §2.3), SI units.
 
   How lindelta reads this file (src/config/urdf_loader.cpp). Names are the contract:
 
