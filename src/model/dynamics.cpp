@@ -87,17 +87,23 @@ Status inverse_dynamics(const Robot& robot, Data& data, const Vec3& P, const Vec
 
 void mass_matrix(const Robot& robot, Data& data) noexcept {
   stage::require(data, Stage::Jacobian, "mass_matrix");
-  // With ẍ = A(d̈ − u), A = J⁻¹, S = [s_1 s_2 s_3], L = diag(m_l/6):
-  // M_d = m_eff AᵀA + N + Nᵀ + diag(m_s + m_l/3 + J_m/r²), N = L SᵀA.
+  // With ẍ = A(d̈ − u), A = J⁻¹ (columns a_k), S = [s_1 s_2 s_3], L = diag(m_l/6):
+  // M_d = m_eff AᵀA + N + Nᵀ + diag(m_s + m_l/3 + J_m/r²), N = L SᵀA, N_ik = (m_l,i/6) s_i·a_k.
+  // Symmetric: the six entries j ≤ k are computed, the other three copied.
   const Mat3& A = data.Jinv;
-  const Masses m(robot);
+  const double m_eff = Masses(robot).eff;
   Mat3 N;
   for (int i = 0; i < 3; ++i) N.row(i) = (robot.chain[i].m_l * (1.0 / 6)) * (robot.chain[i].s.transpose() * A);
-  data.M_d.noalias() = m.eff * (A.transpose() * A);
-  data.M_d += N + N.transpose();
-  for (int i = 0; i < 3; ++i) data.M_d(i, i) += axis_inertia(robot.chain[i], robot.drive[i]);
+  Mat3& M_d = data.M_d;
+  for (int j = 0; j < 3; ++j) {
+    for (int k = j; k < 3; ++k) M_d(j, k) = m_eff * A.col(j).dot(A.col(k)) + N(j, k) + N(k, j);
+    M_d(j, j) += axis_inertia(robot.chain[j], robot.drive[j]);
+  }
+  M_d(1, 0) = M_d(0, 1);
+  M_d(2, 0) = M_d(0, 2);
+  M_d(2, 1) = M_d(1, 2);
   // M = R M_d: motor torque per slider acceleration.
-  for (int i = 0; i < 3; ++i) data.M.row(i) = robot.drive[i].r * data.M_d.row(i);
+  for (int i = 0; i < 3; ++i) data.M.row(i) = robot.drive[i].r * M_d.row(i);
   stage::reach(data, Stage::Inertia);
 }
 

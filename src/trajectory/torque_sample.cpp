@@ -8,12 +8,15 @@ Status evaluate(const Robot& robot, Data& data, const TrajectoryPoint& pt, Torqu
   out.ref = pt;
   const Status st = inverse_dynamics(robot, data, pt.p, pt.v, pt.a);
   if (st != Status::Ok) return st;
-  joint_terms(robot, data);
+  velocity_term(robot, data);
+  gravity_term(robot, data);
   out.d = data.d;
   out.d_dot = data.d_dot;
   out.d_ddot = data.d_ddot;
   out.tau = data.tau;
-  out.tau_inertia = data.M * data.d_ddot;
+  // M d̈ without forming M (this runs several times per control cycle):
+  // τ = M d̈ + c + G + τ_f + τ_ext, so the difference is M d̈ to round-off.
+  out.tau_inertia = data.tau - data.c - data.G - data.tau_friction - data.tau_external;
   out.tau_velocity = data.c;
   out.tau_gravity = data.G;
   return Status::Ok;

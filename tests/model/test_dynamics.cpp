@@ -137,6 +137,24 @@ TEST(Dynamics, TorqueIsAffineInSliderAccelerationWithSlopeM) {
   }
 }
 
+// evaluate() splits τ without forming M: its inertia term is M d̈ all the same.
+TEST(Dynamics, EvaluatedSplitIsTheJointSpaceForm) {
+  Robot robot = perturbed_robot();
+  for (auto& dr : robot.drive) dr.F_v = 0.002;  // friction stays out of the inertia term
+  Data data, full;
+  TorqueSample s;
+  for (const State& st : random_states(robot, 100, 8)) {
+    ASSERT_EQ(evaluate(robot, data, TrajectoryPoint{0.0, st.P, st.v, st.a}, s), Status::Ok);
+    ASSERT_EQ(inverse_dynamics(robot, full, st.P, st.v, st.a), Status::Ok);
+    joint_terms(robot, full);
+    const double scale = full.tau.cwiseAbs().maxCoeff();
+    EXPECT_LT((s.tau_inertia - full.M * full.d_ddot).cwiseAbs().maxCoeff(), 1e-12 * scale);
+    EXPECT_LT((s.tau_velocity - full.c).cwiseAbs().maxCoeff(), 1e-15 * scale);
+    EXPECT_LT((s.tau_gravity - full.G).cwiseAbs().maxCoeff(), 1e-15 * scale);
+    EXPECT_EQ(s.tau, full.tau);
+  }
+}
+
 TEST(Dynamics, GravityIsTheTorqueAtRestAndVelocityTermIsQuadratic) {
   const Robot robot = reference_robot();
   Data data;

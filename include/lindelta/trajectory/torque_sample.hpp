@@ -16,7 +16,8 @@ struct TorqueSample {
   Vec3 tau_gravity = Vec3::Zero();  // G(d)
 };
 
-// kinematics + inverse dynamics + joint-space split. noexcept, allocation-free.
+// kinematics + inverse dynamics + joint-space split (c and G in `data`; M is
+// not formed: call mass_matrix for it). noexcept, allocation-free.
 Status evaluate(const Robot& robot, Data& data, const TrajectoryPoint& pt, TorqueSample& out) noexcept;
 
 }  // namespace lindelta
