@@ -13,7 +13,11 @@ fi
 cmake -S "$source/tests/consumer/project" -B "$work/installed" -G Ninja -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
 cmake --build "$work/installed" >/dev/null
 "$work/installed/consumer"
+# The subdirectory build uses the Ruckig this build already found (no second pip install).
+ruckig=$(sed -n 's/^LINDELTA_RUCKIG_PREFIX:PATH=//p' "$build/CMakeCache.txt")
+[ -n "$ruckig" ] || ruckig=$(ls -d "$build"/ruckig-venv/lib/python3*/site-packages 2>/dev/null | head -n 1)
 cmake -S "$source/tests/consumer/project" -B "$work/subdir" -G Ninja -DLINDELTA_SOURCE="$source" \
-  -DLINDELTA_BUILD_TESTS=OFF -DLINDELTA_BUILD_BENCH=OFF -DLINDELTA_BUILD_APPS=OFF >/dev/null
+  -DLINDELTA_BUILD_TESTS=OFF -DLINDELTA_BUILD_BENCH=OFF -DLINDELTA_BUILD_APPS=OFF \
+  -DLINDELTA_RUCKIG_PREFIX="$ruckig" -DLINDELTA_AUTO_SETUP=OFF >/dev/null
 cmake --build "$work/subdir" --target consumer >/dev/null
 "$work/subdir/consumer"
