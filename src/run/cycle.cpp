@@ -195,6 +195,7 @@ const CycleState& CycleController::step(const CycleInput& in) noexcept {
     command(rec, in.t, ev);
     rec.phase = tm < 0 ? Phase::Hold : tm < path_begin_ ? Phase::Approach : tm < path_end_ ? Phase::Path
               : tm <= t_end_ ? Phase::Stop : Phase::Halt;
+    rec.part = motion_->part_at(tm);
   } else {
     following_.reset();
   }

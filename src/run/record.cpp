@@ -112,12 +112,15 @@ void RecordLogger::fail(const std::string& text) noexcept {
   failed_.store(true, std::memory_order_release);
 }
 
+void RecordLogger::track_parts(std::size_t n) { parts_.assign(n, TorqueStats(Span::Motion)); }
+
 void RecordLogger::drain() {
   CycleRecord r;
   while (ring_.try_pop(r)) {
     ++seen_;
     path_->add(r);
     motion_->add(r);
+    if (r.part >= 0 && static_cast<std::size_t>(r.part) < parts_.size()) parts_[static_cast<std::size_t>(r.part)].add(r);
     if (keep_rows_) rows_.push_back(r);
     if (failed() || !choice_.wants(r)) continue;
     writer_->row.clear();

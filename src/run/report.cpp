@@ -55,6 +55,20 @@ std::string format_report(const RunReport& r) {
   s += format_lifecycle(r.lifecycle);
   s += table("measured vs model torque, path", r.path);
   s += table("measured vs model torque, whole motion (approach, path, stop)", r.motion);
+  if (!r.parts.empty()) {
+    s += "tracking per move, |d_ref - d| rms / peak [mm], motors 1 2 3:\n";
+    for (std::size_t k = 0; k < r.parts.size(); ++k) {
+      const TorqueComparison& p = r.parts[k];
+      const std::string name = k < r.part_names.size() ? r.part_names[k] : fmt::format("part {}", k + 1);
+      if (p.samples == 0) {
+        s += fmt::format("  {}: no cycles\n", name);
+        continue;
+      }
+      s += fmt::format("  {}: {:.3f}/{:.3f}  {:.3f}/{:.3f}  {:.3f}/{:.3f}  ({} cycles)\n", name,
+                       1e3 * p.rms_tracking[0], 1e3 * p.peak_tracking[0], 1e3 * p.rms_tracking[1],
+                       1e3 * p.peak_tracking[1], 1e3 * p.rms_tracking[2], 1e3 * p.peak_tracking[2], p.samples);
+    }
+  }
   const CycleStats& c = r.cycles;
   s += fmt::format(
       "cycles: {}  wake-up latency p50 {:.1f} us, p99 {:.1f} us, p99.9 {:.1f} us, max {:.1f} us (mean {:.1f})\n"
@@ -73,19 +87,23 @@ std::string format_report(const RunReport& r) {
 
 std::string report_json(const RunReport& r) {
   const CycleStats& c = r.cycles;
+  std::string parts;
+  for (std::size_t k = 0; k < r.parts.size(); ++k)
+    parts += fmt::format("{}{{\"name\": \"{}\", \"tracking\": {}}}", k ? ", " : "",
+                         escape(k < r.part_names.size() ? r.part_names[k] : std::string()), json_cmp(r.parts[k]));
   return fmt::format(
       "{{\n  \"trajectory\": \"{}\", \"mode\": \"{}\", \"bus\": \"{}\", \"rate_hz\": {},\n"
       "  \"completed\": {}, \"outcome\": \"{}\", \"realtime\": \"{}\", \"bus_budget\": \"{}\",\n"
       "  \"payload_kg\": {}, \"payload_source\": \"{}\", \"record\": \"{}\", \"rows_written\": {}, \"rows_seen\": {},\n"
       "  \"lifecycle\": {},\n"
-      "  \"path\": {},\n  \"motion\": {},\n"
+      "  \"path\": {},\n  \"motion\": {},\n  \"parts\": [{}],\n"
       "  \"cycles\": {{\"count\": {}, \"latency_p50_us\": {:.3f}, \"latency_p99_us\": {:.3f}, \"latency_max_us\": {:.3f}, "
       "\"latency_p999_us\": {:.3f}, \"latency_mean_us\": {:.3f}, \"overruns\": {}, \"ring_drops\": {}, \"torque_clamped\": {}, \"bus_tx_full\": {}, "
       "\"bus_tx_errors\": {}, \"bus_rx_errors\": {}, \"bus_error_frames\": {}, \"unexpected_frames\": {}, "
       "\"malformed_frames\": {}}}\n}}\n",
       escape(r.trajectory), escape(r.mode), escape(r.bus), r.rate, r.completed ? "true" : "false", escape(r.outcome),
       escape(r.realtime), escape(r.bus_budget), r.payload_kg, escape(r.payload_source), escape(r.record), r.rows_written,
-      r.rows_seen, lifecycle_json(r.lifecycle), json_cmp(r.path), json_cmp(r.motion), c.cycles, c.latency_p50_us,
+      r.rows_seen, lifecycle_json(r.lifecycle), json_cmp(r.path), json_cmp(r.motion), parts, c.cycles, c.latency_p50_us,
       c.latency_p99_us, c.latency_max_us, c.latency_p999_us, c.latency_mean_us, c.overruns, c.ring_drops, c.torque_clamped, c.bus_tx_full,
       c.bus_tx_errors, c.bus_rx_errors, c.bus_error_frames, c.unexpected_frames, c.malformed_frames);
 }

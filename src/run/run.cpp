@@ -80,15 +80,21 @@ class Runner {
 };
 
 Runner::Runner(const Setup& setup, const RunOptions& opt) : opt_(opt), robot_(setup.robot), cfg_(setup.config) {
-  path_ = opt.path;
-  if (!path_) {
+  path_ = opt.job ? nullptr : opt.path;
+  if (!path_ && !opt.job) {
     const auto named = paper_trajectory(opt.trajectory);
     if (!named) throw std::invalid_argument(fmt::format("unknown trajectory '{}' (known: spiral, load-x, load-y)", opt.trajectory));
     SpiralPath p = *named;
     if (opt.duration >= 0) p.T = opt.duration;
     path_ = std::make_shared<const SpiralPath>(p);
   }
-  const EffectivePayload payload = effective_payload(opt.payload, *path_, robot_.m_load);
+  EffectivePayload payload{robot_.m_load, "robot.payload"};
+  if (path_)
+    payload = effective_payload(opt.payload, *path_, robot_.m_load);
+  else if (opt.payload)
+    payload = EffectivePayload{*opt.payload, "--payload"};
+  else if (opt.job->payload)
+    payload = EffectivePayload{*opt.job->payload, "the job's"};
   robot_.m_load = payload.kg;
   for (const double v : {opt.duration, opt.dwell})
     if (!std::isfinite(v) || v > 86400)
@@ -98,10 +104,10 @@ Runner::Runner(const Setup& setup, const RunOptions& opt) : opt_(opt), robot_(se
   if (cfg_.sim.machine && std::string_view(payload.source) != "robot.payload") cfg_.sim.machine->m_load = payload.kg;
   if (opt.mode) cfg_.mode = *opt.mode;
   period_ = 1.0 / cfg_.cycle_rate;
-  duration_ = opt.duration >= 0 ? opt.duration : path_->duration();
+  duration_ = opt.duration >= 0 ? opt.duration : path_ ? path_->duration() : -1.0;
   std::filesystem::create_directories(opt.out_dir);
   RunReport& rep = res_.report;
-  rep.trajectory = opt.path ? std::string(path_->name()) : opt.trajectory;
+  rep.trajectory = opt.job ? opt.job->name : opt.path ? std::string(path_->name()) : opt.trajectory;
   rep.mode = mode_name(cfg_.mode);
   rep.bus = opt.bus;
   rep.rate = cfg_.cycle_rate;
@@ -202,7 +208,9 @@ bool Runner::plan(const Vec3& P0) {
   enter("planning");
   const Vec3 tau_max = ctl_->torque_limit();
   detail::BackgroundPlan job([&, tau_max](const PlanCancel& cancel) {
-    return plan_motion(robot_, P0, path_, duration_, cfg_.cycle_rate, cfg_.limits, tau_max, cancel);
+    // The user's job is planned from where the robot stands.
+    const std::shared_ptr<const Trajectory> path = opt_.job ? opt_.job->plan(robot_, P0) : path_;
+    return plan_motion(robot_, P0, path, opt_.job ? -1.0 : duration_, cfg_.cycle_rate, cfg_.limits, tau_max, cancel);
   });
   while (!job.done() && !lc_->finished()) {
     if (opt_.pace) {
@@ -223,11 +231,15 @@ bool Runner::plan(const Vec3& P0) {
                  e.what());
   } catch (const PlanCancelled&) {
     return abort(Cause::Operator, 0, "stopped by the operator before motion");
+  } catch (const std::exception& e) {  // the job's own planning (MoveError: names the move and the point)
+    return abort(Cause::Refused, 0, e.what());
   }
   if (signal()) return abort(Cause::Operator, 0, "stopped by the operator before motion");
   say(fmt::format("motion: approach {:.3f} s, {} {:.3f} s, stop {:.3f} s", motion_->approach.T, res_.report.trajectory,
                   motion_->path_duration, motion_->stop.T));
   ctl_->set_motion(motion_.get());
+  logger_->track_parts(static_cast<std::size_t>(std::max(0, motion_->parts())));
+  for (int i = 0; i < motion_->parts(); ++i) res_.report.part_names.push_back(motion_->part_name(i));
   const RecordChoice& rc = opt_.record;
   const double rows_per_s = rc.kind == RecordChoice::Kind::Every ? cfg_.cycle_rate / rc.every : cfg_.cycle_rate;
   const double bytes_per_s = rows_per_s * static_cast<double>(RecordLogger::typical_row_bytes());
@@ -314,6 +326,8 @@ RunResult Runner::finish() {
   if (logger_) {
     rep.path = logger_->path_stats().result();
     rep.motion = logger_->motion_stats().result();
+    rep.parts.clear();
+    for (const TorqueStats& ps : logger_->part_stats()) rep.parts.push_back(ps.result());
     rep.rows_written = logger_->rows_written();
     rep.rows_seen = logger_->rows_seen();
   }

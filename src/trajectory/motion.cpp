@@ -68,6 +68,11 @@ std::optional<double> Motion::payload() const noexcept { return path ? path->pay
 
 std::string_view Motion::name() const noexcept { return path ? path->name() : std::string_view("motion"); }
 
+int Motion::part_at(double t) const noexcept {
+  if (!path || t < t_path() || t > t_stop()) return -1;
+  return path->part_at(t - t_path());
+}
+
 std::string Motion::part(double t) const {
   if (t < t_entry()) return "approach";
   if (t < t_path()) return "entry";

@@ -56,6 +56,8 @@ int MovePlan::move_at(double t) const noexcept {
 
 std::string MovePlan::part(double t) const { return describe(moves_, move_at(t)); }
 
+std::string MovePlan::part_name(int index) const { return describe(moves_, index); }
+
 TrajectoryPoint MovePlan::sample(double t) const noexcept {
   TrajectoryPoint pt;
   pt.p = start_;

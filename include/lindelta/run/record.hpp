@@ -40,6 +40,7 @@ struct CycleRecord {
   Vec3 tau_meas = Vec3::Zero();    // measured torque (TPDO 0x6077)
   std::array<std::uint16_t, 3> statusword{};
   std::int64_t latency_ns = 0;     // wake-up latency of this cycle
+  std::int32_t part = -1;          // the motion's part under way (a move's index), -1 if none
 };
 
 extern const char* const run_csv_header;
@@ -84,6 +85,10 @@ class RecordLogger {
   std::uint64_t rows_written() const noexcept { return written_; }  // whole rows in run.csv
   const TorqueStats& path_stats() const noexcept { return *path_; }
   const TorqueStats& motion_stats() const noexcept { return *motion_; }
+  // Statistics per part of the motion (rows with 0 <= part < n); call
+  // track_parts(n) before the first push.
+  void track_parts(std::size_t n);
+  const std::vector<TorqueStats>& part_stats() const noexcept { return parts_; }
   const std::vector<CycleRecord>& rows() const noexcept { return rows_; }  // keep_rows only
   const std::string& path() const noexcept { return path_name_; }
   const RecordChoice& choice() const noexcept { return choice_; }
@@ -105,6 +110,7 @@ class RecordLogger {
   std::vector<CycleRecord> rows_;
   std::unique_ptr<Writer> writer_;
   std::unique_ptr<TorqueStats> path_, motion_;
+  std::vector<TorqueStats> parts_;
   std::uint64_t seen_ = 0, written_ = 0;
   std::array<char, 256> error_{};
   std::atomic<bool> failed_{false};

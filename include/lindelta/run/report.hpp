@@ -38,6 +38,9 @@ struct RunReport {
   std::string record = "all";
   std::uint64_t rows_written = 0, rows_seen = 0;
   TorqueComparison path, motion;
+  // Per part of the motion (the moves of a move list), with their names.
+  std::vector<std::string> part_names;
+  std::vector<TorqueComparison> parts;
   CycleStats cycles;
 };
 

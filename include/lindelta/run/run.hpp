@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "lindelta/config/load.hpp"
+#include "lindelta/trajectory/trajectory.hpp"
 #include "lindelta/run/exit_status.hpp"
 #include "lindelta/run/lifecycle.hpp"
 #include "lindelta/run/record.hpp"
@@ -31,10 +32,21 @@ struct CycleView {
   Phase part = Phase::Hold;     // the cycle's record phase
 };
 
+// The user's own job instead of a paper trajectory: planned once the robot's
+// pose P0 is known (a move list from P0, pick-and-place cycles), with the
+// robot carrying the run's payload, on the planning thread. plan may throw:
+// the run then refuses to move, naming what failed.
+struct Job {
+  std::string name;               // for messages and the report: "moves tray.yaml"
+  std::optional<double> payload;  // [kg] the job's own (a moves file's); --payload wins
+  std::function<std::shared_ptr<const Trajectory>(const Robot& robot, const Vec3& P0)> plan;
+};
+
 struct RunOptions {
   std::string trajectory = "load-x";
   // If set, the path to run (e.g. a designed excitation) instead of the named one.
   std::shared_ptr<const Trajectory> path;
+  std::optional<Job> job;           // instead of `trajectory` and `path`
   std::optional<DriveMode> mode;    // default: the config's
   std::string bus = "sim";          // "sim" or a SocketCAN interface (vcan0, can0)
   std::string out_dir = "out";

@@ -42,6 +42,10 @@ struct Motion final : Trajectory {
   std::string_view name() const noexcept override;
   // "approach", "entry", "stop", or "path" followed by the path's own part.
   std::string part(double t) const override;
+  // The path's parts, at the path's times.
+  int parts() const noexcept override { return path ? path->parts() : 0; }
+  int part_at(double t) const noexcept override;
+  std::string part_name(int index) const override { return path ? path->part_name(index) : std::string(); }
 };
 
 // The same as m.sample(t).

@@ -65,6 +65,9 @@ class MovePlan final : public Trajectory {
   std::optional<double> payload() const noexcept override { return payload_; }
   std::string_view name() const noexcept override { return "moves"; }
   std::string part(double t) const override;  // "move 3 (line 12, to [0.3, 0, -0.9])"
+  int parts() const noexcept override { return static_cast<int>(moves_.size()); }
+  int part_at(double t) const noexcept override { return move_at(t); }
+  std::string part_name(int index) const override;
 
   const std::vector<Move>& moves() const noexcept { return moves_; }
   const std::vector<MoveSpan>& spans() const noexcept { return spans_; }

@@ -27,6 +27,12 @@ class Trajectory {
   // For messages (set-up path, may allocate): which part of the trajectory is
   // at time t, e.g. "move 3 (to [0.1, 0, -0.9])"; empty if it has no parts.
   virtual std::string part(double /*t*/) const { return {}; }
+  // Numbered parts (the moves of a move list), for the run's report per
+  // part: how many, which is under way at t (noexcept: the cycle records it;
+  // -1 for none), and a name for messages.
+  virtual int parts() const noexcept { return 0; }
+  virtual int part_at(double /*t*/) const noexcept { return -1; }
+  virtual std::string part_name(int /*index*/) const { return {}; }
 };
 
 }  // namespace lindelta
