@@ -70,6 +70,20 @@ bus:
   heartbeat_timeout: 0.15    # [s] master's consumer time per node (> heartbeat_period)
   pdo_timeout_cycles: 3      # SYNC cycles without a drive's TPDO before the run stops (optional)
 
+# What every drive is asked at bring-up, and which of its EMCYs stop a run.
+# Optional; absent keys keep these defaults.
+drives:
+  quick_stop_option: 6       # 0x605A, written and read back: 6 = stop on the quick stop ramp and stay in
+                             # Quick stop active (the run switches the power off once it has seen
+                             # standstill); 2 = stop, then Switch on disabled on its own; 0 = coast
+  quick_stop_deceleration: 0 # [m/s²] of a slider, written to 0x6085 in counts/s²; 0: the drive's own
+  emcy_stop_register: generic  # an EMCY whose error register has one of these bits stops the run
+                             # (generic current voltage temperature communication device_profile manufacturer)
+  emcy_stop_classes: ""      # ... or whose error code is of one of these classes (current voltage temperature
+                             # device_hardware device_software additional_modules monitoring communication
+                             # protocol external additional_functions device_specific unknown);
+                             # any other EMCY is a warning, listed in the report; a drive in Fault always stops it
+
 # The run's lifecycle (optional; these are the defaults): configured → ready →
 # enabling → moving → stopping → disabling → released. Every step has a timeout.
 # A stop (a fault, a signal, or the end of the motion) holds every drive in

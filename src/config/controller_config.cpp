@@ -16,6 +16,9 @@ canopen::MasterConfig master_config(const ControllerConfig& c) {
   m.cycle_rate = c.cycle_rate;
   m.bus = c.bus;
   m.axes.assign(c.axis.begin(), c.axis.end());
+  m.quick_stop = c.quick_stop;
+  m.emcy = c.emcy;
+  m.reset_faults = c.reset_faults;
   return m;
 }
 

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <filesystem>
+#include <sstream>
 #include <string>
 
 #include "lindelta/config/load.hpp"
@@ -23,6 +24,47 @@ using config_detail::positive;
 using config_detail::Range;
 
 constexpr std::size_t kMaxYamlBytes = 1u << 20;
+
+// "generic current" / "temperature, voltage" -> the names' bits in `table`; "" -> 0.
+template <std::size_t N>
+std::uint32_t bits_of(const Map& m, const char* key, const std::array<const char*, N>& table) {
+  std::uint32_t bits = 0;
+  std::string s = m.string(key), word;
+  for (char& c : s)
+    if (c == ',') c = ' ';
+  std::istringstream words(s);
+  while (words >> word) {
+    std::size_t i = 0;
+    while (i < N && (table[i] == nullptr || word != table[i])) ++i;
+    if (i == N) {
+      std::string names;
+      for (const char* t : table)
+        if (t) names += std::string(names.empty() ? "" : ", ") + t;
+      m.fail(key, "unknown name '" + word + "' (known: " + names + ")");
+    }
+    bits |= 1u << i;
+  }
+  return bits;
+}
+
+// drives: what every drive is asked at bring-up, and which of its EMCYs stop a run.
+void read_drives(const Map& top, ControllerConfig& cfg) {
+  const Map m = top.map("drives", {"quick_stop_option", "quick_stop_deceleration", "emcy_stop_register",
+                                   "emcy_stop_classes"});
+  if (m.has("quick_stop_option"))
+    cfg.quick_stop.option_code = static_cast<std::int16_t>(m.integer("quick_stop_option", -32768, 8));
+  cfg.quick_stop.deceleration = m.number_or("quick_stop_deceleration", non_negative(1e4), cfg.quick_stop.deceleration);
+  // Error register bits 0..7 (6 is reserved) and the EmcyClass enumerators, in order.
+  static constexpr std::array<const char*, 8> reg{"generic", "current", "voltage", "temperature",
+                                                  "communication", "device_profile", nullptr, "manufacturer"};
+  static constexpr std::array<const char*, canopen::emcy_class_count> cls{
+      nullptr, "generic", "current", "voltage", "temperature", "device_hardware", "device_software",
+      "additional_modules", "monitoring", "communication", "protocol", "external", "additional_functions",
+      "device_specific", "unknown"};
+  if (m.has("emcy_stop_register"))
+    cfg.emcy.stop_register_bits = static_cast<std::uint8_t>(bits_of(m, "emcy_stop_register", reg));
+  if (m.has("emcy_stop_classes")) cfg.emcy.stop_classes = bits_of(m, "emcy_stop_classes", cls);
+}
 
 // Axis fields that go to Robot::drive[i] and ControllerConfig::axis[i].
 void read_axis(const Map& a, Drive& drive, canopen::AxisConfig& axis) {
@@ -116,7 +158,7 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
   cfg.config_path = file;
   if (root.IsNull() || !root.IsDefined())
     fail_at(file, root.Mark(), "", "empty: expected the keys robot, controller, limits, axes, bus");
-  const Map top(file, root, "", {"robot", "controller", "limits", "axes", "bus", "sim", "lifecycle"});
+  const Map top(file, root, "", {"robot", "controller", "limits", "axes", "bus", "drives", "lifecycle", "sim"});
 
   // robot: the URDF and what URDF has no place for.
   const Map r = top.map("robot", {"urdf", "payload", "singularity"});
@@ -203,6 +245,7 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
                                     " s, or every drive times out (got " +
                                     num(cfg.bus.heartbeat_timeout) + " s)");
 
+  if (top.has("drives")) read_drives(top, cfg);
   if (top.has("lifecycle")) read_lifecycle(top, cfg.lifecycle);
 
   if (top.has("sim")) {

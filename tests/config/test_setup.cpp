@@ -7,6 +7,8 @@
 #include <sstream>
 #include <string>
 
+#include "lindelta/config/controller_config.hpp"
+#include "lindelta/config/error.hpp"
 #include "lindelta/config/load.hpp"
 #include "temp_dir.hpp"
 
@@ -213,6 +215,39 @@ TEST(Setup, LifecycleAndFollowingErrorKeys) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("lifecycle.final_state"), std::string::npos) << e.what();
   }
+}
+
+// drives: reaches the master's config; a name that is not a register bit or an
+// error-code class is refused on its line.
+TEST(Setup, DrivesSectionReachesTheMaster) {
+  std::string y = slurp(kYaml);
+  y = replaced(y, "  quick_stop_option: 6 ", "  quick_stop_option: 2 ");
+  y = replaced(y, "  quick_stop_deceleration: 0 ", "  quick_stop_deceleration: 25 ");
+  y = replaced(y, "  emcy_stop_register: generic ", "  emcy_stop_register: \"generic, communication\" ");
+  y = replaced(y, "  emcy_stop_classes: \"\" ", "  emcy_stop_classes: temperature voltage ");
+  const canopen::MasterConfig m = master_config(parse_setup(y, kYaml).config);
+  ASSERT_TRUE(m.quick_stop.option_code);
+  EXPECT_EQ(*m.quick_stop.option_code, 2);
+  EXPECT_EQ(m.quick_stop.deceleration, 25.0);
+  EXPECT_EQ(m.emcy.stop_register_bits, canopen::error_register::generic | canopen::error_register::communication);
+  EXPECT_EQ(m.emcy.stop_classes, canopen::EmcyPolicy::bit(canopen::EmcyClass::Temperature) |
+                                     canopen::EmcyPolicy::bit(canopen::EmcyClass::Voltage));
+  const canopen::MasterConfig shipped = master_config(parse_setup(slurp(kYaml), kYaml).config);
+  EXPECT_EQ(*shipped.quick_stop.option_code, 6);
+  EXPECT_EQ(shipped.quick_stop.deceleration, 0.0);
+  EXPECT_EQ(shipped.emcy.stop_register_bits, canopen::error_register::generic);
+  EXPECT_EQ(shipped.emcy.stop_classes, 0u);
+  const std::string bad = replaced(slurp(kYaml), "  emcy_stop_classes: \"\" ", "  emcy_stop_classes: thermal ");
+  try {
+    parse_setup(bad, kYaml);
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("drives.emcy_stop_classes"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("unknown name 'thermal'"), std::string::npos) << e.what();
+    EXPECT_GT(e.line(), 0);
+  }
+  EXPECT_THROW(parse_setup(replaced(slurp(kYaml), "  quick_stop_option: 6 ", "  quick_stop_option: 9 "), kYaml),
+               ConfigError);
 }
 
 }  // namespace

@@ -28,6 +28,9 @@ struct ControllerConfig {
   FollowingErrorLimit following_error;  // CST supervision by the controller (CSP: the drive's own)
   LifecycleConfig lifecycle;
   canopen::BusConfig bus;
+  canopen::QuickStopConfig quick_stop;  // drives: quick_stop_option, quick_stop_deceleration
+  canopen::EmcyPolicy emcy;             // drives: emcy_stop_register, emcy_stop_classes
+  bool reset_faults = false;            // reset a fault found at bring-up (else refuse the drive)
   sim::PlantConfig sim;
 };
 
@@ -35,7 +38,7 @@ struct ControllerConfig {
 // limits.max_torque) (what the cycle clamps to, and what plans keep).
 Vec3 torque_limit(const ControllerConfig& c) noexcept;
 
-// The master's part: mode, rate, bus and the three axes.
+// The master's part: mode, rate, bus, the three axes, quick stop, EMCY policy, fault reset.
 canopen::MasterConfig master_config(const ControllerConfig& c);
 
 }  // namespace lindelta
