@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -9,7 +10,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <cstring>
 
@@ -49,11 +49,18 @@ void read_report(const fs::path& dir, RunLog& log) {
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string text = ss.str();
-  std::smatch m;
-  if (std::regex_search(text, m, std::regex("\"trajectory\"\\s*:\\s*\"([^\"]*)\""))) log.trajectory = m[1];
+  // JSON is YAML: the config's parser reads it.
+  YAML::Node report;
+  try {
+    report = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw IdentifyError(fmt::format("{}: malformed JSON: {}", (dir / "report.json").string(), e.msg));
+  }
+  if (report.IsMap() && report["trajectory"] && report["trajectory"].IsScalar())
+    log.trajectory = report["trajectory"].as<std::string>();
   if (const auto p = paper_trajectory(log.trajectory)) log.trajectory_payload = p->payload();
-  if (std::regex_search(text, m, std::regex("\"payload_kg\"\\s*:\\s*([-+0-9.eE]+)")))
-    log.payload = std::stod(m[1]);
+  if (report.IsMap() && report["payload_kg"] && report["payload_kg"].IsScalar())
+    log.payload = report["payload_kg"].as<double>();
   else
     log.payload = log.trajectory_payload;
 }
