@@ -68,7 +68,7 @@ int run_cmd(const Globals& g, RunArgs a) {
   std::unique_ptr<run::FaultInjector> injector;
   if (!a.sim_fault.empty()) {
     try {
-      injector = std::make_unique<run::FaultInjector>(run::parse_sim_fault(a.sim_fault), 0.0);
+      injector = std::make_unique<run::FaultInjector>(run::parse_sim_fault(a.sim_fault), 0.0, 0.0, canopen::AxisConfig{});
     } catch (const std::invalid_argument& e) {
       throw run::StatusError(run::ExitStatus::Usage, e.what());
     }
@@ -82,7 +82,10 @@ int run_cmd(const Globals& g, RunArgs a) {
   }
   run::prepare_output_dir(opt.out_dir, a.force);
   if (injector) {
-    *injector = run::FaultInjector(injector->fault(), 1.0 / setup.config.cycle_rate);
+    const int axis = injector->fault().axis;
+    const auto k = static_cast<std::size_t>(axis);
+    *injector = run::FaultInjector(injector->fault(), 1.0 / setup.config.cycle_rate, setup.robot.chain[k].d_max,
+                                   setup.config.axis[k]);
     opt.on_cycle = [&injector](const run::CycleView& v) {
       if (v.rig && injector->tick(*v.rig, v.cycle, v.state, v.part)) {
         print_line(fmt::format("sim-fault: {} on axis {} in cycle {}", run::to_string(injector->fault().what),

@@ -82,7 +82,23 @@ void CycleController::seen(Event& ev, Cause cause, int node, const char* text) n
   ev = Event{cause, node, text_};
 }
 
-// The reference for the record, and the checks on the measured state.
+// The measured state leaving the workspace is a fault even if the drives are fine.
+void CycleController::check_workspace(const CycleRecord& rec, Event& ev) noexcept {
+  const Status ms = joint_state(robot_, meas_data_, rec.d, estimator_.velocity());
+  if (ms == Status::Ok) return;
+  char text[160];
+  const int chain = meas_data_.chain;
+  char where[24] = "";
+  if (chain >= 0) std::snprintf(where, sizeof where, " (chain %d)", chain + 1);
+  if (lc_.state() == LifecycleState::Configured)  // before anything moved: where the robot stands
+    std::snprintf(text, sizeof text, "actual slider positions (%.4f, %.4f, %.4f) m: %s%s", rec.d[0], rec.d[1], rec.d[2],
+                  to_string(ms).data(), where);
+  else
+    std::snprintf(text, sizeof text, "measured state: %s%s", to_string(ms).data(), where);
+  seen(ev, Cause::Workspace, chain >= 0 ? master_.drive(static_cast<std::size_t>(chain)).node() : 0, text);
+}
+
+// The reference for the record, and the following error (CST).
 void CycleController::supervise(CycleRecord& rec, bool all_fresh, Event& ev) noexcept {
   TorqueSample at_meas;
   // The reference at the sampling instant, and the model torque at the middle
@@ -94,18 +110,6 @@ void CycleController::supervise(CycleRecord& rec, bool all_fresh, Event& ev) noe
     seen(ev, Cause::ControlLaw, 0, "reference evaluation failed (model status not ok)");
   rec.tau_model = at_meas.tau;
   if (!all_fresh) return;
-
-  // The measured state leaving the workspace is a fault even if the drives are fine.
-  const Status ms = joint_state(robot_, meas_data_, rec.d, estimator_.velocity());
-  if (ms != Status::Ok) {
-    char text[128];
-    const int chain = meas_data_.chain;
-    if (chain >= 0)
-      std::snprintf(text, sizeof text, "measured state: %s (chain %d)", to_string(ms).data(), chain + 1);
-    else
-      std::snprintf(text, sizeof text, "measured state: %s", to_string(ms).data());
-    seen(ev, Cause::Workspace, chain >= 0 ? master_.drive(static_cast<std::size_t>(chain)).node() : 0, text);
-  }
 
   // In CST nobody else watches the following error: the drive only applies torque.
   if (cfg_.mode == DriveMode::Cst) {
@@ -186,12 +190,16 @@ const CycleState& CycleController::step(const CycleInput& in) noexcept {
   const bool following = lc_.following() && motion_ != nullptr;
   const double tm = in.t - period_;  // the instant the TPDO describes
   rec.t = tm;
+  // The measured state leaving the workspace (while enabling or moving) names
+  // the cause even when a drive reports its consequence (a following error) in
+  // the same TPDO.
+  if (all_fresh && (following || lc_.state() == LifecycleState::Enabling || lc_.state() == LifecycleState::Configured)) {
+    Event ws;
+    check_workspace(rec, ws);
+    if (ws.cause != Cause::None) ev = ws;
+  }
   if (following) {
-    // The measured state leaving the workspace names the cause even when a
-    // drive reports the consequence (its following error) in the same TPDO.
-    Event sup;
-    supervise(rec, all_fresh, sup);
-    if (sup.cause == Cause::Workspace || ev.cause == Cause::None) ev = sup;
+    supervise(rec, all_fresh, ev);
     command(rec, in.t, ev);
     rec.phase = tm < 0 ? Phase::Hold : tm < path_begin_ ? Phase::Approach : tm < path_end_ ? Phase::Path
               : tm <= t_end_ ? Phase::Stop : Phase::Halt;

@@ -77,6 +77,7 @@ class Runner {
   std::unique_ptr<detail::Loop> loop_;
   std::unique_ptr<Motion> motion_;
   can::Nanos t0_{0};
+  double t_last_ = 0;  // the motion time of the last cycle
 };
 
 Runner::Runner(const Setup& setup, const RunOptions& opt) : opt_(opt), robot_(setup.robot), cfg_(setup.config) {
@@ -266,6 +267,7 @@ void Runner::move() {
     const bool following = lc_->following();
     const double t = static_cast<double>(k) * period_;
     loop_->cycle(t, following && t > t_done);
+    t_last_ = t;
     if (following && lc_->following()) ++k;
   }
   enter(to_string(lc_->state()));
@@ -373,6 +375,12 @@ RunResult Runner::finish() {
 RunResult Runner::run() {
   Vec3 P0;
   if (bring_up() && read_start(P0) && plan(P0)) move();
+  // A few more cycles in the final state (the goals stay): the report gets
+  // each drive's state as it settled, e.g. the Fault a drive entered as the run ended.
+  if (loop_) {
+    const long closing = std::lround(cfg_.lifecycle.settle_time / period_) + 2;
+    for (long k = 0; k < closing; ++k) loop_->cycle(t_last_, false);
+  }
   return finish();
 }
 

@@ -6,6 +6,8 @@
 #include <stdexcept>
 
 #include "lindelta/canopen/objects.hpp"
+#include "lindelta/canopen/pdo.hpp"
+#include "lindelta/canopen/units.hpp"
 
 namespace lindelta::run {
 
@@ -14,7 +16,7 @@ namespace {
 constexpr std::uint16_t kOverCurrent = 0x2310;     // EMCY: continuous over-current
 constexpr std::uint32_t kWeakTorquePermille = 20;  // 0x6072 while "following" is injected: 2 % of rated
 constexpr double kBusOffSeconds = 0.3;             // longer than the drives' consumer heartbeat time
-constexpr double kEncoderJump = 0.01;              // [m] beyond the end of travel
+constexpr double kRunaway = 0.005;                 // [m] beyond the end of the controller's travel
 
 constexpr FaultClass kClasses[] = {FaultClass::Emcy,        FaultClass::HeartbeatLost,  FaultClass::SilentDrive,
                                    FaultClass::ShortTpdo,   FaultClass::FollowingError, FaultClass::BusOff,
@@ -141,9 +143,14 @@ bool FaultInjector::tick(SimRig& rig, std::uint64_t cycle, LifecycleState state,
       undo_at_ = cycle + static_cast<std::uint64_t>(kBusOffSeconds / period_);
       break;
     case FaultClass::Workspace: {
-      Vec3 p = rig.plant().d();
-      p[f_.axis] = rig.plant().robot().chain[static_cast<std::size_t>(f_.axis)].d_max + kEncoderJump;
-      rig.place(p);
+      // Queued after the drive's own TPDO of this SYNC: the master reads this one last.
+      const canopen::AxisScaling sc{axis_.counts_per_rev, axis_.pulley_radius, axis_.polarity, axis_.home_offset,
+                                    axis_.rated_torque};
+      can::Frame f = can::make_frame(canopen::cob::tpdo1 + d.node(), 8);
+      canopen::put_le(&f.data[0], d.last_sync().statusword, 2);
+      canopen::put_le(&f.data[2], static_cast<std::uint32_t>(sc.to_counts(travel_end_ + kRunaway)), 4);
+      canopen::put_le(&f.data[6], static_cast<std::uint16_t>(d.last_sync().torque), 2);
+      rig.master_endpoint().deliver(f);
       break;
     }
     case FaultClass::Signal: break;  // the caller's

@@ -14,3 +14,15 @@ if(NOT LINDELTA_SANITIZE)
     LABELS nosan)
   target_compile_definitions(test_stream_alloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 endif()
+# Every fault class × every phase × both modes on the in-process bus.
+lindelta_add_test(test_fault_matrix
+  SOURCES test_fault_matrix.cpp
+  LIBS lindelta::run)
+# Real signals to a real lindelta_ctrl process, one per phase.
+if(TARGET lindelta_ctrl)
+  lindelta_add_test(test_run_signals
+    SOURCES test_signals.cpp
+    LIBS lindelta::run)
+  target_compile_definitions(test_run_signals PRIVATE LINDELTA_CTRL="$<TARGET_FILE:lindelta_ctrl>")
+  add_dependencies(test_run_signals lindelta_ctrl)
+endif()

@@ -94,6 +94,7 @@ class CycleController {
  private:
   void seen(Event& ev, Cause cause, int node, const char* text) noexcept;  // keeps the first
   bool evaluate_at(double t, TorqueSample& out) noexcept;
+  void check_workspace(const CycleRecord& rec, Event& ev) noexcept;
   void supervise(CycleRecord& rec, bool all_fresh, Event& ev) noexcept;
   void command(CycleRecord& rec, double t, Event& ev) noexcept;
 

@@ -11,8 +11,9 @@
 //   bus-off    the master's controller reports bus-off and the bus carries
 //              nothing for 0.3 s (the drives fault on the lost heartbeat),
 //              then the controller restarts
-//   workspace  the axis is put 10 mm beyond the upper end of its travel (a slip
-//              or an encoder jump: the measured state leaves the workspace)
+//   workspace  one TPDO of the axis reports a position 5 mm beyond the upper
+//              end of the controller's travel (an encoder glitch: the
+//              measured state leaves the workspace; the machine does not move)
 //   signal     SIGINT, sent to this process by itself (the caller's part)
 // Phases: bring-up (the first cycle with the bus operational, before any
 // drive is enabled), enabling (its first cycle), approach, path and stop (the
@@ -21,6 +22,7 @@
 #include <cstdint>
 #include <string>
 
+#include "lindelta/canopen/master_config.hpp"
 #include "lindelta/run/lifecycle.hpp"
 #include "lindelta/run/record.hpp"
 #include "lindelta/run/sim_rig.hpp"
@@ -47,7 +49,10 @@ SimFault parse_sim_fault(const std::string& spec);
 // temporary (the bus-off, the torque limit) later. Call once per cycle.
 class FaultInjector {
  public:
-  FaultInjector(const SimFault& fault, double period) noexcept : f_(fault), period_(period) {}
+  // `travel_end`: the upper end of the controller's travel of the faulty axis
+  // [m]; `axis`: its units at the CANopen edge (to encode the glitched TPDO).
+  FaultInjector(const SimFault& fault, double period, double travel_end, const canopen::AxisConfig& axis) noexcept
+      : f_(fault), period_(period), travel_end_(travel_end), axis_(axis) {}
   // True in the cycle the fault is injected. For Signal the caller sends it.
   bool tick(SimRig& rig, std::uint64_t cycle, LifecycleState state, Phase part) noexcept;
   std::uint64_t injected_cycle() const noexcept { return injected_; }  // 0: not yet
@@ -56,7 +61,8 @@ class FaultInjector {
  private:
   bool in_phase(LifecycleState state, Phase part) const noexcept;
   SimFault f_;
-  double period_;
+  double period_, travel_end_;
+  canopen::AxisConfig axis_;
   std::uint64_t phase_start_ = 0, injected_ = 0, undo_at_ = 0;
   bool undone_ = false;
 };
