@@ -1,6 +1,7 @@
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
-add_executable(lindelta_ctrl main.cpp options.cpp plan_command.cpp run_command.cpp plot_command.cpp identify_command.cpp)
+add_executable(lindelta_ctrl main.cpp options.cpp plan_command.cpp run_command.cpp plot_command.cpp identify_command.cpp
+  job_options.cpp)
 target_link_libraries(lindelta_ctrl PRIVATE lindelta::lindelta CLI11::CLI11 fmt::fmt lindelta_warnings)
 # The plot script: tools/ of the source tree for the binary in this build tree,
 # DATADIR/lindelta/ (found relative to the binary) once installed.
@@ -8,4 +9,5 @@ file(RELATIVE_PATH _data_from_bin ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_F
 target_compile_definitions(lindelta_ctrl PRIVATE LINDELTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LINDELTA_BUILD_EXE_DIR="${CMAKE_CURRENT_BINARY_DIR}" LINDELTA_DATA_FROM_BIN="${_data_from_bin}")
 install(TARGETS lindelta_ctrl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot_torque.py DESTINATION ${CMAKE_INSTALL_DATADIR}/lindelta)
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot_torque.py ${PROJECT_SOURCE_DIR}/tools/plot_scaling.py
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/lindelta)

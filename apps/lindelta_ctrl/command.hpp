@@ -39,5 +39,7 @@ std::string one_line(std::string s);
 
 // Draws DIR/torque.png from DIR/run.csv; 0 on success.
 int draw_torque_plot(const std::string& dir);
+// Draws FILE.png from a plan's time-scaling CSV (tools/plot_scaling.py); 0 on success.
+int draw_scaling_plot(const std::string& csv);
 
 }  // namespace lindelta_ctrl

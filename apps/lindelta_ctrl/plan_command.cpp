@@ -1,10 +1,13 @@
 // lindelta_ctrl plan: sample a trajectory and write its model torques (CSV).
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cstdio>
 #include <optional>
 
 #include "command.hpp"
+#include "job_options.hpp"
+#include "lindelta/trajectory/motion_summary.hpp"
 #include "lindelta/config/load.hpp"
 #include "lindelta/run/exit_status.hpp"
 #include "lindelta/trajectory/payload.hpp"
@@ -17,12 +20,57 @@ namespace {
 using namespace lindelta;
 
 struct PlanArgs {
-  std::string trajectory, out;
+  std::string trajectory, out, scaling;
   double rate = 1000.0;
   std::optional<double> duration, payload;
+  JobArgs job;
 };
 
+// --moves / --pick-place: plan the job (from its start), write the samples,
+// say how long it takes, how near each limit it goes and which one governs.
+int plan_job(const Globals& g, const PlanArgs& a) {
+  if (!a.trajectory.empty()) throw run::StatusError(run::ExitStatus::Usage, "--trajectory and a job (--moves, --pick-place): give one");
+  if (a.duration) throw run::StatusError(run::ExitStatus::Usage, "--duration is for --trajectory; a job lasts as long as its moves");
+  Setup setup = load_setup(g.config_path);
+  const JobSpec job = make_job(a.job, setup);
+  const EffectivePayload payload = a.payload ? EffectivePayload{*a.payload, "--payload"}
+                                   : job.payload ? EffectivePayload{*job.payload, "the moves file's"}
+                                                 : EffectivePayload{setup.robot.m_load, "robot.payload"};
+  setup.robot.m_load = payload.kg;
+  const Vec3 start = job.start ? *job.start : job.moves.front().to;
+  std::optional<MovePlan> plan;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    plan = plan_moves(setup.robot, start, moves_from(job, start), job.options);
+  } catch (const MoveError& e) {
+    fmt::print(stderr, "lindelta_ctrl plan: {}: {}\n", job.name, e.what());
+    return run::code(run::ExitStatus::Refused);
+  }
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const PlanWritten w = write_plan(setup.robot, *plan, a.rate, plan->duration(), a.out);
+  if (w.error) {  // cannot happen for a checked plan; say so if it does
+    fmt::print(stderr, "lindelta_ctrl plan: {} fails at {}\n", job.name, w.error->message());
+    return run::code(run::ExitStatus::Refused);
+  }
+  fmt::print("plan: {} ({}, {} moves from ({:.4g}, {:.4g}, {:.4g}) m), planned in {:.2f} ms; payload {} kg ({}); "
+             "robot '{}'\n", job.name, to_string(job.options.profile), plan->moves().size(), start.x(), start.y(),
+             start.z(), ms, payload.kg, payload.source, setup.robot.name);
+  fmt::print("{} samples at {} Hz -> {}\n", w.samples, a.rate, a.out);
+  const ScalingLimits& lim = job.options.limits;
+  fmt::print("{}", format_motion_summary(summarize_motion(setup.robot, *plan, lim, a.rate), lim, job.cycles));
+  fmt::print("{}", format_summary(w.summary));
+  if (!a.scaling.empty()) {
+    write_scaling_csv(a.scaling, setup.robot, *plan, lim);
+    fmt::print("time scaling: {}\n", a.scaling);
+    draw_scaling_plot(a.scaling);
+  }
+  return run::code(run::ExitStatus::Ok);
+}
+
 int plan(const Globals& g, const PlanArgs& a) {
+  if (wants_job(a.job)) return plan_job(g, a);
+  if (a.trajectory.empty())
+    throw run::StatusError(run::ExitStatus::Usage, "plan needs --trajectory, --moves or --pick-place");
   if (a.trajectory == "excitation") {
     Setup setup = load_setup(g.config_path);
     if (a.payload) setup.robot.m_load = *a.payload;
@@ -64,7 +112,9 @@ int plan(const Globals& g, const PlanArgs& a) {
 void add_plan_command(CLI::App& app, Globals& g, Action& action) {
   auto* sub = app.add_subcommand("plan", "sample a trajectory and write its model torques (CSV)");
   auto a = std::make_shared<PlanArgs>();
-  sub->add_option("--trajectory", a->trajectory, "spiral | load-x | load-y | excitation (for identify)")->required();
+  sub->add_option("--trajectory", a->trajectory, "spiral | load-x | load-y | excitation (for identify)");
+  add_job_options(sub, a->job);
+  sub->add_option("--scaling", a->scaling, "with a job: also write its time scaling (CSV) and plot it (PNG beside it)");
   add_number(sub, "--rate", a->rate, "sample rate [Hz]", kSampleRate)->capture_default_str();
   add_number(sub, "--duration", a->duration, "duration [s] (default: the trajectory's)", kPathDuration);
   add_number(sub, "--payload", a->payload, "payload [kg] (default: the trajectory's, else robot.payload)", kPayload);

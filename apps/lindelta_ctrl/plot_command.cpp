@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -33,6 +34,23 @@ fs::path plot_script() {
   if (!ec && fs::equivalent(exe.parent_path(), LINDELTA_BUILD_EXE_DIR, ec))
     return fs::path(LINDELTA_SOURCE_DIR) / "tools" / "plot_torque.py";
   return (exe.parent_path() / LINDELTA_DATA_FROM_BIN / "plot_torque.py").lexically_normal();
+}
+
+int draw_scaling_plot(const std::string& csv) {
+  const fs::path script = plot_script().parent_path() / "plot_scaling.py";
+  const char* env = std::getenv("LINDELTA_PYTHON");
+  const std::string python = env && *env ? env : fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  if (!fs::is_regular_file(script)) {
+    fmt::print(stderr, "lindelta_ctrl plan: the plot script {} is missing: no plot drawn\n", script.string());
+    return lindelta::run::code(ExitStatus::Missing);
+  }
+  std::fflush(stdout);  // our lines before the script's
+  const lindelta::io::ProgramResult r = lindelta::io::run_program({python, script.string(), csv});
+  if (!r.started || r.exit_code != 0) {
+    fmt::print(stderr, "lindelta_ctrl plan: {} {} failed: no plot drawn\n", python, script.string());
+    return lindelta::run::code(ExitStatus::Missing);
+  }
+  return lindelta::run::code(ExitStatus::Ok);
 }
 
 int draw_torque_plot(const std::string& dir) {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "command.hpp"
+#include "job_options.hpp"
 #include "lindelta/config/load.hpp"
 #include "lindelta/io/write_error.hpp"
 #include "lindelta/run/exit_status.hpp"
@@ -51,7 +52,12 @@ struct RunArgs {
   std::string mode, record = "all", sim_fault;
   double sim_sdo_delay = 0;
   bool force = false, no_plot = false, no_pace = false, no_rt = false;
+  JobArgs job;
 };
+
+// A job planned for CST keeps this share of every limit free: the computed-
+// torque law adds its feedback on top of the planned torque (docs/motion.md).
+constexpr double kCstTorqueHeadroom = 0.05;
 
 int run_cmd(const Globals& g, RunArgs a) {
   install_signal_handlers();
@@ -74,7 +80,20 @@ int run_cmd(const Globals& g, RunArgs a) {
     }
   }
   const Setup setup = load_setup(g.config_path);
-  if (opt.trajectory == "excitation") {
+  if (wants_job(a.job)) {
+    if (opt.duration >= 0) throw run::StatusError(run::ExitStatus::Usage, "--duration is for --trajectory; a job lasts as long as its moves");
+    JobSpec spec = make_job(a.job, setup);
+    // Computed torque needs room above the planned torque for its feedback.
+    const DriveMode mode = opt.mode.value_or(setup.config.mode);
+    if (mode == DriveMode::Cst) spec.options.margin = std::max(spec.options.margin, kCstTorqueHeadroom);
+    run::Job job;
+    job.name = spec.name;
+    job.payload = spec.payload;
+    job.plan = [spec](const Robot& robot, const Vec3& P0) {
+      return std::make_shared<const MovePlan>(plan_moves(robot, P0, moves_from(spec, P0), spec.options));
+    };
+    opt.job = std::move(job);
+  } else if (opt.trajectory == "excitation") {
     Setup model = setup;
     if (opt.payload) model.robot.m_load = *opt.payload;
     opt.path = excitation_trajectory(model, opt.duration >= 0 ? std::optional<double>(opt.duration) : std::nullopt);
@@ -133,6 +152,7 @@ void add_run_command(CLI::App& app, Globals& g, Action& action) {
   auto a = std::make_shared<RunArgs>();
   run::RunOptions& o = a->opt;
   sub->add_option("--trajectory", o.trajectory, "spiral | load-x | load-y | excitation (for identify)")->capture_default_str();
+  add_job_options(sub, a->job);
   sub->add_option("--mode", a->mode, "csp | cst (default: the config's)")->check(CLI::IsMember({"csp", "cst"}));
   sub->add_option("--bus", o.bus, "sim, or a SocketCAN interface (vcan0, can0)")->capture_default_str();
   sub->add_option("--out", o.out_dir, "output folder (run.csv, report.txt, report.json, torque.png): new or empty, or --force")->capture_default_str();

@@ -176,6 +176,25 @@ ScalingProblem cartesian_problem(const BlendedPath& path, double v_max, double a
   return pb;
 }
 
+std::vector<double> max_speed_curve(const ScalingProblem& pb) {
+  std::vector<double> out(pb.s.size(), 0.0);
+  std::vector<HalfPlane> hp;
+  for (std::size_t k = 0; k < pb.s.size(); ++k) {
+    hp.clear();
+    const std::size_t m = static_cast<std::size_t>(pb.rows_per_point);
+    for (std::size_t i = 0; i < m; ++i) {
+      const ScalingRow& r = pb.rows[k * m + i];
+      if (std::isfinite(r.hi)) hp.push_back({r.alpha, r.beta, r.hi - r.gamma});
+      if (std::isfinite(r.lo)) hp.push_back({-r.alpha, -r.beta, r.gamma - r.lo});
+    }
+    hp.push_back({0, -1, 0});
+    if (std::isfinite(pb.x_max[k])) hp.push_back({0, 1, pb.x_max[k]});
+    double lo, hi;
+    out[k] = project(hp, lo, hi) && std::isfinite(hi) ? std::sqrt(hi) : 0.0;
+  }
+  return out;
+}
+
 SpeedProfile solve_time_optimal(const ScalingProblem& pb) {
   const std::size_t n = pb.s.size();
   if (n < 2) throw std::invalid_argument("solve_time_optimal: at least two grid points");

@@ -82,6 +82,10 @@ ScalingProblem torque_problem(const Robot& robot, const BlendedPath& path, const
 // approximated from inside by 16 sides).
 ScalingProblem cartesian_problem(const BlendedPath& path, double v_max, double a_max, const std::vector<double>& grid);
 
+// The maximum velocity curve (TOPP-RA's "MVC"): at each grid point the
+// largest ṡ for which some s̈ keeps every limit there.
+std::vector<double> max_speed_curve(const ScalingProblem& problem);
+
 // The time-optimal rest-to-rest scaling of the problem (knots at the grid
 // points, s̈ constant between them). Throws InfeasibleError.
 SpeedProfile solve_time_optimal(const ScalingProblem& problem);

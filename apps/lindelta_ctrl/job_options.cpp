@@ -1,0 +1,100 @@
+#include "job_options.hpp"
+
+#include <fmt/format.h>
+
+#include "lindelta/config/moves_file.hpp"
+#include "lindelta/config/number_text.hpp"
+#include "lindelta/control/motion_check.hpp"
+#include "lindelta/run/exit_status.hpp"
+#include "options.hpp"
+
+namespace lindelta_ctrl {
+
+using namespace lindelta;
+
+namespace {
+
+constexpr NumberRange kLift{0, 0.5, true, false, "m"};
+constexpr NumberRange kBlend{0, 0.5, false, false, "m"};
+constexpr NumberRange kJerk{0, 1e7, true, false, "m/s³"};
+constexpr NumberRange kCoordinate{-10, 10, false, false, "m"};
+
+Vec3 point(const std::string& flag, const std::string& text) {
+  std::vector<std::string> parts;
+  std::size_t a = 0;
+  for (std::size_t b; (b = text.find(',', a)) != std::string::npos; a = b + 1) parts.push_back(text.substr(a, b - a));
+  parts.push_back(text.substr(a));
+  if (parts.size() != 3)
+    throw run::StatusError(run::ExitStatus::Usage,
+                           fmt::format("{}: expected X,Y,Z in metres (got {})", flag, quote_input(text)));
+  Vec3 p;
+  for (int i = 0; i < 3; ++i) {
+    std::string why;
+    const auto v = parse_number(parts[static_cast<std::size_t>(i)], kCoordinate, why);
+    if (!v) throw run::StatusError(run::ExitStatus::Usage, fmt::format("{}: {}: {}", flag, "XYZ"[i], why));
+    p[i] = *v;
+  }
+  return p;
+}
+
+}  // namespace
+
+void add_job_options(CLI::App* sub, JobArgs& a) {
+  sub->add_option("--moves", a.moves, "the user's moves (YAML, docs/motion.md) instead of --trajectory");
+  sub->add_flag("--pick-place", a.pick_place, "pick-and-place cycles (--pick, --place, --lift) instead of --trajectory");
+  sub->add_option("--pick", a.pick, "pick point X,Y,Z [m]");
+  sub->add_option("--place", a.place, "place point X,Y,Z [m]");
+  add_number(sub, "--lift", a.lift, "rise and descend this far above pick and place [m]", kLift)->capture_default_str();
+  add_number(sub, "--blend", a.blend, "corner radius above pick and place [m] (default: lift / 2)", kBlend);
+  sub->add_option("--cycles", a.cycles, "pick-and-place cycles (pick → place → pick)")->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  sub->add_option("--profile", a.profile, "time-optimal | jerk-limited (default: the moves file's, else time-optimal)")
+      ->check(CLI::IsMember({"time-optimal", "jerk-limited"}));
+  add_number(sub, "--jerk", a.jerk, "path jerk of the jerk-limited profile [m/s³] (default 2000)", kJerk);
+}
+
+bool wants_job(const JobArgs& a) { return a.pick_place || !a.moves.empty(); }
+
+JobSpec make_job(const JobArgs& a, const Setup& setup) {
+  const auto usage = [](const std::string& s) { return run::StatusError(run::ExitStatus::Usage, s); };
+  if (a.pick_place && !a.moves.empty()) throw usage("--moves and --pick-place: give one job");
+  if (!a.pick_place && (!a.pick.empty() || !a.place.empty())) throw usage("--pick/--place need --pick-place");
+  if (!a.pick_place && a.cycles != 1) throw usage("--cycles is for --pick-place");
+  JobSpec job;
+  const ControllerConfig& cfg = setup.config;
+  if (a.pick_place) {
+    if (a.pick.empty() || a.place.empty()) throw usage("--pick-place needs --pick X,Y,Z and --place X,Y,Z");
+    PickPlace pp;
+    pp.pick = point("--pick", a.pick);
+    pp.place = point("--place", a.place);
+    pp.lift = a.lift;
+    pp.blend = a.blend.value_or(-1);
+    pp.cycles = a.cycles;
+    job.moves = pick_place_moves(pp);
+    job.start = pp.pick;
+    job.cycles = a.cycles;
+    job.name = fmt::format("pick-place × {}", a.cycles);
+    job.options.limits = scaling_limits(cfg.limits, torque_limit(cfg));
+    job.options.check_rate = cfg.cycle_rate;
+  } else {
+    const MovesFile f = load_moves(a.moves, cfg);
+    job.moves = f.moves;
+    job.start = f.start;
+    job.payload = f.payload;
+    job.options = plan_options(f, cfg);
+    job.name = "moves " + a.moves;
+  }
+  if (a.profile == "time-optimal") job.options.profile = Profile::TimeOptimal;
+  if (a.profile == "jerk-limited") job.options.profile = Profile::JerkLimited;
+  if (a.jerk) job.options.jerk = *a.jerk;
+  return job;
+}
+
+std::vector<Move> moves_from(const JobSpec& job, const Vec3& from) {
+  std::vector<Move> moves;
+  if (job.start && (*job.start - from).norm() > 1e-9) moves.push_back({*job.start, 0, 0, 0});
+  moves.insert(moves.end(), job.moves.begin(), job.moves.end());
+  return moves;
+}
+
+}  // namespace lindelta_ctrl

@@ -1,0 +1,46 @@
+// The user's own job on the command line, shared by plan and run:
+//   --moves FILE.yaml
+//   --pick-place --pick X,Y,Z --place X,Y,Z [--lift H] [--blend R] [--cycles N]
+//   [--profile time-optimal|jerk-limited] [--jerk J]
+// Parsing and wiring only; the moves file reader and the planner are in the library.
+#pragma once
+#include <CLI/CLI.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lindelta/config/load.hpp"
+#include "lindelta/trajectory/moves.hpp"
+
+namespace lindelta_ctrl {
+
+struct JobArgs {
+  std::string moves, pick, place, profile;
+  bool pick_place = false;
+  double lift = 0.025;
+  std::optional<double> blend, jerk;
+  int cycles = 1;
+};
+
+// Adds the options to `sub`; `payload` is the subcommand's own --payload.
+void add_job_options(CLI::App* sub, JobArgs& a);
+
+// The job as planned: its moves from `start` (plan: the file's start, else
+// its first target, or the pick point; run: where the robot stands, moving
+// first to the file's start or the pick point if there is one), the options
+// and payload to plan them with. Throws StatusError (usage) or ConfigError.
+struct JobSpec {
+  std::string name;                // "moves FILE", "pick-place × N"
+  std::vector<lindelta::Move> moves;
+  std::optional<lindelta::Vec3> start;  // where the job begins
+  lindelta::MovePlanOptions options;
+  std::optional<double> payload;   // the file's
+  int cycles = 0;                  // pick-and-place cycles (0: a moves file)
+};
+bool wants_job(const JobArgs& a);
+JobSpec make_job(const JobArgs& a, const lindelta::Setup& setup);
+// The moves from `from`: to the job's start first if it is elsewhere.
+std::vector<lindelta::Move> moves_from(const JobSpec& job, const lindelta::Vec3& from);
+
+}  // namespace lindelta_ctrl
