@@ -18,7 +18,8 @@ void DriveProxy::request_fault_reset() noexcept {
 }
 
 void DriveProxy::clear_events() noexcept {
-  health_.emcy = health_.emcy_warning = health_.rebooted = health_.malformed = health_.reset_failed = false;
+  health_.emcy = health_.emcy_warning = health_.rebooted = health_.boot_up = health_.malformed = false;
+  health_.reset_failed = false;
   reason_[0] = '\0';  // live conditions set it again on the next read()
 }
 

@@ -99,8 +99,15 @@ void Master::dispatch(const can::Frame& f, can::Nanos now) noexcept {
         ++d->boots_;
       }
       if (running_ && st != NmtState::Operational) {
-        if (!d->health_.rebooted)
-          detail::set_first(d->reason_, "node {}: NMT state {} while running", d->node_, to_string(st));
+        if (st == NmtState::BootUp) {
+          d->health_.boot_up = true;
+          detail::set_first(d->reason_, "node {}: rebooted while running (boot-up message): its configuration is gone, "
+                                        "a new bring-up configures it again", d->node_);
+        } else {
+          detail::set_first(d->reason_, "node {}: left NMT operational while running (heartbeat: {}): it ignores PDOs "
+                                        "(an NMT error behaviour, 0x1029, e.g. after a heartbeat or SYNC event)",
+                            d->node_, to_string(st));
+        }
         d->health_.rebooted = true;
       }
       return;

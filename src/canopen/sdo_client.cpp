@@ -105,10 +105,12 @@ void SdoClient::on_frame(const can::Frame& f, can::Nanos now) noexcept {
     const std::uint32_t code = get_code(f);
     return fail(code ? code : abort_code::general, true);  // 0 would read as success
   }
+  // An initiate response for another object answers an earlier request that was
+  // given up (timed out or aborted) and came late: not ours, keep waiting.
+  if ((scs == 2 || scs == 3) && !mux_ok) return;
   deadline_ = now + timeout_;
   if (op_ == Op::Download) {
     if (scs == 3) {  // initiate download response
-      if (!mux_ok) return fail(abort_code::bad_command, false);
       if (len_ <= 4) {
         state_ = SdoState::Done;
         op_ = Op::None;
@@ -133,7 +135,7 @@ void SdoClient::on_frame(const can::Frame& f, can::Nanos now) noexcept {
   }
   // Upload.
   if (scs == 2) {  // initiate upload response
-    if (!mux_ok || size_known_ || pos_ != 0) return fail(abort_code::bad_command, false);
+    if (size_known_ || pos_ != 0) return fail(abort_code::bad_command, false);
     const bool expedited = b0 & 0x02, sized = b0 & 0x01;
     if (expedited) {
       const std::size_t n = sized ? 4 - ((b0 >> 2) & 3) : 4;

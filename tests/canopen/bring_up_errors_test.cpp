@@ -232,7 +232,11 @@ TEST(BringUpErrors, PowerOnBootUpCrossingTheResetIsSurvived) {
 }
 
 TEST(BringUpErrors, NodeThatKeepsRebooting) {
-  Rig rig(rig_config(DriveMode::Csp));
+  auto cfg = rig_config(DriveMode::Csp);
+  // An SDO to a rebooting drive goes unanswered until its boot-up (1 s here):
+  // with a shorter SDO timeout the master would report that timeout instead.
+  cfg.bus.sdo_timeout = 2.0;
+  Rig rig(cfg);
   int idles = 0;
   rig.hub.set_idle([&] {
     rig.pump();
@@ -293,19 +297,20 @@ TEST(SdoErrors, AbortTimeoutLengthAndBadAnswerAreTyped) {
   ASSERT_TRUE(e);
   EXPECT_EQ(e->failure(), SdoFailure::Timeout);
   rig.drive(0).set_sdo_delay(0ms);
-  // An answer for another object is not accepted: the master aborts it. And the
-  // drive's own late answer to that request does not pass for the next one's.
+  // An answer the master cannot accept (no such command specifier) is aborted. And
+  // the drive's own answer to that request, coming late, does not pass for the
+  // next one's (another object: ignored; the next transfer gets its own answer).
   bool once = true;
   rig.hub.set_idle([&] {
     if (std::exchange(once, false))
-      rig.master_ep.deliver(can::make_frame(0x582, 8, {0x43, 0x00, 0x10, 0x00, 0x92, 0x01, 0x02, 0x00}));
+      rig.master_ep.deliver(can::make_frame(0x582, 8, {0xE0, 0x41, 0x60, 0x00, 0x00, 0x00, 0x00, 0x00}));
     rig.pump();
   });
   e = error_of<SdoError>([&] { rig.master->sdo_read_u32(2, 0x6041, 0); });
   ASSERT_TRUE(e);
   EXPECT_EQ(e->failure(), SdoFailure::BadAnswer);
   EXPECT_EQ(e->abort_code(), abort_code::bad_command);
-  rig.pump();  // the drive answers the aborted request
+  // (the drive answers the aborted request 5 ms late, during the next transfer)
   EXPECT_EQ(rig.master->sdo_read_u32(2, 0x1000, 0), 0x00020192u);
   rig.master_ep.fail_next_sends(1 << 30);
   e = error_of<SdoError>([&] { rig.master->sdo_read_u32(2, 0x6041, 0); });

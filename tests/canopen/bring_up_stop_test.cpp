@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -156,22 +157,33 @@ TEST(BringUpStop, QuickStopOptionLeftAloneWhenNotConfigured) {
 
 namespace {
 
-// Raises the flag at bus time `at` from the idle hook (as a signal handler would, between two waits).
+// Raises the flag from the idle hook (as a signal handler would, between two
+// waits): `after` past the first frame the sniffer sees that `seen` accepts, or
+// at bus time `after` if `seen` is empty.
 struct CancelAt {
   std::atomic<bool> flag{false};
-  can::Nanos at{0}, raised{-1};
-  void arm(Rig& rig, can::Nanos t) {
-    at = t;
+  can::Nanos due{-1}, raised{-1};
+  std::function<bool(const can::Frame&)> seen;
+  void arm(Rig& rig, can::Nanos after, std::function<bool(const can::Frame&)> when = {}) {
+    seen = std::move(when);
+    if (!seen) due = after;
     rig.master->set_cancel(&flag);
-    rig.hub.set_idle([this, &rig] {
+    rig.hub.set_idle([this, &rig, after] {
       rig.pump();
-      if (raised.count() < 0 && rig.hub.now() >= at) {
+      can::Frame f;
+      while (due.count() < 0 && rig.sniffer.poll(f) == can::RecvStatus::Ok)
+        if (seen(f)) due = rig.hub.now() + after;
+      if (raised.count() < 0 && due.count() >= 0 && rig.hub.now() >= due) {
         flag = true;
         raised = rig.hub.now();
       }
     });
   }
 };
+
+bool sdo_to(const can::Frame& f, int node, std::uint16_t index) {
+  return f.id == 0x600u + static_cast<std::uint32_t>(node) && (f.data[1] | f.data[2] << 8) == index;
+}
 
 }  // namespace
 
@@ -190,7 +202,7 @@ TEST(BringUpCancel, DuringAnSdoWaitTheTransferIsAborted) {
   Rig rig(rig_config(DriveMode::Csp));
   rig.drive(1).set_sdo_delay(400ms);
   CancelAt c;
-  c.arm(rig, 150ms);  // after the boot-ups, while node 2's first answer is due
+  c.arm(rig, 50ms, [](const can::Frame& f) { return sdo_to(f, 2, 0x1000); });  // node 2's first answer is due
   const auto e = error_of([&] { rig.master->configure(); });
   ASSERT_TRUE(e);
   EXPECT_EQ(e->failure(), BringUpFailure::Cancelled);
@@ -200,6 +212,7 @@ TEST(BringUpCancel, DuringAnSdoWaitTheTransferIsAborted) {
   bool abort_sent = false;
   can::Frame f;
   while (rig.sniffer.poll(f) == can::RecvStatus::Ok) abort_sent |= f.id == 0x602 && f.data[0] == 0x80;
+  ASSERT_GE(c.raised.count(), 0);
   EXPECT_TRUE(abort_sent);  // the drive is not left in the middle of a transfer
 }
 
@@ -207,7 +220,7 @@ TEST(BringUpCancel, DuringTheModeConfirmation) {
   Rig rig(rig_config(DriveMode::Csp));
   rig.drive(0).set_mode_display_stuck(true);  // the master would poll 0x6061 for 1 s
   CancelAt c;
-  c.arm(rig, 400ms);
+  c.arm(rig, 300ms, [](const can::Frame& f) { return sdo_to(f, 1, 0x6060); });
   const auto e = error_of([&] { rig.master->configure(); });
   ASSERT_TRUE(e);
   EXPECT_EQ(e->failure(), BringUpFailure::Cancelled);

@@ -1,6 +1,7 @@
 // Unhappy paths of the master, each against a simulated drive told to misbehave.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <string>
 
 #include "lindelta/canopen/sdo_abort.hpp"
@@ -208,15 +209,75 @@ TEST(MasterFaults, BusOffErrorFrame) {
   EXPECT_TRUE(rig.master->healthy()) << rig.master->reason();
 }
 
-TEST(MasterFaults, DriveRebootWhileRunning) {
+// A drive that reboots mid-run (the strict drive takes 1 s to boot): silent
+// at once (no TPDO, then no heartbeat), then its boot-up names the reboot; a
+// new bring-up (NMT reset, configuration) brings it back.
+TEST(MasterFaults, DriveRebootWhileRunningIsNamedAndTheNextBringUpRecovers) {
   Rig rig(rig_config(DriveMode::Csp));
   rig.bring_up();
   ASSERT_GE(rig.enable_all(), 0);
   rig.drive(1).power_on(rig.hub.now());
-  for (int k = 0; k < 40; ++k) rig.cycle();
+  int silent_at = -1, lost_at = -1, booted_at = -1;
+  for (int k = 0; k < 1200 && booted_at < 0; ++k) {
+    rig.cycle();
+    const Health& h = rig.proxy(1).health();
+    if (silent_at < 0 && h.pdo_timeout) silent_at = k;
+    if (lost_at < 0 && h.heartbeat_lost) lost_at = k;
+    if (booted_at < 0 && h.boot_up) booted_at = k;
+  }
+  EXPECT_GE(silent_at, 0);
+  EXPECT_LE(silent_at, 4);  // bus.pdo_timeout_cycles
+  EXPECT_GE(lost_at, 100);  // 150 ms consumer time
+  EXPECT_LE(lost_at, 200);
+  EXPECT_GE(booted_at, 990);  // 1 s boot time
   EXPECT_TRUE(rig.proxy(1).health().rebooted);
-  EXPECT_TRUE(rig.proxy(1).health().pdo_timeout);
-  EXPECT_TRUE(contains(rig.proxy(1).reason(), "node 2: "));
+  EXPECT_FALSE(rig.master->healthy());
+  EXPECT_TRUE(contains(rig.proxy(1).reason(), "node 2: no TPDO"));  // the first cause is kept
+  EXPECT_TRUE(rig.proxy(0).healthy()) << rig.proxy(0).reason();
+  // The drives the run left alone are disabled first, then the bus is left and brought up again.
+  for (int i : {0, 2}) rig.proxy(i).request_disable_voltage();
+  for (int k = 0; k < 5; ++k) rig.cycle();
+  EXPECT_TRUE(rig.master->release().ok());
+  rig.bring_up();
+  ASSERT_GE(rig.enable_all(), 0);
+  for (int k = 0; k < 50; ++k) rig.cycle();
+  EXPECT_TRUE(rig.master->healthy()) << rig.master->reason();
+}
+
+// A drive that leaves operational by its NMT error behaviour (0x1029 = 0): here
+// the SYNC stops for 10 ms (the controller stalled); the strict drive loses it
+// after three periods, faults (0x6007 = 1) and goes pre-operational. Its
+// heartbeat says so; the master names it; a new bring-up recovers.
+TEST(MasterFaults, DriveGonePreOperationalIsNamedAndTheNextBringUpRecovers) {
+  Rig rig(rig_config(DriveMode::Csp));
+  rig.bring_up();
+  ASSERT_GE(rig.enable_all(), 0);
+  for (int k = 0; k < 100; ++k) rig.cycle();
+  ASSERT_TRUE(rig.master->healthy()) << rig.master->reason();
+  for (int k = 0; k < 10; ++k) {  // a stall: no write(), so no SYNC (heartbeats are 50 ms apart)
+    rig.hub.advance(1ms);
+    rig.pump();
+    for (auto& d : rig.drives) d->step_motor(1e-3);
+  }
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(rig.drive(i).nmt_state(), NmtState::PreOperational);
+    EXPECT_EQ(rig.drive(i).state(), Cia402State::Fault);
+  }
+  for (int k = 0; k < 60; ++k) rig.cycle();  // up to the next heartbeat
+  for (int i = 0; i < 3; ++i) {
+    const Health& h = rig.proxy(i).health();
+    EXPECT_TRUE(h.rebooted);
+    EXPECT_FALSE(h.boot_up);
+    EXPECT_EQ(rig.proxy(i).nmt_state(), NmtState::PreOperational);
+  }
+  EXPECT_FALSE(rig.master->healthy());
+  // The SYNC-loss EMCY came first (the drives still sent EMCY): it names the cause.
+  EXPECT_TRUE(contains(rig.master->reason(), "EMCY 0x8700")) << rig.master->reason();
+  EXPECT_TRUE(rig.master->release().ok());
+  rig.bring_up();  // NMT reset node clears what the communication error left
+  ASSERT_GE(rig.enable_all(), 0);
+  for (int k = 0; k < 50; ++k) rig.cycle();
+  EXPECT_TRUE(rig.master->healthy()) << rig.master->reason();
 }
 
 TEST(MasterFaults, ConfigurationErrorsNameTheField) {
@@ -280,6 +341,11 @@ TEST(MasterFaults, FaultResetRequestedDuringTheFaultReactionWaitsForFault) {
   EXPECT_EQ(rig.proxy(0).state(), Cia402State::SwitchOnDisabled);
 }
 
+// The controller dies: no more write(), so no SYNC, RPDO or heartbeat. Every
+// drive notices (SYNC loss after three periods, the master's heartbeat after
+// its consumer time), faults and goes pre-operational (0x1029 = 0). A master
+// that comes back sees it in the heartbeats and the EMCYs; only a new
+// bring-up (NMT reset) brings them back, with reset_faults if a fault stays.
 TEST(MasterFaults, DrivesFaultWhenTheMasterGoesSilent) {
   Rig rig(rig_config(DriveMode::Csp));
   rig.bring_up();
@@ -287,9 +353,8 @@ TEST(MasterFaults, DrivesFaultWhenTheMasterGoesSilent) {
   ASSERT_EQ(rig.drive(0).read(0x1016, 1, v), 0u);
   EXPECT_EQ(v, 127u << 16 | 150u);
   ASSERT_GE(rig.enable_all(), 0);
-  for (int k = 0; k < 300; ++k) rig.cycle();  // the master's heartbeat keeps them happy
+  for (int k = 0; k < 300; ++k) rig.cycle();  // the master's SYNC and heartbeat keep them happy
   for (int i = 0; i < 3; ++i) ASSERT_EQ(rig.drive(i).state(), Cia402State::OperationEnabled);
-  // The controller dies: no more write(), so no SYNC, RPDO or heartbeat.
   for (int k = 0; k < 250; ++k) {
     rig.hub.advance(1ms);
     rig.pump();
@@ -297,14 +362,20 @@ TEST(MasterFaults, DrivesFaultWhenTheMasterGoesSilent) {
   }
   for (int i = 0; i < 3; ++i) {
     EXPECT_EQ(rig.drive(i).state(), Cia402State::Fault) << "drive " << i;
-    ASSERT_EQ(rig.drive(i).read(0x603F, 0, v), 0u);
-    EXPECT_EQ(v, 0x8130u);
+    EXPECT_EQ(rig.drive(i).nmt_state(), NmtState::PreOperational) << "drive " << i;
   }
-  // Back again: the master sees the EMCY and the fault, and can reset.
-  rig.cycle();
-  rig.cycle();
-  EXPECT_TRUE(contains(rig.proxy(0).reason(), "EMCY 0x8130 life guard or heartbeat error"));
-  for (int i = 0; i < 3; ++i) rig.proxy(i).request_fault_reset();
-  for (int k = 0; k < 5; ++k) rig.cycle();
+  for (int k = 0; k < 60; ++k) rig.cycle();
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_TRUE(rig.proxy(i).health().rebooted);  // left operational
+    EXPECT_TRUE(rig.proxy(i).health().emcy);
+  }
+  std::array<bool, 3> sync_lost{};  // the first error each drive saw: SYNC lost after 3 ms
+  for (const EmcyRecord& r : rig.master->emcy_log())
+    if (r.emcy.code == 0x8700 && r.stops) sync_lost[static_cast<std::size_t>(r.node - 1)] = true;
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(sync_lost[static_cast<std::size_t>(i)]) << "node " << i + 1;
+  EXPECT_TRUE(rig.master->release().ok());
+  rig.bring_up();
+  ASSERT_GE(rig.enable_all(), 0);
+  for (int k = 0; k < 20; ++k) rig.cycle();
   for (int i = 0; i < 3; ++i) EXPECT_TRUE(rig.proxy(i).healthy()) << rig.proxy(i).reason();
 }

@@ -29,9 +29,12 @@ inline canopen::MasterConfig rig_config(canopen::DriveMode mode, int drives = 3)
   return c;
 }
 
-inline sim::DriveParams rig_drive(int node) {
+// The master's tests run against the strict drive: realistic boot, SDO and
+// mode-switch times, and every rule a commercial servo enforces.
+inline sim::DriveParams rig_drive(int node, const sim::DriveProfile& profile = sim::DriveProfile::strict()) {
   sim::DriveParams p;
   p.node = static_cast<std::uint8_t>(node);
+  p.profile = profile;
   return p;
 }
 

@@ -136,8 +136,19 @@ TEST(SdoClient, ShortOrUnknownAnswersAbortCleanly) {
   EXPECT_EQ(c.state(), SdoState::Aborted);
   ASSERT_TRUE(c.start_upload(0x6041, 0, T0, kTimeout));
   c.request_sent();
-  c.on_frame(server({0x4B, 0x64, 0x60, 0, 0, 0, 0, 0}), T0);  // answer for another object
+  // An answer for another object: a late one to an earlier request, ignored.
+  c.on_frame(server({0x4B, 0x64, 0x60, 0, 0x12, 0x34, 0, 0}), T0);
+  EXPECT_EQ(c.state(), SdoState::Busy);
+  c.on_frame(server({0x60, 0x64, 0x60, 0, 0, 0, 0, 0}), T0);  // a download's, also for another object
+  EXPECT_EQ(c.state(), SdoState::Busy);
+  c.on_frame(server({0x4B, 0x41, 0x60, 0, 0x37, 0x02, 0, 0}), T0);  // ours
+  ASSERT_EQ(c.state(), SdoState::Done);
+  EXPECT_EQ(c.data()[0], 0x37);
+  ASSERT_TRUE(c.start_upload(0x6041, 0, T0, kTimeout));
+  c.request_sent();
+  c.on_frame(server({0xE0, 0x41, 0x60, 0, 0, 0, 0, 0}), T0);  // no such command specifier
   EXPECT_EQ(c.state(), SdoState::Aborted);
+  EXPECT_EQ(c.abort_code(), abort_code::bad_command);
   ASSERT_TRUE(c.start_upload(0x6041, 0, T0, kTimeout));
   c.request_sent();
   c.on_frame(server({0x4B, 0x41, 0x60, 0, 0, 0, 0, 0}, 3), T0);  // another node: ignored

@@ -37,7 +37,8 @@ struct Health {
   bool not_following = false;    // live: bit 12 clear for several cycles while enabled
   bool pdo_timeout = false;      // live: no TPDO for several cycles
   bool emcy = false;             // latched: an EMCY that stops the run (MasterConfig::emcy)
-  bool rebooted = false;         // latched: boot-up or a non-operational heartbeat while running
+  bool rebooted = false;         // latched: boot-up or a non-operational heartbeat while running ...
+  bool boot_up = false;          // ... and it was a boot-up (not in ok(): says which of the two)
   bool malformed = false;        // latched: a frame from this node with the wrong length
   bool reset_failed = false;     // latched: fault reset did not clear the fault
   bool emcy_warning = false;     // latched until an EMCY error reset (0x0000): a warning EMCY (not in ok())
