@@ -115,3 +115,37 @@ sim:
   #                          # file's folder) for the machine the simulated drives move, while
   #                          # the controller uses this one; the keys above apply on top. Its
   #                          # robot.payload is carried unless the trajectory names a payload.
+  # How the simulated drives behave (--bus sim and lindelta_simdrives), described
+  # in docs/simulated-drives.md. Optional; absent, all three are `lenient`.
+  drive:
+    profile: lenient         # strict: a commercial servo's rules and timing (boot 1 s, SDO answers
+                             #   after 5 ms, 0x6061 20 ms after 0x6060 and no mode switch while
+                             #   enabled, following error fault, SYNC loss and 0x60C2/SYNC mismatch
+                             #   faults, pre-operational on a heartbeat event, brake closing in
+                             #   50 ms); lenient: instant, none of the timing-dependent rules
+    # Any field below overrides the profile for all three drives:
+    # boot_time: 1.0               # [s] power-on / NMT reset to boot-up
+    # sdo_latency: 0.005           # [s] before every SDO answer
+    # mode_switch_latency: 0.02    # [s] until 0x6061 shows a new 0x6060
+    # refuse_mode_switch_enabled: true  # 0x6060 writes in Operation enabled abort 0x08000022
+    # following_error_window: 20000     # [counts] 0x6065: statusword bit 13 beyond it
+    # following_error_time: 10     # [ms] 0x6066: beyond the window this long ...
+    # following_error_fault: true  # ... is a fault with EMCY 0x8611
+    # error_behaviour: 0           # 0x1029:1 on heartbeat / SYNC loss: 0 pre-operational, 1 no change, 2 stopped
+    # abort_connection: 1          # 0x6007: 0 nothing, 1 fault, 2 disable voltage, 3 quick stop
+    # sync_loss: true              # no SYNC for 3 periods while operational: EMCY 0x8700, 0x6007
+    # leave_operational: true      # leaving Operational while driving the motor: EMCY 0x8100, 0x6007
+    # sync_mismatch_fault: true    # SYNC period off 0x60C2 by > 10 %, 5 in a row: fault, EMCY 0x6320
+    # quick_stop_option: 2         # 0x605A: 0 coast; 1-4 stop, then switch on disabled; 5-8 stop and stay
+    # halt_option: 1               # 0x605D: 1 slow-down ramp, 2 quick-stop ramp, 3-4 torque limit
+    # fault_reaction_option: 2     # 0x605E: 0 coast, 1 slow-down ramp, 2 quick-stop ramp, 3-4 torque limit
+    # quick_stop_deceleration: 10000  # [rad/s²] at the motor, 0x6085 (stored in counts/s²)
+    # profile_deceleration: 5000   # [rad/s²] 0x6084, the slow-down ramp
+    # standstill_velocity: 0.01    # [rad/s] a stop is complete below this ...
+    # standstill_time: 0.01        # [s] ... for this long
+    # holding_brake: true          # the motor has a holding brake
+    # brake_engage_delay: 0.05     # [s] from the command until the brake holds
+    # axes:                        # optional: one map per axis, in the order of axes:, each with
+    #   - {}                       #   its own profile: and fields, over the ones above
+    #   - {sdo_latency: 0.02}
+    #   - {profile: strict}

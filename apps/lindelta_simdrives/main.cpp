@@ -94,8 +94,9 @@ int main(int argc, char** argv) {
       d0 = data.d;
       plant = std::make_unique<lindelta::sim::RobotPlant>(setup.robot, setup.config.sim, setup.config.axis);
     }
-    const auto params = robot ? lindelta::sim::robot_drive_params(setup.config.axis, setup.robot, d0)
-                              : lindelta::sim::drive_params(setup.config.axis, setup.robot);
+    const auto& profiles = setup.config.sim.drives;
+    const auto params = robot ? lindelta::sim::robot_drive_params(setup.config.axis, setup.robot, d0, profiles)
+                              : lindelta::sim::drive_params(setup.config.axis, setup.robot, profiles);
     for (const lindelta::sim::DriveParams& p : params) {
       drives.push_back(std::make_unique<lindelta::sim::SimDrive>(bus, p));
       ptrs.push_back(drives.back().get());

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "lindelta/config/load.hpp"
+#include "drive_profile_reader.hpp"
 #include "read_text.hpp"
 #include "urdf_model.hpp"
 #include "yaml_reader.hpp"
@@ -249,8 +250,8 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
   if (top.has("lifecycle")) read_lifecycle(top, cfg.lifecycle);
 
   if (top.has("sim")) {
-    const Map s = top.map("sim", {"mass_mismatch", "friction", "friction_coulomb",
-                                  "friction_viscous", "torque_noise", "substeps", "seed", "plant"});
+    const Map s = top.map("sim", {"mass_mismatch", "friction", "friction_coulomb", "friction_viscous",
+                                  "torque_noise", "substeps", "seed", "plant", "drive"});
     sim::PlantConfig& sim = cfg.sim;
     sim.mass_mismatch = s.number_or("mass_mismatch", Range{-1, 1, true, false}, sim.mass_mismatch);
     sim.friction = s.boolean_or("friction", sim.friction);
@@ -263,6 +264,7 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
       if (is_plant) s.fail("plant", "a plant's setup may not name a plant of its own");
       read_plant(s, file, sim);
     }
+    if (s.has("drive")) config_detail::read_drive_profiles(s, sim.drives);
   }
 
   // The geometry, then the checks that need both files.

@@ -22,7 +22,7 @@ SimRig::SimRig(const Robot& model, const ControllerConfig& cfg, const Vec3& star
   master_ = &hub_.endpoint("master");
   // The bank answers while the master waits during set-up; the robot stands
   // still (brakes on) until the cycle runs.
-  bank_ = std::make_unique<sim::DriveBank>(hub_, sim::robot_drive_params(cfg.axis, machine, d));
+  bank_ = std::make_unique<sim::DriveBank>(hub_, sim::robot_drive_params(cfg.axis, machine, d, cfg.sim.drives));
   plant_ = std::make_unique<sim::RobotPlant>(model, cfg.sim, cfg.axis);
   plant_->reset(d, ptrs());
   bank_->power_on();

@@ -4,7 +4,8 @@
 
 namespace lindelta::sim {
 
-std::vector<DriveParams> drive_params(std::span<const canopen::AxisConfig> axes, const Robot& robot) {
+std::vector<DriveParams> drive_params(std::span<const canopen::AxisConfig> axes, const Robot& robot,
+                                      std::span<const DriveProfile> profiles) {
   std::vector<DriveParams> out;
   for (std::size_t i = 0; i < axes.size() && i < robot.drive.size(); ++i) {
     const canopen::AxisConfig& ax = axes[i];
@@ -17,6 +18,7 @@ std::vector<DriveParams> drive_params(std::span<const canopen::AxisConfig> axes,
     if (dr.J_m > 0) p.inertia = dr.J_m;
     p.coulomb = dr.F_c;
     p.viscous = dr.F_v;
+    if (i < profiles.size()) p.profile = profiles[i];
     out.push_back(p);
   }
   return out;

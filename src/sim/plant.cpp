@@ -26,8 +26,8 @@ Robot plant_robot(const Robot& model, const PlantConfig& sim) {
 }
 
 std::vector<DriveParams> robot_drive_params(const std::array<canopen::AxisConfig, 3>& axes, const Robot& robot,
-                                           const Vec3& d) {
-  std::vector<DriveParams> params = drive_params(axes, robot);
+                                           const Vec3& d, std::span<const DriveProfile> profiles) {
+  std::vector<DriveParams> params = drive_params(axes, robot, profiles);
   Data data;
   joint_state(robot, data, d, Vec3::Zero());
   mass_matrix(robot, data);

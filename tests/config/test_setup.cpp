@@ -250,4 +250,55 @@ TEST(Setup, DrivesSectionReachesTheMaster) {
                ConfigError);
 }
 
+// sim.drive: a named profile, overrides for all three, per-axis ones on top.
+TEST(Setup, SimulatedDriveProfiles) {
+  const lindelta::Setup shipped = load_setup(kYaml);
+  for (const sim::DriveProfile& p : shipped.config.sim.drives) {
+    EXPECT_EQ(p.boot_time, sim::DriveProfile::lenient().boot_time);
+    EXPECT_FALSE(p.sync_loss);
+  }
+  std::string y = replaced(slurp(kYaml), "    profile: lenient ", "    profile: strict  ");
+  y = replaced(y, "    # sdo_latency: 0.005 ", "    sdo_latency: 0.008   ");
+  y = replaced(y, "    # axes:                        # optional", "    axes:                          # optional");
+  y = replaced(y, "    #   - {}                       #   its", "      - {}                         #   its");
+  y = replaced(y, "    #   - {sdo_latency: 0.02}", "      - {sdo_latency: 0.02, quick_stop_option: 6}");
+  y = replaced(y, "    #   - {profile: strict}", "      - {profile: lenient}");
+  const lindelta::Setup s = parse_setup(y, kYaml);
+  const auto& d = s.config.sim.drives;
+  EXPECT_EQ(d[0].boot_time, sim::DriveProfile::strict().boot_time);
+  EXPECT_TRUE(d[0].sync_loss);
+  EXPECT_EQ(d[0].sdo_latency, 0.008);
+  EXPECT_EQ(d[1].sdo_latency, 0.02);
+  EXPECT_EQ(d[1].quick_stop_option, 6);
+  EXPECT_TRUE(d[1].sync_mismatch_fault);
+  EXPECT_EQ(d[2].boot_time, sim::DriveProfile::lenient().boot_time);  // its own profile ...
+  EXPECT_EQ(d[2].sdo_latency, 0.008);                                 // ... under the common overrides
+  EXPECT_EQ(d[0].quick_stop_option, 2);
+}
+
+TEST(Setup, SimulatedDriveProfileErrorsNameFileLineAndKey) {
+  const std::string base = slurp(kYaml);
+  struct Case {
+    std::string from, to, message;
+  };
+  const Case cases[] = {
+      {"    profile: lenient ", "    profile: typical ", "sim.drive.profile: must be strict or lenient (got 'typical')"},
+      {"    # sdo_latency: 0.005 ", "    sdo_latncy: 0.005    ", "sim.drive.sdo_latncy: unknown key 'sdo_latncy' (did you mean 'sdo_latency'?)"},
+      {"    # quick_stop_option: 2 ", "    quick_stop_option: 9   ", "sim.drive.quick_stop_option: must be in [0, 8] (got 9)"},
+      {"    # brake_engage_delay: 0.05 ", "    brake_engage_delay: -1     ", "sim.drive.brake_engage_delay:"},
+      {"    # axes:                        # optional", "    axes: []                       # optional",
+       "sim.drive.axes: must be a list of 3 entries (got 0)"},
+  };
+  for (const Case& c : cases) {
+    try {
+      parse_setup(replaced(base, c.from, c.to), kYaml);
+      ADD_FAILURE() << "accepted: " << c.to;
+    } catch (const ConfigError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(c.message), std::string::npos) << what;
+      EXPECT_NE(what.find(kYaml + ":"), std::string::npos) << what;
+    }
+  }
+}
+
 }  // namespace

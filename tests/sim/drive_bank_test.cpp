@@ -39,3 +39,25 @@ TEST(DriveBank, BringsUpAgainstTheMasterFromItsAxisConfig) {
   ASSERT_EQ(bank[0].read(0x6072, 0, v), 0u);
   EXPECT_EQ(v, 2969u);  // 1.9 / 0.64 N·m in per mille
 }
+
+// The config's sim.drive profiles reach the drives, axis by axis.
+TEST(DriveBank, DrivesTakeTheirProfiles) {
+  std::array<canopen::AxisConfig, 3> axes{};
+  Robot robot;
+  for (int i = 0; i < 3; ++i) {
+    axes[i].node_id = i + 1;
+    robot.drive[i].J_m = 1e-4;
+  }
+  std::array<sim::DriveProfile, 3> profiles = {sim::DriveProfile::strict(), sim::DriveProfile::lenient(),
+                                               sim::DriveProfile::strict()};
+  profiles[2].sdo_latency = 0.02;
+  const auto p = sim::drive_params(axes, robot, profiles);
+  ASSERT_EQ(p.size(), 3u);
+  EXPECT_EQ(p[0].profile.boot_time, sim::DriveProfile::strict().boot_time);
+  EXPECT_FALSE(p[1].profile.sync_loss);
+  EXPECT_EQ(p[2].profile.sdo_latency, 0.02);
+  for (const auto& q : sim::drive_params(axes, robot)) EXPECT_FALSE(q.profile.sync_loss);  // none given: lenient
+  can::InProcBus hub;
+  sim::DriveBank bank(hub, p);
+  EXPECT_EQ(bank[2].params().profile.sdo_latency, 0.02);
+}

@@ -20,6 +20,7 @@ TEST(SimDrivePlant, CspLoopClosesThroughAnExternalPlant) {
   sim::DriveParams p;
   p.node = 2;
   p.inertia = 5e-4;  // the loop gains assume the plant's reflected inertia
+  p.profile = sim::DriveProfile::lenient();
   sim::SimDrive d(e, p);
   d.power_on(hub.now());
   d.tick(hub.now() + 30ms);

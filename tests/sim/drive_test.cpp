@@ -25,6 +25,7 @@ struct Bench {
   static sim::DriveParams params() {
     sim::DriveParams p;
     p.node = 7;
+    p.profile = sim::DriveProfile::lenient();  // instant: these tests are about other things
     return p;
   }
   Bench() {
@@ -84,6 +85,7 @@ TEST(SimDrive, BootsWithABootUpMessage) {
   auto& e = hub.endpoint("d");
   sim::DriveParams p;
   p.node = 9;
+  p.profile = sim::DriveProfile::lenient();  // boots in 20 ms
   sim::SimDrive d(e, p);
   d.power_on(hub.now());
   d.tick(hub.now() + 19ms);

@@ -17,8 +17,10 @@
 
 namespace lindelta::sim {
 
-// Axis i of `axes` is the drive of robot.drive[i].
-std::vector<DriveParams> drive_params(std::span<const canopen::AxisConfig> axes, const Robot& robot);
+// Axis i of `axes` is the drive of robot.drive[i], behaving as profiles[i]
+// (lenient where none is given).
+std::vector<DriveParams> drive_params(std::span<const canopen::AxisConfig> axes, const Robot& robot,
+                                      std::span<const DriveProfile> profiles = {});
 
 class DriveBank {
  public:

@@ -8,6 +8,7 @@
 // Everything after construction is noexcept and allocation-free.
 #pragma once
 #include <array>
+#include <span>
 #include <random>
 #include <vector>
 
@@ -27,7 +28,7 @@ Robot plant_robot(const Robot& model, const PlantConfig& sim);
 // inertia it really sees, M_ii · r at slider positions d (θ = d / r), as a real
 // drive's auto-tuning would.
 std::vector<DriveParams> robot_drive_params(const std::array<canopen::AxisConfig, 3>& axes, const Robot& robot,
-                                           const Vec3& d);
+                                           const Vec3& d, std::span<const DriveProfile> profiles = {});
 
 class RobotPlant {
  public:

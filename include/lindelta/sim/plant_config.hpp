@@ -1,9 +1,12 @@
-// The simulated robot: how its "measured" behaviour differs from the model's.
+// The simulation (the config's sim: section): how the simulated robot's
+// "measured" behaviour differs from the model's, and how its drives behave.
 #pragma once
+#include <array>
 #include <optional>
 #include <string>
 
 #include "lindelta/model/robot.hpp"
+#include "lindelta/sim/drive_profile.hpp"
 
 namespace lindelta::sim {
 
@@ -21,6 +24,9 @@ struct PlantConfig {
   // is its own setup's unless the trajectory names one (then both carry that).
   std::optional<Robot> machine;
   std::string machine_setup;  // the YAML it came from, for messages
+  // The simulated drives, axis by axis (sim.drive): lenient until the master
+  // copes with the strict profile.
+  std::array<DriveProfile, 3> drives = {DriveProfile::lenient(), DriveProfile::lenient(), DriveProfile::lenient()};
 };
 
 // Throws std::invalid_argument naming the field.
