@@ -10,7 +10,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <regex>
 #include <thread>
 
 #include "ctrl_process.hpp"
@@ -145,10 +144,10 @@ TEST_F(SignalRun, ASecondSignalWhileStoppingDoesNotCutTheStopShort) {
   expect_stopped_at_standstill(json, "SIGINT");
   EXPECT_NE(json.find("\"later_signals\": 1"), std::string::npos) << json;
   // Every drive held its stop for the whole standstill count.
-  const std::regex stop_time("\"stop_time_s\": ([0-9.]+)");
+  const std::string key = "\"stop_time_s\": ";
   int n = 0;
-  for (auto it = std::sregex_iterator(json.begin(), json.end(), stop_time); it != std::sregex_iterator(); ++it, ++n)
-    EXPECT_GE(std::stod((*it)[1]), 0.999) << json;
+  for (auto at = json.find(key); at != std::string::npos; at = json.find(key, at + key.size()), ++n)
+    EXPECT_GE(std::stod(json.substr(at + key.size())), 0.999) << json;
   EXPECT_EQ(n, 3);
 }
 
