@@ -1,5 +1,5 @@
 lindelta_add_test(test_trajectory
-  SOURCES test_path.cpp test_time_optimal.cpp test_jerk_limited.cpp test_moves.cpp
+  SOURCES test_path.cpp test_time_optimal.cpp test_jerk_limited.cpp test_moves.cpp test_kinematic_limits.cpp
   LIBS lindelta::trajectory)
 
 # lindelta_ctrl plan with the user's jobs: what it prints, and its errors.

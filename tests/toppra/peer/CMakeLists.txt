@@ -22,6 +22,9 @@ endif()
 message(STATUS "lindelta: TOPP-RA ${toppra_VERSION} for the time-scaling comparison: ${toppra_DIR}")
 add_library(lindelta_toppra_peer SHARED toppra_peer.cpp)
 target_include_directories(lindelta_toppra_peer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lindelta_toppra_peer PUBLIC lindelta::trajectory PRIVATE toppra::toppra lindelta_warnings)
+# TOPP-RA public: a program that also links Ruckig's objects (built by GCC 13,
+# they name std::ios_base_library_init, which libtoppra.so exports and Debian's
+# libstdc++ has not) must have libtoppra.so on its own link line.
+target_link_libraries(lindelta_toppra_peer PUBLIC lindelta::trajectory toppra::toppra PRIVATE lindelta_warnings)
 set_target_properties(lindelta_toppra_peer PROPERTIES BUILD_RPATH "${_prefix}/lib")
 set(LINDELTA_TOPPRA_FOUND TRUE PARENT_SCOPE)
