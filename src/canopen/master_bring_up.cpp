@@ -112,7 +112,7 @@ void Master::start() {
 ReleaseResult Master::release() {
   ReleaseResult r;
   running_ = false;  // no more SYNC or RPDOs
-  releasing_ = true;  // never cancelled
+  uncancellable_ = true;  // never cancelled
   for (auto& d : drives_)
     if (send_nmt(NmtCommand::EnterPreOperational, d.node_) != Wait::Done) r.nmt_failed.push_back(d.node_);
   for (std::size_t i = 0; i < consumer_.size(); ++i) {
@@ -125,7 +125,7 @@ ReleaseResult Master::release() {
     else r.restore_failed.push_back(sdo_error(drives_[i].node_, SdoDirection::Download, od::consumer_heartbeat, c.sub, t, {b, 4}));
   }
   heartbeat_on_ = false;  // only now: no drive watches it any more
-  releasing_ = false;
+  uncancellable_ = false;
   needs_release_ = false;
   return r;
 }

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <stdexcept>
+#include <utility>
 
 #include "lindelta/canopen/master.hpp"
 #include "lindelta/canopen/pdo.hpp"
@@ -194,6 +195,26 @@ void Master::sdo_write(int node, std::uint16_t index, std::uint8_t sub, std::uin
   std::uint8_t b[4];
   put_le(b, value, bytes);
   sdo_download(node, index, sub, {b, static_cast<std::size_t>(bytes)});
+}
+
+bool Master::refresh_feedback(std::size_t i) {
+  DriveProxy& d = drives_.at(i);
+  const bool was = std::exchange(uncancellable_, true);  // for the report after a stop: never cancelled
+  Transfer t = transfer(d.node_, SdoDirection::Upload, od::statusword, 0);
+  if (t.end == Transfer::End::Done && sdo_.data().size() == 2) {
+    const std::uint32_t status = get_le(sdo_.data().data(), 2);
+    t = transfer(d.node_, SdoDirection::Upload, od::position_actual, 0);
+    if (t.end == Transfer::End::Done && sdo_.data().size() == 4) {
+      d.fb_.statusword = static_cast<std::uint16_t>(status);
+      d.fb_.state = decode_state(d.fb_.statusword);
+      d.fb_.position_counts = static_cast<std::int32_t>(get_le(sdo_.data().data(), 4));
+      d.fb_.position = d.scale_.to_metres(d.fb_.position_counts);
+      uncancellable_ = was;
+      return true;
+    }
+  }
+  uncancellable_ = was;
+  return false;
 }
 
 }  // namespace lindelta::canopen

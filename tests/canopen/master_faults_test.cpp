@@ -273,6 +273,15 @@ TEST(MasterFaults, DriveGonePreOperationalIsNamedAndTheNextBringUpRecovers) {
   EXPECT_FALSE(rig.master->healthy());
   // The SYNC-loss EMCY came first (the drives still sent EMCY): it names the cause.
   EXPECT_TRUE(contains(rig.master->reason(), "EMCY 0x8700")) << rig.master->reason();
+  // No TPDO tells the state any more: the master asks by SDO (pre-operational answers).
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_TRUE(rig.master->refresh_feedback(static_cast<std::size_t>(i)));
+    EXPECT_EQ(rig.proxy(i).state(), Cia402State::Fault);
+    EXPECT_EQ(rig.proxy(i).feedback().position_counts, rig.drive(i).position_counts());
+  }
+  rig.drive(2).set_silent(true);
+  EXPECT_FALSE(rig.master->refresh_feedback(2));
+  rig.drive(2).set_silent(false);
   EXPECT_TRUE(rig.master->release().ok());
   rig.bring_up();  // NMT reset node clears what the communication error left
   ASSERT_GE(rig.enable_all(), 0);

@@ -121,6 +121,11 @@ class Master {
   std::uint32_t sdo_read_u32(int node, std::uint16_t index, std::uint8_t sub);  // 1..4 bytes, zero-extended
   void sdo_write(int node, std::uint16_t index, std::uint8_t sub, std::uint32_t value, int bytes);
   std::uint32_t sdo_try_write(int node, std::uint16_t index, std::uint8_t sub, std::uint32_t value, int bytes);
+  // Drive i's statusword and position read by SDO into its feedback (fresh stays
+  // false): for a drive that sends no TPDO any more, e.g. pre-operational after
+  // an NMT error, or after release(). Never cancelled. False (feedback unchanged)
+  // if it does not answer.
+  bool refresh_feedback(std::size_t i);
 
  private:
   friend class DriveSetup;
@@ -131,7 +136,7 @@ class Master {
     SdoFailure failure = SdoFailure::AbortedByDrive;  // if Failed
     std::uint32_t abort_code = 0;
   };
-  bool cancelled() const noexcept { return cancel_ && !releasing_ && cancel_->load(std::memory_order_relaxed); }
+  bool cancelled() const noexcept { return cancel_ && !uncancellable_ && cancel_->load(std::memory_order_relaxed); }
   [[noreturn]] void throw_cancelled(int node, std::uint16_t index = 0, std::uint8_t sub = 0) const;
   void produce_heartbeat(can::Nanos now) noexcept;
   Transfer transfer(int node, SdoDirection dir, std::uint16_t index, std::uint8_t sub,
@@ -161,7 +166,7 @@ class Master {
   SdoClient sdo_;
   bool running_ = false;      // SYNC and RPDOs from write()
   bool heartbeat_on_ = false; // the master's heartbeat, from write() and every blocking wait
-  bool releasing_ = false;
+  bool uncancellable_ = false;
   bool needs_release_ = false;
   const std::atomic<bool>* cancel_ = nullptr;
   // Per drive: the 0x1016 entry the master changed, as it was before.
