@@ -80,6 +80,37 @@ struct Timeline {
   Vec3 last_speed = Vec3::Zero();
 };
 
+// One line of the table the binary prints at the end (for the note):
+// `build/tests/run/test_fault_matrix --gtest_filter='*path*'`.
+struct Row {
+  std::string name, seen_phase, end, states;
+  long to_seen = -1;          // cycles from the fault to the cycle the run saw it
+  long to_stop_command = -1;  // cycles from the fault to the cycle that sent every drive its stop
+  double to_standstill = -1;  // [s] the stop command to the last drive's confirmed standstill
+};
+std::vector<Row>& table() {
+  static std::vector<Row> rows;
+  return rows;
+}
+
+class PrintTable : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    if (table().empty()) return;
+    std::printf("\n| case | seen while | fault → seen [cycles] | fault → stop command [cycles] | stop → standstill, slowest drive [s] | final drive states (node 1, 2, 3) | lifecycle |\n|---|---|---:|---:|---:|---|---|\n");
+    for (const Row& r : table())
+      std::printf("| %s | %s | %ld | %s | %s | %s | %s |\n", r.name.c_str(), r.seen_phase.c_str(), r.to_seen,
+                  r.to_stop_command < 0 ? "-" : std::to_string(r.to_stop_command).c_str(),
+                  r.to_standstill < 0 ? "-" : fmt_seconds(r.to_standstill).c_str(), r.states.c_str(), r.end.c_str());
+  }
+  static std::string fmt_seconds(double s) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3f", s);
+    return b;
+  }
+};
+const auto* const kPrintTable = ::testing::AddGlobalTestEnvironment(new PrintTable);
+
 class FaultMatrix : public ::testing::TestWithParam<Case> {};
 
 TEST_P(FaultMatrix, StopsAtOnceAndEndsAtStandstillWithThePowerOff) {
@@ -182,6 +213,18 @@ TEST_P(FaultMatrix, StopsAtOnceAndEndsAtStandstillWithThePowerOff) {
       EXPECT_TRUE(d.standstill);
     }
   }
+  // The table line.
+  Row row{name(c), lr.phase, lr.final_state, "", static_cast<long>(lr.seen_cycle - tl.injected), -1, -1};
+  for (int i = 0; i < 3; ++i) {
+    const run::DriveStopReport& d = lr.drives[static_cast<std::size_t>(i)];
+    row.states += (i ? ", " : "") + (d.reachable ? d.final_state : std::string("not heard (") + canopen::to_string(tl.last_state[static_cast<std::size_t>(i)]) + ")");
+  }
+  if (lr.stop_cycle) {
+    row.to_stop_command = static_cast<long>(lr.stop_cycle - tl.injected);
+    for (const run::DriveStopReport& d : lr.drives) row.to_standstill = std::max(row.to_standstill, d.stop_time);
+  }
+  table().push_back(row);
+
   // Every row is on disk, consecutive.
   EXPECT_EQ(r.report.cycles.ring_drops, 0u);
   EXPECT_EQ(r.report.rows_written, r.rows.size());
