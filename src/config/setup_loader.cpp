@@ -3,13 +3,19 @@
 #include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
+#include <numbers>
 #include <string>
 
+#include "lindelta/canopen/interpolation_period.hpp"
 #include "lindelta/config/load.hpp"
 #include "drive_profile_reader.hpp"
+#include "lindelta/config/number_text.hpp"
+#include "lindelta/control/gains.hpp"
 #include "read_text.hpp"
 #include "urdf_model.hpp"
 #include "yaml_reader.hpp"
@@ -66,6 +72,20 @@ void read_drives(const Map& top, ControllerConfig& cfg) {
     cfg.emcy.stop_register_bits = static_cast<std::uint8_t>(bits_of(m, "emcy_stop_register", reg));
   if (m.has("emcy_stop_classes")) cfg.emcy.stop_classes = bits_of(m, "emcy_stop_classes", cls);
 }
+// A cycle rate 0x60C2 cannot express, and the nearest ones it can.
+std::string cycle_rate_problem(double rate) {
+  double below = 0, above = 1e300;
+  for (int index = -6; index <= 0; ++index)
+    for (int v = 1; v <= 255; ++v) {
+      const double f = 1.0 / (v * std::pow(10.0, index));
+      if (f < rate) below = std::max(below, f);
+      if (f > rate) above = std::min(above, f);
+    }
+  const auto hz = [](double f) { return short_number(f) + " Hz (" + short_number(1e3 / f) + " ms)"; };
+  return "a period of " + short_number(1e3 / rate) + " ms, which 0x60C2 (1..255 × 10^n s) cannot express; the " +
+         "nearest rates it can are " + hz(below) + " and " + hz(above) + " (got " + short_number(rate) + ")";
+}
+
 
 // Axis fields that go to Robot::drive[i] and ControllerConfig::axis[i].
 void read_axis(const Map& a, Drive& drive, canopen::AxisConfig& axis) {
@@ -84,14 +104,25 @@ void read_axis(const Map& a, Drive& drive, canopen::AxisConfig& axis) {
     drive.w_c = f.number_or("smoothing", positive(1e3), drive.w_c);
   }
   axis.counts_per_rev = a.number("counts_per_rev", Range{1, 4294967296.0});
+  if (axis.counts_per_rev != std::floor(axis.counts_per_rev))
+    a.fail("counts_per_rev", "must be a whole number of encoder counts (got " + num(axis.counts_per_rev) + ")");
   const long long pol = a.integer("polarity", -1, 1);
   if (pol == 0) a.fail("polarity", "must be 1 or -1 (got 0)");
   axis.polarity = static_cast<int>(pol);
   axis.home_offset = a.number("home_offset", Range{-100, 100});
   axis.rated_torque = a.number("rated_torque", positive(1e4));
+  // 0x6076 holds whole mN·m: a value that rounds to 0 there reads back as 0 from the drive.
+  if (std::round(axis.rated_torque * 1000.0) < 1)
+    a.fail("rated_torque", "must be at least 0.0005 N·m: the drive's 0x6076 holds whole mN·m, and " +
+                               num(axis.rated_torque) + " N·m rounds to 0 there");
   axis.max_torque = a.number("max_torque", positive(1e4));
   if (axis.max_torque < axis.rated_torque)
     a.fail("max_torque", "must be >= rated_torque " + num(axis.rated_torque) + " (got " +
+                             num(axis.max_torque) + ")");
+  // Torques travel in per-mille of the rated torque, in an INTEGER16 (0x6071, 0x60B2).
+  if (axis.max_torque / axis.rated_torque * 1000.0 > 32767.0)
+    a.fail("max_torque", "must be at most 32.767 × rated_torque = " + num(32.767 * axis.rated_torque) +
+                             " N·m: torques go to the drive in per-mille of 0x6076 as 16-bit integers (got " +
                              num(axis.max_torque) + ")");
 }
 
@@ -183,6 +214,8 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
 
   const Map c = top.map("controller", {"cycle_rate", "mode", "gains", "following_error"});
   cfg.cycle_rate = c.number("cycle_rate", positive(1e5));
+  if (!canopen::interpolation_period(1.0 / cfg.cycle_rate))
+    c.fail("cycle_rate", cycle_rate_problem(cfg.cycle_rate));
   const std::string mode = c.string("mode");
   if (mode == "csp")
     cfg.mode = DriveMode::Csp;
@@ -195,6 +228,10 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
   cfg.gains.kp = g.vec3("kp", positive(1e8));
   cfg.gains.kd = g.vec3("kd", non_negative(1e5));
   if (c.has("following_error")) read_following_error(c.map("following_error", {"window", "time"}), cfg.following_error);
+  if (cfg.mode == DriveMode::Cst) {
+    if (const int i = gains_too_fast_for(cfg.gains, cfg.cycle_rate); i >= 0)
+      g.fail("kd", gains_rate_problem(cfg.gains, i, cfg.cycle_rate));
+  }
 
   const Map l = top.map("limits", {"position", "velocity", "acceleration", "torque", "approach_speed"});
   cfg.limits.max_velocity = l.number("velocity", positive(100));
@@ -274,6 +311,22 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
   robot.drive = drives;
   robot.m_load = payload;
   robot.singular = singular;
+  // Every position on a rail must be a count the drives can hold: 0x607A and
+  // 0x6064 are INTEGER32 (beyond it the position saturates and FK reads a wrong pose).
+  for (std::size_t i = 0; i < 3; ++i) {
+    const canopen::AxisConfig& ax = cfg.axis[i];
+    const double per_m = ax.counts_per_rev / (2 * std::numbers::pi * ax.pulley_radius);
+    const Chain& ch = robot.chain[i];
+    const double far = std::max(std::abs(ch.d_min - ax.home_offset), std::abs(ch.d_max - ax.home_offset));
+    if (far * per_m > 2147483647.0)
+      axes[i].fail("counts_per_rev",
+                   "rail_" + std::to_string(i + 1) + "'s travel [" + num(ch.d_min) + ", " + num(ch.d_max) +
+                       "] m lies up to " + short_number(far) + " m from home_offset " + num(ax.home_offset) + ", i.e. " +
+                       short_number(far * per_m) +
+                       " counts: beyond the 32-bit 0x607A/0x6064 (2147483647); at most " +
+                       num(std::floor(2147483647.0 / far * 2 * std::numbers::pi * ax.pulley_radius)) +
+                       " counts per revolution fit (got " + num(ax.counts_per_rev) + ")");
+  }
   for (std::size_t i = 0; i < 3; ++i)
     if (cfg.limits.max_velocity > model.rail_velocity[i])
       l.fail("velocity", "exceeds the <limit velocity> " + num(model.rail_velocity[i]) + " of rail_" +

@@ -12,6 +12,7 @@
 
 #include "background_plan.hpp"
 #include "lindelta/can/socketcan_bus.hpp"
+#include "lindelta/control/gains.hpp"
 #include "lindelta/control/motion_check.hpp"
 #include "lindelta/io/write_error.hpp"
 #include "lindelta/model/kinematics.hpp"
@@ -104,6 +105,10 @@ Runner::Runner(const Setup& setup, const RunOptions& opt) : opt_(opt), robot_(se
   // path; the model's robot.payload is the model's belief, not the machine's.
   if (cfg_.sim.machine && std::string_view(payload.source) != "robot.payload") cfg_.sim.machine->m_load = payload.kg;
   if (opt.mode) cfg_.mode = *opt.mode;
+  if (cfg_.mode == DriveMode::Cst)  // --mode cst over a CSP config: the gains are checked here
+    if (const int i = gains_too_fast_for(cfg_.gains, cfg_.cycle_rate); i >= 0)
+      throw ConfigError(cfg_.config_path, 0, "controller.gains",
+                        "in CST (--mode cst): " + gains_rate_problem(cfg_.gains, i, cfg_.cycle_rate));
   period_ = 1.0 / cfg_.cycle_rate;
   duration_ = opt.duration >= 0 ? opt.duration : path_ ? path_->duration() : -1.0;
   std::filesystem::create_directories(opt.out_dir);

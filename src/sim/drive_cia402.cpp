@@ -118,7 +118,7 @@ std::uint16_t SimDrive::Impl::statusword() const noexcept {
   std::uint16_t s = power.statusword(inj.power_stage, warning);
   if (power.state() == Cia402State::OperationEnabled && (mode() == mode_csp || mode() == mode_cst)) {
     s |= sw::following;
-    if (mode() == mode_csp && std::fabs(motion.target_counts() - motion.counts()) > o.fe_window->u32())
+    if (mode() == mode_csp && std::fabs(motion.demand_counts() - motion.counts()) > o.fe_window->u32())
       s |= sw::following_error;
   }
   return static_cast<std::uint16_t>((s | inj.force_set) & ~inj.force_clear);

@@ -38,6 +38,11 @@ void Motion::sync(std::int32_t target, bool enabled, double period) noexcept {
   prev_target_ = enabled ? here : target;
   cur_target_ = target;
   t_sync_ = 0;
+  period_ = period;
+}
+
+double Motion::demand_counts() const noexcept {
+  return period_ > 0 ? prev_target_ + std::min(2.0, t_sync_ / period_) * (cur_target_ - prev_target_) : cur_target_;
 }
 
 void Motion::start_stop(double decel) noexcept {

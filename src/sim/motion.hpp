@@ -45,6 +45,9 @@ class Motion {
   // reference is now (while `enabled`), else at the target.
   void sync(std::int32_t target, bool enabled, double period) noexcept;
   double target_counts() const noexcept { return cur_target_; }
+  // The position demand now: the target interpolated over the period (what a
+  // drive's following-error check compares with, not the period's end target).
+  double demand_counts() const noexcept;
 
   // A stop from now on at `decel` [rad/s²] (0 or more than the torque allows:
   // as fast as the torque allows); Stop commands follow it.
@@ -68,7 +71,7 @@ class Motion {
   double inertia_, kp_, kd_, hold_kp_, hold_kd_, hold_ki_, rad_per_count_, still_velocity_, still_time_;
   double angle_ = 0, velocity_ = 0, measured_ = 0, applied_ = 0;
   double last_velocity_ = 0, accel_ = 0;  // acceleration seen between two torque() calls
-  double prev_target_ = 0, cur_target_ = 0, t_sync_ = 0;  // [counts], [s]
+  double prev_target_ = 0, cur_target_ = 0, t_sync_ = 0, period_ = 0;  // [counts], [s]
   // Stop: reference speed and angle, deceleration, integral term [N·m].
   bool stopping_ = false;
   double w_ref_ = 0, th_ref_ = 0, decel_ = 0, integral_ = 0, still_for_ = 0;

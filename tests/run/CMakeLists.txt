@@ -1,5 +1,5 @@
 lindelta_add_test(test_run
-  SOURCES test_run_moves.cpp test_run.cpp test_run_faults.cpp test_run_full_disk.cpp test_record.cpp test_output_dir.cpp test_lifecycle.cpp test_run_supervision.cpp
+  SOURCES test_run_moves.cpp test_run.cpp test_run_faults.cpp test_run_full_disk.cpp test_record.cpp test_output_dir.cpp test_lifecycle.cpp test_run_supervision.cpp test_run_rates.cpp
   LIBS lindelta::run)
 # Replacing malloc does not mix with the sanitizers' allocator: not built there.
 if(NOT LINDELTA_SANITIZE)
