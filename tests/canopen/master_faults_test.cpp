@@ -186,9 +186,12 @@ TEST(MasterFaults, RealFollowingErrorFromAJump) {
   rig.bring_up();
   ASSERT_GE(rig.enable_all(), 0);
   const double d = rig.proxy(0).feedback().position;
-  rig.cycle([&] { rig.proxy(0).set_position(d + 0.05); });  // 5 cm in one cycle
-  rig.cycle([&] { rig.proxy(0).set_position(d + 0.05); });
+  // 5 cm in one cycle: the drive's demand gets there within its interpolation
+  // period, the motor cannot, and the error grows beyond 0x6065 in a few cycles.
+  int k = 0;
+  for (; k < 10 && !rig.proxy(0).health().following_error; ++k) rig.cycle([&] { rig.proxy(0).set_position(d + 0.05); });
   EXPECT_TRUE(rig.proxy(0).health().following_error);
+  EXPECT_LE(k, 4);
 }
 
 TEST(MasterFaults, BusOffErrorFrame) {
