@@ -64,9 +64,9 @@ Status inverse_dynamics(const Robot& robot, Data& data, const Vec3& f_ext) noexc
   for (int i = 0; i < 3; ++i) {
     const Chain& ch = robot.chain[i];
     const Drive& dr = robot.drive[i];
-    const double gs = g.dot(ch.s), dd = data.d_ddot[i];
-    const double f = fQ[i] + ch.m_s * (dd - gs) + ch.m_l * (dd * (1.0 / 3) + ch.s.dot(data.P_ddot) * (1.0 / 6) - 0.5 * gs);
-    data.tau[i] = dr.r * f + dr.J_m * dd * (1.0 / dr.r) + data.tau_friction[i];
+    const double gs = g.dot(ch.s), a = data.d_ddot[i];
+    const double f = fQ[i] + ch.m_s * (a - gs) + ch.m_l * (a * (1.0 / 3) + ch.s.dot(data.P_ddot) * (1.0 / 6) - 0.5 * gs);
+    data.tau[i] = dr.r * f + dr.J_m * a * (1.0 / dr.r) + data.tau_friction[i];
   }
   if (f_ext.isZero()) {
     data.tau_external.setZero();

@@ -37,7 +37,7 @@ double rel_err(const A& got, const B& want) {
 struct Worst {
   double tau = 0, M = 0, G = 0, c = 0, d = 0;
   void print(const std::string& what) const {
-    std::printf("[ oracle ] %-36s max rel err: tau %.2e  M %.2e  G %.2e  c %.2e  d,dd,ddd %.2e\n",
+    std::printf("[ oracle ] %-36s max rel err: tau %.2e  M %.2e  G %.2e  c %.2e  d, d_dot, d_ddot %.2e\n",
                 what.c_str(), tau, M, G, c, d);
   }
 };
@@ -55,13 +55,13 @@ void compare(const Robot& robot, PinocchioDelta& pin, const Vec3& P, const Vec3&
   const Vec3 tau = pin.torque(xd, xdd);
   EXPECT_LT(pin.velocity_residual(), 1e-12);
   EXPECT_LT(pin.acceleration_residual(), 1e-9);
-  const Vec3 ddd = pin.slider_acceleration();
+  const Vec3 d_ddot = pin.slider_acceleration();
   Vec3 tau_fast;
   ASSERT_TRUE(pin.inverse_dynamics(P, xd, xdd, tau_fast));
   EXPECT_LT(rel_err(tau_fast, tau), kTol) << "the benchmark's route " << tau_fast.transpose();
-  EXPECT_LT(rel_err(pin.slider_acceleration(), ddd), kTol);
+  EXPECT_LT(rel_err(pin.slider_acceleration(), d_ddot), kTol);
   const double ed = std::max({rel_err(data.d, pin.slider_position()), rel_err(data.d_dot, pin.slider_velocity()),
-                              rel_err(data.d_ddot, ddd)});
+                              rel_err(data.d_ddot, d_ddot)});
   const Mat3 M = pin.mass_matrix();
   // The oracle's inertia in slider coordinates, R⁻¹M: symmetric, and lindelta's M_d.
   Mat3 M_d = M;
@@ -72,9 +72,9 @@ void compare(const Robot& robot, PinocchioDelta& pin, const Vec3& P, const Vec3&
   const Vec3 G_free = pin.torque(Vec3::Zero(), Vec3::Zero());  // must be 0
   pin.set_gravity(robot.g);
   const Vec3 G = pin.torque(Vec3::Zero(), Vec3::Zero());
-  const Vec3 c = tau - M * ddd - G;
+  const Vec3 c = tau - M * d_ddot - G;
 
-  const double scale = tau.cwiseAbs().maxCoeff() + (M * ddd).cwiseAbs().maxCoeff();
+  const double scale = tau.cwiseAbs().maxCoeff() + (M * d_ddot).cwiseAbs().maxCoeff();
   const double et = rel_err(data.tau, tau), eM = rel_err(data.M, M), eG = rel_err(data.G, G),
                ec = (data.c - c).cwiseAbs().maxCoeff() / scale;
   EXPECT_LT(et, kTol) << "lindelta tau " << data.tau.transpose() << "\n  oracle tau " << tau.transpose();

@@ -85,17 +85,17 @@ VectorXd inverse_dynamics(const NaiveRobot& rb, const VectorXd& P, const VectorX
   if (!pose(rb, P, e, J, Jd)) return VectorXd();
   const MatrixXd Jinv = J.inverse();
   // Velocities and accelerations.
-  const VectorXd dd = J * xd;
+  const VectorXd d_dot = J * xd;
   VectorXd u(3);
   MatrixXd w(3, 3), wd(3, 3);
   for (int i = 0; i < 3; ++i) {
-    const VectorXd rel = xd - dd(i) * rb.s.col(i);
+    const VectorXd rel = xd - d_dot(i) * rb.s.col(i);
     u(i) = rel.squaredNorm() / (rb.l(i) * Jd(i, i));
   }
-  const VectorXd ddd = J * xdd + u;
+  const VectorXd d_ddot = J * xdd + u;
   for (int i = 0; i < 3; ++i) {
-    w.col(i) = skew(e.col(i)) * (xd - dd(i) * rb.s.col(i)) / rb.l(i);
-    wd.col(i) = skew(e.col(i)) * (xdd - ddd(i) * rb.s.col(i)) / rb.l(i);
+    w.col(i) = skew(e.col(i)) * (xd - d_dot(i) * rb.s.col(i)) / rb.l(i);
+    wd.col(i) = skew(e.col(i)) * (xdd - d_ddot(i) * rb.s.col(i)) / rb.l(i);
   }
   // Generalized force in platform coordinates.
   VectorXd Q = rb.m_platform * (xdd - rb.g);
@@ -104,7 +104,7 @@ VectorXd inverse_dynamics(const NaiveRobot& rb, const VectorXd& P, const VectorX
     const MatrixXd Jv = (E3 + sJ) / 2.0;
     const MatrixXd Jw = skew(e.col(i)) * (E3 - sJ) / rb.l(i);
     const MatrixXd I = rb.m_l(i) * rb.l(i) * rb.l(i) / 12.0 * (E3 - e.col(i) * e.col(i).transpose());
-    const VectorXd a_c = (xdd + ddd(i) * rb.s.col(i)) / 2.0;
+    const VectorXd a_c = (xdd + d_ddot(i) * rb.s.col(i)) / 2.0;
     const VectorXd Iw = I * w.col(i);
     Q += rb.m_l(i) * Jv.transpose() * (a_c - rb.g) +
          Jw.transpose() * (I * wd.col(i) + skew(w.col(i)) * Iw);
@@ -112,8 +112,8 @@ VectorXd inverse_dynamics(const NaiveRobot& rb, const VectorXd& P, const VectorX
   const VectorXd fQ = Jinv.transpose() * Q;
   VectorXd tau(3);
   for (int i = 0; i < 3; ++i) {
-    const double f = fQ(i) + rb.m_s(i) * (ddd(i) - rb.g.dot(rb.s.col(i)));
-    tau(i) = rb.r(i) * f + rb.J_m(i) * ddd(i) / rb.r(i);
+    const double f = fQ(i) + rb.m_s(i) * (d_ddot(i) - rb.g.dot(rb.s.col(i)));
+    tau(i) = rb.r(i) * f + rb.J_m(i) * d_ddot(i) / rb.r(i);
   }
   return tau;
 }

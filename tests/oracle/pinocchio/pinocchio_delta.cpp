@@ -241,9 +241,9 @@ Vec3 PinocchioDelta::torque(const Vec3& xd, const Vec3& xdd) noexcept {
   return impl_->solve(xd, xdd);
 }
 
-Vec3 PinocchioDelta::torque_joint(const Vec3& dd, const Vec3& ddd) noexcept {
+Vec3 PinocchioDelta::torque_joint(const Vec3& d_dot, const Vec3& d_ddot) noexcept {
   impl_->choose_independent(impl_->v_slider);
-  return impl_->solve(dd, ddd);
+  return impl_->solve(d_dot, d_ddot);
 }
 
 bool PinocchioDelta::inverse_dynamics(const Vec3& P, const Vec3& xd, const Vec3& xdd, Vec3& tau) noexcept {

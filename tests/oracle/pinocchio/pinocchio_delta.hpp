@@ -41,7 +41,7 @@ class PinocchioDelta {
   // (needs set_position).
   Vec3 torque(const Vec3& xd, const Vec3& xdd) noexcept;
   // The same with the slider velocity and acceleration independent.
-  Vec3 torque_joint(const Vec3& dd, const Vec3& ddd) noexcept;
+  Vec3 torque_joint(const Vec3& d_dot, const Vec3& d_ddot) noexcept;
 
   // Joint-space inertia in slider coordinates from the tree's CRBA and the
   // closure null space N (q̇ = N ḋ): M = r Nᵀ M_tree N + (J_m / r) E3.
