@@ -147,18 +147,22 @@ void Lifecycle::begin_stop(const Observation& o, bool holding, bool timed_out) n
   stopping(o);
 }
 
+bool Lifecycle::quick_stop_on_signal_or_fault(const Observation& o) noexcept {
+  if (o.signal) {
+    outcome_.signal = o.signal;
+    note(Event{Cause::Operator, 0, "stopped by the operator"}, o);
+  } else if (o.fault.cause != Cause::None) {
+    note(o.fault, o);
+  } else {
+    return false;
+  }
+  begin_stop(o, false);
+  return true;
+}
+
 void Lifecycle::stopping(const Observation& o) noexcept {
   // While holding the final pose, a fault or a signal turns the stop into a quick stop.
-  if (holding_ && (o.fault.cause != Cause::None || o.signal)) {
-    if (o.signal) {
-      outcome_.signal = o.signal;
-      note(Event{Cause::Operator, 0, "stopped by the operator"}, o);
-    } else {
-      note(o.fault, o);
-    }
-    begin_stop(o, false);
-    return;
-  }
+  if (holding_ && quick_stop_on_signal_or_fault(o)) return;
   bool all = true;
   for (std::size_t i = 0; i < 3; ++i) {
     const DriveView& v = o.drive[i];
@@ -256,14 +260,8 @@ const Decision& Lifecycle::update(const Observation& o) noexcept {
       }
       break;
     case LifecycleState::Enabling:
-      if (o.signal) {
-        outcome_.signal = o.signal;
-        note(Event{Cause::Operator, 0, "stopped by the operator"}, o);
-        begin_stop(o, false);
-      } else if (o.fault.cause != Cause::None) {
-        note(o.fault, o);
-        begin_stop(o, false);
-      } else if (all_enabled) {
+      if (quick_stop_on_signal_or_fault(o)) break;
+      if (all_enabled) {
         go(LifecycleState::Moving, o.cycle, o.now);
         decision_.goal.fill(DriveGoal::Enabled);
         decision_.follow = true;
@@ -280,14 +278,8 @@ const Decision& Lifecycle::update(const Observation& o) noexcept {
       }
       break;
     case LifecycleState::Moving:
-      if (o.signal) {
-        outcome_.signal = o.signal;
-        note(Event{Cause::Operator, 0, "stopped by the operator"}, o);
-        begin_stop(o, false);
-      } else if (o.fault.cause != Cause::None) {
-        note(o.fault, o);
-        begin_stop(o, false);
-      } else if (o.motion_done) {
+      if (quick_stop_on_signal_or_fault(o)) break;
+      if (o.motion_done) {
         note(Event{Cause::Completed, 0, "completed"}, o);
         begin_stop(o, true);
       } else {

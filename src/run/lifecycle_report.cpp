@@ -2,19 +2,11 @@
 
 #include <fmt/format.h>
 
+#include "lindelta/io/json_escape.hpp"
+
 namespace lindelta::run {
 
 namespace {
-
-std::string escape(const std::string& s) {
-  std::string o;
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') o += '\\';
-    if (static_cast<unsigned char>(ch) < 0x20) continue;
-    o += ch;
-  }
-  return o;
-}
 
 const char* final_name(FinalState f) { return f == FinalState::Shutdown ? "ready to switch on" : "switch on disabled"; }
 
@@ -111,12 +103,12 @@ std::string lifecycle_json(const LifecycleReport& r) {
         "\"disable_time_s\": {:.6f}, \"stop_speed_mps\": {:.6g}, \"peak_speed_mps\": {:.6g}}}",
         dr.empty() ? "" : ", ", d.node, d.ever_enabled, d.final_state, d.reachable, d.stopped, d.standstill,
         d.stop_cycle, d.standstill_cycle, d.final_cycle, d.stop_time, d.disable_time, d.stop_speed, d.peak_speed);
-  for (const std::string& n : r.notes) notes += fmt::format("{}\"{}\"", notes.empty() ? "" : ", ", escape(n));
+  for (const std::string& n : r.notes) notes += fmt::format("{}\"{}\"", notes.empty() ? "" : ", ", io::json_escape(n));
   return fmt::format(
       "{{\"final_state\": \"{}\", \"cause\": \"{}\", \"node\": {}, \"phase\": \"{}\", \"signal\": \"{}\", "
       "\"later_signals\": {}, \"seen_cycle\": {}, \"stop_cycle\": {}, \"transitions\": [{}], \"drives\": [{}], "
       "\"notes\": [{}]}}",
-      r.final_state, escape(r.cause), r.node, escape(r.phase), r.signal, r.later_signals, r.seen_cycle, r.stop_cycle,
+      r.final_state, io::json_escape(r.cause), r.node, io::json_escape(r.phase), r.signal, r.later_signals, r.seen_cycle, r.stop_cycle,
       tr, dr, notes);
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "lindelta/io/json_escape.hpp"
 #include "lindelta/io/line_writer.hpp"
 
 namespace lindelta::run {
@@ -35,15 +36,6 @@ std::string json_cmp(const TorqueComparison& c) {
       arr(c.peak_tracking));
 }
 
-std::string escape(const std::string& s) {
-  std::string o;
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') o += '\\';
-    if (static_cast<unsigned char>(ch) < 0x20) continue;
-    o += ch;
-  }
-  return o;
-}
 }  // namespace
 
 std::string format_report(const RunReport& r) {
@@ -90,7 +82,7 @@ std::string report_json(const RunReport& r) {
   std::string parts;
   for (std::size_t k = 0; k < r.parts.size(); ++k)
     parts += fmt::format("{}{{\"name\": \"{}\", \"tracking\": {}}}", k ? ", " : "",
-                         escape(k < r.part_names.size() ? r.part_names[k] : std::string()), json_cmp(r.parts[k]));
+                         io::json_escape(k < r.part_names.size() ? r.part_names[k] : std::string()), json_cmp(r.parts[k]));
   return fmt::format(
       "{{\n  \"trajectory\": \"{}\", \"mode\": \"{}\", \"bus\": \"{}\", \"rate_hz\": {},\n"
       "  \"completed\": {}, \"outcome\": \"{}\", \"realtime\": \"{}\", \"bus_budget\": \"{}\",\n"
@@ -101,8 +93,10 @@ std::string report_json(const RunReport& r) {
       "\"latency_p999_us\": {:.3f}, \"latency_mean_us\": {:.3f}, \"overruns\": {}, \"ring_drops\": {}, \"torque_clamped\": {}, \"bus_tx_full\": {}, "
       "\"bus_tx_errors\": {}, \"bus_rx_errors\": {}, \"bus_error_frames\": {}, \"unexpected_frames\": {}, "
       "\"malformed_frames\": {}}}\n}}\n",
-      escape(r.trajectory), escape(r.mode), escape(r.bus), r.rate, r.completed ? "true" : "false", escape(r.outcome),
-      escape(r.realtime), escape(r.bus_budget), r.payload_kg, escape(r.payload_source), escape(r.record), r.rows_written,
+      io::json_escape(r.trajectory), io::json_escape(r.mode), io::json_escape(r.bus), r.rate,
+      r.completed ? "true" : "false", io::json_escape(r.outcome), io::json_escape(r.realtime),
+      io::json_escape(r.bus_budget), r.payload_kg, io::json_escape(r.payload_source), io::json_escape(r.record),
+      r.rows_written,
       r.rows_seen, lifecycle_json(r.lifecycle), json_cmp(r.path), json_cmp(r.motion), parts, c.cycles, c.latency_p50_us,
       c.latency_p99_us, c.latency_max_us, c.latency_p999_us, c.latency_mean_us, c.overruns, c.ring_drops, c.torque_clamped, c.bus_tx_full,
       c.bus_tx_errors, c.bus_rx_errors, c.bus_error_frames, c.unexpected_frames, c.malformed_frames);

@@ -41,6 +41,8 @@ struct Bad {
   const char* what;
 };
 
+void PrintTo(const Bad& b, std::ostream* os) { *os << b.where << ": " << b.what; }
+
 class BadMoves : public ::testing::TestWithParam<Bad> {};
 
 TEST_P(BadMoves, OneLineNamingFileLineAndKey) {

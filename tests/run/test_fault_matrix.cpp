@@ -41,6 +41,8 @@ std::string name(const Case& c) {
   return n;
 }
 
+void PrintTo(const Case& c, std::ostream* os) { *os << name(c); }
+
 Cause expected_cause(const Case& c) {
   switch (c.what) {
     case FaultClass::Emcy: return Cause::Emcy;

@@ -40,6 +40,8 @@ struct Case {
   DriveMode mode;
 };
 
+void PrintTo(const Case& c, std::ostream* os) { *os << to_string(c.profile) << (c.mode == DriveMode::Csp ? " CSP" : " CST"); }
+
 class PickPlaceRun : public ::testing::TestWithParam<Case> {};
 
 // Bounds: measured on these runs (CSP peak 0.10–0.15 mm; CST 1.1–1.7 mm where

@@ -33,6 +33,8 @@ struct Mismatch {
   double mass_mismatch, friction_coulomb;
 };
 
+void PrintTo(const Mismatch& m, std::ostream* os) { *os << m.what; }
+
 class CstSupervision : public ::testing::TestWithParam<Mismatch> {};
 
 TEST_P(CstSupervision, AFarOffPlantStopsTheRunAtTheWindow) {

@@ -8,6 +8,10 @@
 
 using namespace lindelta;
 
+namespace lindelta {
+void PrintTo(Profile p, std::ostream* os) { *os << to_string(p); }  // test names, not bytes
+}  // namespace lindelta
+
 namespace {
 
 const Vec3 kPick(-0.1525, 0, -0.98), kPlace(0.1525, 0, -0.98);
