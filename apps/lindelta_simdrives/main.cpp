@@ -3,14 +3,17 @@
 // rated and max torque, motor inertia and friction), so that lindelta_ctrl can
 // be pointed at the interface as if real drives were there.
 //
-//   lindelta_simdrives [--config FILE] [--interface IF] [--log FILE] [--robot]
+//   lindelta_simdrives [--config FILE] [--interface IF] [--log FILE] [--robot] [--faults FILE.yaml]
 //
 // --robot couples the three drives to the simulated robot (the model's forward
 // dynamics, with the YAML's sim: section), standing at rest at
 // (0, 0, -0.85) m, so that `lindelta_ctrl run --bus IF` is the same run as
 // `--bus sim`, over a real kernel bus.
 // Runs until SIGINT / SIGTERM. --log writes every frame the drives send and
-// receive in candump log format.
+// receive in candump log format. --faults scripts what goes wrong, by time or
+// SYNC count and node (docs/simulated-drives.md); each fault is printed as it
+// is applied. The drives behave as the YAML's sim.drive profile says.
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -24,6 +27,7 @@
 
 #include "lindelta/can/bus_log.hpp"
 #include "lindelta/can/socketcan_bus.hpp"
+#include "lindelta/config/fault_script_file.hpp"
 #include "lindelta/config/load.hpp"
 #include "lindelta/model/kinematics.hpp"
 #include "lindelta/sim/drive.hpp"
@@ -37,11 +41,12 @@ void on_signal(int) { stop = true; }
 
 int usage(std::FILE* out, int status) {
   std::fprintf(out,
-               "usage: lindelta_simdrives [--config FILE] [--interface IF] [--log FILE] [--robot]\n"
+               "usage: lindelta_simdrives [--config FILE] [--interface IF] [--log FILE] [--robot] [--faults FILE]\n"
                "  --config FILE     controller YAML (default %s): node ids, encoders, torques, motors\n"
                "  --interface IF    SocketCAN interface (default: bus.interface from the YAML)\n"
                "  --log FILE        write every frame in candump log format\n"
-               "  --robot           the drives move the simulated robot instead of bare motors\n",
+               "  --robot           the drives move the simulated robot instead of bare motors\n"
+               "  --faults FILE     a fault script (YAML): what goes wrong, when, on which node\n",
                lindelta::default_config_path);
   return status;
 }
@@ -49,7 +54,7 @@ int usage(std::FILE* out, int status) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string config = lindelta::default_config_path, iface, log_path;
+  std::string config = lindelta::default_config_path, iface, log_path, faults_path;
   bool robot = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -64,6 +69,7 @@ int main(int argc, char** argv) {
     else if (a == "--interface") value(iface);
     else if (a == "--log") value(log_path);
     else if (a == "--robot") robot = true;
+    else if (a == "--faults") value(faults_path);
     else if (a == "--help" || a == "-h") return usage(stdout, 0);
     else {
       std::fprintf(stderr, "lindelta_simdrives: unknown argument '%s'\n", a.c_str());
@@ -72,6 +78,12 @@ int main(int argc, char** argv) {
   }
   try {
     const lindelta::Setup setup = lindelta::load_setup(config);
+    std::vector<lindelta::sim::ScriptedFault> script;
+    if (!faults_path.empty()) {
+      std::array<int, 3> nodes{};
+      for (std::size_t i = 0; i < nodes.size(); ++i) nodes[i] = setup.config.axis[i].node_id;
+      script = lindelta::load_fault_script(faults_path, nodes);
+    }
     if (iface.empty()) iface = setup.config.bus.interface;
     lindelta::can::SocketCanBus socket(iface);
     std::unique_ptr<lindelta::can::LoggedBus> logged;
@@ -112,6 +124,16 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
     }
     lindelta::sim::DriveRunner runner(bus, ptrs, plant.get());
+    std::unique_ptr<lindelta::sim::FaultSchedule> faults;
+    if (!faults_path.empty()) {
+      faults = std::make_unique<lindelta::sim::FaultSchedule>(std::move(script), ptrs, faults_path);
+      runner.set_faults(faults.get(), [](const std::string& s) {
+        std::printf("lindelta_simdrives: fault %s\n", s.c_str());
+        std::fflush(stdout);
+      });
+      std::printf("lindelta_simdrives: fault script %s\n", faults_path.c_str());  // then each as it happens
+      std::fflush(stdout);
+    }
     runner.power_on();
     std::thread t([&] { runner.run(stop); });
     while (!stop) {

@@ -118,10 +118,14 @@ std::uint16_t SimDrive::Impl::statusword() const noexcept {
   std::uint16_t s = power.statusword(inj.power_stage, warning);
   if (power.state() == Cia402State::OperationEnabled && (mode() == mode_csp || mode() == mode_cst)) {
     s |= sw::following;
-    if (mode() == mode_csp && std::fabs(motion.demand_counts() - motion.counts()) > o.fe_window->u32())
-      s |= sw::following_error;
+    if (mode() == mode_csp && following_error() > o.fe_window->u32()) s |= sw::following_error;
   }
   return static_cast<std::uint16_t>((s | inj.force_set) & ~inj.force_clear);
+}
+
+double SimDrive::Impl::following_error() const noexcept {
+  const double e = std::fabs(motion.demand_counts() - motion.counts());  // the interpolated demand
+  return inj.position_error ? e + 2.0 * o.fe_window->u32() + 1.0 : e;
 }
 
 double SimDrive::Impl::torque(double dt) noexcept {

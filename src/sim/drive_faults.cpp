@@ -23,6 +23,7 @@ void SimDrive::reboot(can::Nanos now) noexcept {
   p_->now = now;
   p_->reset(false, now);
 }
+void SimDrive::set_position_error(bool on) noexcept { p_->inj.position_error = on; }
 void SimDrive::set_heartbeat(bool on) noexcept { p_->inj.heartbeat = on; }
 void SimDrive::set_boots(bool boots) noexcept { p_->inj.boots = boots; }
 void SimDrive::set_silent(bool s) noexcept { p_->inj.silent = s; }

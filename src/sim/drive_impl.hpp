@@ -32,6 +32,7 @@ struct InjectedFaults {
   bool mapping_read_only = false;
   bool short_tpdo = false;    // TPDOs one byte short
   bool power_stage = true;    // the power stage has its supply (false: fault 0x3220 until restored)
+  bool position_error = false;  // the following error seen is beyond 0x6065 whatever the motion
   std::uint32_t refused_modes = 0;  // 0x6502 bits of modes whose 0x6060 write is refused
   can::Nanos sdo_delay{0};
   std::uint16_t abort_index = 0;
@@ -126,6 +127,7 @@ struct SimDrive::Impl final : detail::ObjectAccess, detail::PdoSink {
   double deceleration(std::int32_t ramp) const noexcept;  // [rad/s²] of ramp code 1-4 (0 = torque limit)
   std::uint16_t statusword() const noexcept;
   double torque(double dt) noexcept;
+  double following_error() const noexcept;  // [counts] |target − actual| as the drive sees it
 
   // drive_supervision.cpp
   void supervise(can::Nanos t) noexcept;  // from tick(): heartbeat, SYNC loss, following error

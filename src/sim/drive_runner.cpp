@@ -10,8 +10,13 @@ DriveRunner::DriveRunner(can::Bus& bus, std::vector<SimDrive*> drives, RobotPlan
   if (plant_ && drives_.size() != 3) throw std::invalid_argument("DriveRunner: a robot plant needs exactly three drives");
 }
 
+void DriveRunner::set_faults(FaultSchedule* faults, std::function<void(const std::string&)> report) {
+  faults_ = faults;
+  report_ = std::move(report);
+}
+
 void DriveRunner::power_on() noexcept {
-  last_ = bus_.now();
+  last_ = t0_ = bus_.now();
   for (SimDrive* d : drives_) d->power_on(last_);
 }
 
@@ -24,6 +29,12 @@ void DriveRunner::step(can::Nanos wait) noexcept {
       for (SimDrive* d : drives_) d->handle(f, t);
   }
   const can::Nanos now = bus_.now();
+  if (faults_) {
+    try {
+      faults_->tick((now - t0_).count() * 1e-9, now, report_);
+    } catch (...) {  // a report that cannot be printed must not stop the drives
+    }
+  }
   // A stalled host (or a qemu guest) must not hand the motor model one huge step.
   const double dt = std::clamp((now - last_).count() * 1e-9, 0.0, 0.02);
   last_ = now;

@@ -62,7 +62,7 @@ void SimDrive::Impl::supervise(Nanos t) noexcept {
   // Following error: beyond 0x6065 for longer than 0x6066, in CSP while driving the motor.
   const bool driving_csp = stage == Stage::On && power.state() == Cia402State::OperationEnabled && !halted &&
                            mode() == mode_csp;
-  const bool over = driving_csp && std::fabs(motion.demand_counts() - motion.counts()) > o.fe_window->u32();
+  const bool over = driving_csp && following_error() > o.fe_window->u32();
   if (!over) {
     fe_over = false;
   } else if (!fe_over) {

@@ -85,3 +85,61 @@ TEST(Vcan, SimdrivesProgramAgainstTheMaster) {
   EXPECT_GE(boot, 3);
   std::remove(log.c_str());
 }
+
+// lindelta_simdrives --faults on vcan0: node 2 faults with EMCY 0x2310 at its
+// 100th SYNC, node 3's TPDOs come one byte short from its 150th; the master
+// sees both, named by node.
+TEST(Vcan, SimdrivesFaultScriptReachesTheMaster) {
+  const std::string yaml = std::string(LINDELTA_SOURCE_DIR) + "/config/lindelta.yaml";
+  const std::string script = std::string(LINDELTA_BINARY_DIR) + "/simdrives_faults.yaml";
+  {
+    std::ofstream out(script);
+    out << "faults:\n"
+           "  - {cycle: 100, node: 2, fault: emcy, code: 0x2310}\n"
+           "  - {cycle: 150, node: 3, fault: short_tpdo}\n";
+  }
+  can::SocketCanBus bus("vcan0");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl(LINDELTA_SIMDRIVES, LINDELTA_SIMDRIVES, "--config", yaml.c_str(), "--interface", "vcan0", "--faults",
+          script.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(300ms);
+  const lindelta::Setup setup = load_setup(yaml);
+  auto cfg = master_config(setup.config);
+  cfg.mode = DriveMode::Csp;
+  cfg.bus.sdo_timeout = 2.0;
+  cfg.bus.heartbeat_timeout = 2.0;
+  cfg.bus.pdo_timeout_cycles = 1000;
+  canopen::Master m(bus, cfg);
+  std::string error;
+  bool emcy = false, malformed = false, healthy1 = true;
+  try {
+    m.configure();
+    m.start();
+    for (std::size_t i = 0; i < 3; ++i) m.drive(i).request_enable();
+    for (int k = 0; k < 400 && !(emcy && malformed); ++k) {
+      m.read(bus.now());
+      for (std::size_t i = 0; i < 3; ++i)
+        if (m.drive(i).enabled()) m.drive(i).set_position(m.drive(i).feedback().position);
+      m.write(bus.now());
+      emcy = emcy || (m.drive(1).health().emcy && m.drive(1).last_emcy().code == 0x2310);
+      malformed = malformed || m.drive(2).health().malformed;
+      std::this_thread::sleep_for(1ms);
+    }
+    healthy1 = m.drive(0).healthy();
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  std::remove(script.c_str());
+  ASSERT_TRUE(error.empty()) << error;
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status;
+  EXPECT_TRUE(emcy) << m.drive(1).reason();
+  EXPECT_TRUE(malformed) << m.drive(2).reason();
+  EXPECT_TRUE(healthy1) << m.drive(0).reason();
+}

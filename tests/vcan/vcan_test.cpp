@@ -24,7 +24,11 @@ class VcanEnv : public test::Env {
  public:
   VcanEnv()
       : master_(iface()), sniffer_(iface()), drive_bus_(iface()),
-        d1_(drive_bus_, test::rig_drive(1)), d2_(drive_bus_, test::rig_drive(2)), d3_(drive_bus_, test::rig_drive(3)),
+        // lenient: the guest's SYNC period is its scheduler's (under TCG often
+        // off 0x60C2 by more than 10 % five times in a row: strict's fault 0x6320).
+        d1_(drive_bus_, test::rig_drive(1, sim::DriveProfile::lenient())),
+        d2_(drive_bus_, test::rig_drive(2, sim::DriveProfile::lenient())),
+        d3_(drive_bus_, test::rig_drive(3, sim::DriveProfile::lenient())),
         runner_(drive_bus_, {&d1_, &d2_, &d3_}) {
     runner_.power_on();
     thread_ = std::thread([this] { runner_.run(stop_); });

@@ -109,6 +109,7 @@ class SimDrive {
   void raise_warning(std::uint16_t emcy_code) noexcept;  // an EMCY (and 0x1001 / 0x1003) without a fault
   void set_power_stage(bool on) noexcept;  // off: fault 0x3220, bit 4 clear, until it is back on and reset
   void reboot(can::Nanos now) noexcept;    // a reset mid-run, as a watchdog would: boot-up after boot_time
+  void set_position_error(bool on) noexcept;  // the position seen off the target beyond 0x6065 (a slipping coupling)
   void set_heartbeat(bool on) noexcept;   // stop / resume the heartbeat producer
   void set_boots(bool boots) noexcept;    // false: never sends boot-up after a reset
   void set_silent(bool silent) noexcept;  // ignores every frame, sends nothing

@@ -5,10 +5,13 @@
 // lindelta_simdrives program and the vcan integration tests.
 #pragma once
 #include <atomic>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "lindelta/can/bus.hpp"
 #include "lindelta/sim/drive.hpp"
+#include "lindelta/sim/fault_script.hpp"
 #include "lindelta/sim/plant.hpp"
 
 namespace lindelta::sim {
@@ -22,12 +25,17 @@ class DriveRunner {
   void step(can::Nanos wait) noexcept;
   // step() until `stop` becomes true.
   void run(const std::atomic<bool>& stop) noexcept;
+  // A fault script, applied by bus time since power_on(); `report` hears of
+  // each fault as it is applied and undone (from the thread that steps).
+  void set_faults(FaultSchedule* faults, std::function<void(const std::string&)> report = {});
 
  private:
   can::Bus& bus_;
   std::vector<SimDrive*> drives_;
   RobotPlant* plant_ = nullptr;
-  can::Nanos last_{0};
+  can::Nanos last_{0}, t0_{0};
+  FaultSchedule* faults_ = nullptr;
+  std::function<void(const std::string&)> report_;
 };
 
 }  // namespace lindelta::sim
