@@ -32,7 +32,17 @@ import json, sys
 r = json.load(open(sys.argv[1]))
 p = r["path"]
 print("path samples:", p["samples"], "correlation measured/model:", p["correlation"], "rms diff:", p["rms_diff_Nm"])
-sys.exit(0 if p["samples"] >= 1999 else 1)
+ok = p["samples"] >= 1999
+# The stop over a real bus ends as on the simulated one: every drive at
+# standstill, then with the power off (the configured final state).
+lc = r["lifecycle"]
+if lc["final_state"] != "released":
+    print("lifecycle ended", lc["final_state"], "not released"); ok = False
+for d in lc["drives"]:
+    print("node", d["node"], d["final_state"], "standstill" if d["standstill"] else "NOT at standstill")
+    if not d["standstill"] or d["final_state"] not in ("switch on disabled", "ready to switch on"):
+        ok = False
+sys.exit(0 if ok else 1)
 PY
 # The candump log of the simulated drives holds the exchange.
 test "$(grep -c ' 080#' "$out/bus.log")" -gt 1000
