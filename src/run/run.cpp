@@ -38,6 +38,14 @@ const char* mode_name(DriveMode m) { return m == DriveMode::Csp ? "csp" : "cst";
 
 bool is_fault(Cause c) { return c != Cause::None && c != Cause::Completed && c != Cause::Operator; }
 
+// 512 B, 1.5 kB, 551 kB, 2.0 GB: three figures at most, never "0 kB" for a slow log.
+std::string bytes_text(double b) {
+  const char* unit[] = {"B", "kB", "MB", "GB", "TB"};
+  int u = 0;
+  for (; u < 4 && b >= 999.5; ++u) b /= 1000;
+  return b >= 99.5 || u == 0 ? fmt::format("{:.0f} {}", b, unit[u]) : fmt::format("{:.{}f} {}", b, b >= 9.95 ? 1 : 2, unit[u]);
+}
+
 // One run, phase by phase; each phase returns false once the run is over.
 class Runner {
  public:
@@ -250,9 +258,9 @@ bool Runner::plan(const Vec3& P0) {
   const double rows_per_s = rc.kind == RecordChoice::Kind::Every ? cfg_.cycle_rate / rc.every : cfg_.cycle_rate;
   const double bytes_per_s = rows_per_s * static_cast<double>(RecordLogger::typical_row_bytes());
   const double seconds = motion_->t_end() + cfg_.lifecycle.start_hold + opt_.dwell;
-  say(fmt::format("record: {} (--record {}) grows about {:.0f} kB/s{}, about {:.1f} MB for this {:.1f} s motion",
-                  logger_->path(), rc.describe(), bytes_per_s / 1e3,
-                  rc.kind == RecordChoice::Kind::Path ? " while on the path" : "", bytes_per_s * seconds / 1e6, seconds));
+  say(fmt::format("record: {} (--record {}) grows about {}/s{}, about {} for this {:.1f} s motion", logger_->path(),
+                  rc.describe(), bytes_text(bytes_per_s), rc.kind == RecordChoice::Kind::Path ? " while on the path" : "",
+                  bytes_text(bytes_per_s * seconds), seconds));
   return lc_->ready(bus_->now());
 }
 

@@ -13,6 +13,12 @@ if(NOT LINDELTA_SANITIZE)
     LIBS lindelta::run lindelta_count_allocations
     LABELS nosan)
   target_compile_definitions(test_stream_alloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+  # 10⁶ unpaced cycles of a whole run: flat resident set, no allocation in the cycle (~20 s).
+  lindelta_add_test(test_soak
+    SOURCES test_soak.cpp
+    LIBS lindelta::run lindelta_count_allocations
+    LABELS soak nosan
+    TIMEOUT 180)
 endif()
 # Every fault class × every phase × both modes on the in-process bus.
 lindelta_add_test(test_fault_matrix
