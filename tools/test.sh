@@ -4,7 +4,7 @@
 # the fuzz targets. Exit status is non-zero if any stage fails.
 #
 # Nothing here can pass by not running: Pinocchio (the oracle) and TOPP-RA
-# failing to install fail the suite, so does a vcan guest that cannot boot
+# (and python-canopen) failing to install fail the suite, so does a vcan guest that cannot boot
 # (LINDELTA_VCAN_REQUIRE=1), a skipped test in any stage, and any compiler
 # warning (-DLINDELTA_WERROR=ON).
 set -euo pipefail
@@ -43,6 +43,10 @@ pin_prefix=$(tools/pinocchio/setup.sh build) || { echo "tools/test.sh: Pinocchio
 ruckig_prefix=$(tools/ruckig/setup.sh build)
 toppra_prefix=$(tools/toppra/setup.sh build) || { echo "tools/test.sh: TOPP-RA could not be installed: its comparison test is required"; exit 1; }
 motion_libs=(-DLINDELTA_RUCKIG_PREFIX="$ruckig_prefix" -DLINDELTA_TOPPRA_PREFIX="$toppra_prefix")
+# python-canopen (pip, build/canopen-venv): the independent CANopen stack the
+# interop tests (vcan stage) check the master and the simulated drive against: required.
+canopen_python=$(tools/canopen/setup.sh build) || { echo "tools/test.sh: python-canopen could not be installed: the interop tests are required"; exit 1; }
+motion_libs+=(-DLINDELTA_CANOPEN_PYTHON="$canopen_python")
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DLINDELTA_PINOCCHIO_PREFIX="$pin_prefix" "${motion_libs[@]}" "${strict[@]}" >/dev/null
 cmake --build build -j"$jobs"
 
