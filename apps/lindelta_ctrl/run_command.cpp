@@ -155,6 +155,10 @@ void add_run_command(CLI::App& app, Globals& g, Action& action) {
   add_job_options(sub, a->job);
   sub->add_option("--mode", a->mode, "csp | cst (default: the config's)")->check(CLI::IsMember({"csp", "cst"}));
   sub->add_option("--bus", o.bus, "sim, or a SocketCAN interface (vcan0, can0)")->capture_default_str();
+  sub->add_option("--bus-log", o.bus_log,
+                  "write every frame sent and received to FILE in candump log format (can-utils: log2long, "
+                  "canplayer); --bus sim in its virtual time")
+      ->type_name("FILE");
   sub->add_option("--out", o.out_dir, "output folder (run.csv, report.txt, report.json, torque.png): new or empty, or --force")->capture_default_str();
   add_number(sub, "--duration", o.duration, "path duration [s] (default: the trajectory's)", kPathDuration);
   add_number(sub, "--dwell", o.dwell, "hold the final pose this long before stopping [s]", kHoldTime)

@@ -89,8 +89,8 @@ bool parse_candump(const char* line, Frame& f) noexcept {
   return true;
 }
 
-LoggedBus::LoggedBus(Bus& inner, std::size_t capacity, bool wall_clock)
-    : inner_(inner), wall_clock_(wall_clock) {
+LoggedBus::LoggedBus(Bus& inner, std::size_t capacity, bool wall_clock, const char* iface)
+    : inner_(inner), wall_clock_(wall_clock), iface_(iface ? iface : inner.name()) {
   std::size_t cap = 1;
   while (cap < capacity) cap <<= 1;
   ring_.resize(cap);
@@ -141,7 +141,7 @@ std::size_t LoggedBus::flush(std::FILE* out) noexcept {
   char line[128];
   for (; t != h; ++t, ++n) {
     const Entry& e = ring_[t & mask_];
-    const std::size_t len = format_candump(e.f, e.t, inner_.name(), line, sizeof line);
+    const std::size_t len = format_candump(e.f, e.t, iface_.c_str(), line, sizeof line);
     if (len && out) std::fwrite(line, 1, len, out);
   }
   tail_.store(t, std::memory_order_release);

@@ -43,6 +43,7 @@ std::string format_report(const RunReport& r) {
                               r.mode, r.bus, r.rate, r.outcome);
   if (!r.realtime.empty()) s += fmt::format("real-time: {}\n", r.realtime);
   if (!r.bus_budget.empty()) s += fmt::format("bus budget: {}\n", r.bus_budget);
+  if (!r.bus_log.empty()) s += fmt::format("bus log: {} (candump log format)\n", r.bus_log);
   s += fmt::format("payload: {} kg ({})\n", r.payload_kg, r.payload_source);
   s += format_lifecycle(r.lifecycle);
   s += table("measured vs model torque, path", r.path);
@@ -85,7 +86,7 @@ std::string report_json(const RunReport& r) {
                          io::json_escape(k < r.part_names.size() ? r.part_names[k] : std::string()), json_cmp(r.parts[k]));
   return fmt::format(
       "{{\n  \"trajectory\": \"{}\", \"mode\": \"{}\", \"bus\": \"{}\", \"rate_hz\": {},\n"
-      "  \"completed\": {}, \"outcome\": \"{}\", \"realtime\": \"{}\", \"bus_budget\": \"{}\",\n"
+      "  \"completed\": {}, \"outcome\": \"{}\", \"realtime\": \"{}\", \"bus_budget\": \"{}\", \"bus_log\": \"{}\",\n"
       "  \"payload_kg\": {}, \"payload_source\": \"{}\", \"record\": \"{}\", \"rows_written\": {}, \"rows_seen\": {},\n"
       "  \"lifecycle\": {},\n"
       "  \"path\": {},\n  \"motion\": {},\n  \"parts\": [{}],\n"
@@ -95,7 +96,7 @@ std::string report_json(const RunReport& r) {
       "\"malformed_frames\": {}}}\n}}\n",
       io::json_escape(r.trajectory), io::json_escape(r.mode), io::json_escape(r.bus), r.rate,
       r.completed ? "true" : "false", io::json_escape(r.outcome), io::json_escape(r.realtime),
-      io::json_escape(r.bus_budget), r.payload_kg, io::json_escape(r.payload_source), io::json_escape(r.record),
+      io::json_escape(r.bus_budget), io::json_escape(r.bus_log), r.payload_kg, io::json_escape(r.payload_source), io::json_escape(r.record),
       r.rows_written,
       r.rows_seen, lifecycle_json(r.lifecycle), json_cmp(r.path), json_cmp(r.motion), parts, c.cycles, c.latency_p50_us,
       c.latency_p99_us, c.latency_max_us, c.latency_p999_us, c.latency_mean_us, c.overruns, c.ring_drops, c.torque_clamped, c.bus_tx_full,

@@ -78,6 +78,7 @@ class Runner {
   std::string stage_ = "bring-up", detail_;
   std::unique_ptr<SimRig> rig_;
   std::unique_ptr<can::SocketCanBus> socket_;
+  std::unique_ptr<BusLogFile> bus_log_;  // outlives the master, which talks through it
   can::Bus* bus_ = nullptr;
   std::unique_ptr<canopen::Master> master_;
   std::unique_ptr<Lifecycle> lc_;
@@ -139,6 +140,11 @@ Runner::Runner(const Setup& setup, const RunOptions& opt) : opt_(opt), robot_(se
     socket_ = std::make_unique<can::SocketCanBus>(opt.bus);
   }
   bus_ = rig_ ? &rig_->master_bus() : socket_.get();
+  if (!opt.bus_log.empty()) {  // the simulated bus's lines in its virtual time, SocketCAN's in wall-clock time
+    bus_log_ = std::make_unique<BusLogFile>(*bus_, opt.bus_log, rig_ ? "sim" : opt.bus.c_str(), !rig_);
+    bus_ = &bus_log_->bus();
+    rep.bus_log = opt.bus_log;
+  }
   master_ = std::make_unique<canopen::Master>(*bus_, master_config(cfg_));
   // Every blocking wait of the bring-up ends within 10 ms of bus time of a signal.
   if (opt.stop) master_->set_cancel(&opt.stop->flag);
@@ -192,7 +198,7 @@ bool Runner::bring_up() {
     res_.report.realtime = "not requested";
   }
   ctl_ = std::make_unique<CycleController>(robot_, cfg_, *master_, logger_.get(), *lc_);
-  loop_ = std::make_unique<detail::Loop>(opt_, *ctl_, *bus_, rig_.get(), period_);
+  loop_ = std::make_unique<detail::Loop>(opt_, *ctl_, *bus_, rig_.get(), period_, bus_log_.get());
   return true;
 }
 
@@ -381,6 +387,18 @@ RunResult Runner::finish() {
   const canopen::ReleaseResult rel = master_->release();
   for (const auto& e : rel.restore_failed) say(fmt::format("warning: leaving the bus: {}", e.what()));
   for (int node : rel.nmt_failed) say(fmt::format("warning: leaving the bus: node {}: NMT not sent", node));
+  if (bus_log_) {  // after release(): its frames are on record too
+    bus_log_->finish();
+    say(fmt::format("bus log: {}: {} frames", bus_log_->path(), bus_log_->frames_written()));
+    if (bus_log_->dropped())
+      say(fmt::format("warning: bus log: {} frames not logged (its ring was full)", bus_log_->dropped()));
+    if (bus_log_->failed()) {
+      say("error: bus log not written: " + bus_log_->error());
+      if (res_.completed) res_.error = "bus log not written: " + bus_log_->error();
+      res_.completed = false;
+      res_.status = ExitStatus::WriteError;
+    }
+  }
   say(fmt::format("lifecycle: {} ({})", to_string(lc_->state()), res_.completed ? "completed" : res_.error));
   return std::move(res_);
 }

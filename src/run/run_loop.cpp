@@ -1,11 +1,14 @@
 #include "run_loop.hpp"
 
+#include <chrono>
 #include <cstdio>
+#include <thread>
 
 namespace lindelta::run::detail {
 
-Loop::Loop(const RunOptions& opt, CycleController& ctl, can::Bus& bus, SimRig* rig, double period)
-    : opt_(opt), ctl_(ctl), bus_(bus), rig_(rig), period_(period),
+Loop::Loop(const RunOptions& opt, CycleController& ctl, can::Bus& bus, SimRig* rig, double period,
+           const BusLogFile* bus_log)
+    : opt_(opt), ctl_(ctl), bus_(bus), rig_(rig), bus_log_(bus_log), period_(period),
       clock_(static_cast<std::int64_t>(period * 1e9 + 0.5)) {
   clock_.start(rt::monotonic_ns() + clock_.period());
 }
@@ -31,6 +34,10 @@ const CycleState& Loop::cycle(double t, bool motion_done) {
     }
   }
   if (opt_.on_cycle) opt_.on_cycle(CycleView{ctl_.cycles(), t, rig_, st.lifecycle, ctl_.part()});
+  // Virtual time, cycles back to back: faster than any writer, so wait for it
+  // (a paced cycle never does: there a full ring drops and counts).
+  if (bus_log_ && !opt_.pace)
+    while (bus_log_->backlog() > bus_log_->capacity() / 2) std::this_thread::sleep_for(std::chrono::microseconds(200));
   return st;
 }
 

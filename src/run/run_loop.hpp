@@ -7,6 +7,7 @@
 
 #include "lindelta/rt/latency_histogram.hpp"
 #include "lindelta/rt/periodic.hpp"
+#include "lindelta/run/bus_log_file.hpp"
 #include "lindelta/run/cycle.hpp"
 #include "lindelta/run/run.hpp"
 
@@ -14,7 +15,9 @@ namespace lindelta::run::detail {
 
 class Loop {
  public:
-  Loop(const RunOptions& opt, CycleController& ctl, can::Bus& bus, SimRig* rig, double period);
+  // With `bus_log`, an unpaced run waits for its writer rather than lose frames.
+  Loop(const RunOptions& opt, CycleController& ctl, can::Bus& bus, SimRig* rig, double period,
+       const BusLogFile* bus_log = nullptr);
   // One cycle at motion time t.
   const CycleState& cycle(double t, bool motion_done);
   rt::LatencyHistogram latency;
@@ -25,6 +28,7 @@ class Loop {
   CycleController& ctl_;
   can::Bus& bus_;
   SimRig* rig_;
+  const BusLogFile* bus_log_;
   double period_;
   rt::PeriodicClock clock_;
   Event plant_fault_;

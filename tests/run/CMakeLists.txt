@@ -32,3 +32,11 @@ if(TARGET lindelta_ctrl)
   target_compile_definitions(test_run_signals PRIVATE LINDELTA_CTRL="$<TARGET_FILE:lindelta_ctrl>")
   add_dependencies(test_run_signals lindelta_ctrl)
 endif()
+# `run --bus-log` of a real lindelta_ctrl process, read back (and by can-utils' log2long).
+if(TARGET lindelta_ctrl)
+  lindelta_add_test(test_run_bus_log
+    SOURCES test_bus_log.cpp
+    LIBS lindelta::run)
+  target_compile_definitions(test_run_bus_log PRIVATE LINDELTA_CTRL="$<TARGET_FILE:lindelta_ctrl>")
+  add_dependencies(test_run_bus_log lindelta_ctrl)
+endif()

@@ -9,6 +9,7 @@
 
 #include "lindelta/config/load.hpp"
 #include "lindelta/control/motion_check.hpp"
+#include "lindelta/run/bus_log_file.hpp"
 #include "lindelta/run/cycle.hpp"
 #include "lindelta/run/sim_rig.hpp"
 
@@ -18,6 +19,7 @@ struct SimCycleFixture {
   lindelta::Setup setup;
   SpiralPath path;
   std::unique_ptr<run::SimRig> rig;
+  std::unique_ptr<run::BusLogFile> bus_log;  // with a bus_log path: the master talks through it
   std::unique_ptr<canopen::Master> master;
   std::unique_ptr<run::RecordLogger> logger;
   std::unique_ptr<run::Lifecycle> lifecycle;
@@ -27,7 +29,7 @@ struct SimCycleFixture {
 
   // Configured, enabled and commanded to follow `trajectory` from (0, 0, start_z).
   SimCycleFixture(DriveMode mode, const std::string& trajectory, const std::string& csv, bool keep_rows,
-                  double start_z = -0.85)
+                  double start_z = -0.85, const std::string& bus_log_path = "")
       : setup(load_setup(std::string(LINDELTA_SOURCE_DIR) + "/config/lindelta.yaml")),
         path(*paper_trajectory(trajectory)) {
     setup.config.mode = mode;
@@ -35,7 +37,8 @@ struct SimCycleFixture {
     T = 1.0 / setup.config.cycle_rate;
     const Vec3 start(0, 0, start_z);
     rig = std::make_unique<run::SimRig>(setup.robot, setup.config, start);
-    master = std::make_unique<canopen::Master>(rig->master_bus(), master_config(setup.config));
+    if (!bus_log_path.empty()) bus_log = std::make_unique<run::BusLogFile>(rig->master_bus(), bus_log_path, "sim", false);
+    master = std::make_unique<canopen::Master>(bus_log ? bus_log->bus() : rig->master_bus(), master_config(setup.config));
     master->configure();
     master->start();
     logger = std::make_unique<run::RecordLogger>(csv, 1 << 16, keep_rows);

@@ -21,7 +21,7 @@ trap 'kill $sim 2>/dev/null || true' EXIT
 sleep 0.5
 rc=0
 "$ctrl" run --config "$out/lindelta.yaml" --bus vcan0 --trajectory spiral --mode "$mode" \
-  --no-plot --no-realtime --out "$out/run" || rc=$?
+  --no-plot --no-realtime --out "$out/run" --bus-log "$out/ctrl-bus.log" || rc=$?
 kill -TERM $sim; wait $sim || true
 cat "$out/run/report.txt" || true
 [ "$rc" -eq 0 ] || { echo "run_over_vcan: lindelta_ctrl exited $rc"; cat "$out/simdrives.txt"; exit 1; }
@@ -46,3 +46,21 @@ sys.exit(0 if ok else 1)
 PY
 # The candump log of the simulated drives holds the exchange.
 test "$(grep -c ' 080#' "$out/bus.log")" -gt 1000
+# The controller's own --bus-log over SocketCAN: one SYNC per cycle of its
+# report, every drive's TPDOs received, wall-clock time, and can-utils reads it.
+python3 - "$out/run/report.json" "$out/ctrl-bus.log" <<'PY'
+import json, sys
+cycles = json.load(open(sys.argv[1]))["cycles"]["count"]
+ids, first = {}, None
+for n, line in enumerate(open(sys.argv[2]), 1):
+    t, iface, frame = line.split()
+    assert t[0] == "(" and t[-1] == ")" and iface == "vcan0", f"line {n}: {line!r}"
+    first = first or float(t[1:-1])
+    cob = frame.split("#")[0]
+    ids[cob] = ids.get(cob, 0) + 1
+print("bus log:", sum(ids.values()), "frames,", ids.get("080", 0), "SYNC for", cycles, "cycles, TPDOs",
+      [ids.get(f"18{i}", 0) for i in (1, 2, 3)], "RPDOs", [ids.get(f"20{i}", 0) for i in (1, 2, 3)])
+ok = ids.get("080", 0) == cycles and all(ids.get(f"18{i}", 0) > 1000 and ids.get(f"20{i}", 0) > 1000 for i in (1, 2, 3))
+sys.exit(0 if ok and first > 1e9 else 1)
+PY
+test "$(log2long <"$out/ctrl-bus.log" | wc -l)" -eq "$(wc -l <"$out/ctrl-bus.log")"

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "lindelta/can/bus.hpp"
@@ -29,7 +30,8 @@ class LoggedBus final : public Bus {
   // `wall_clock`, lines carry CLOCK_REALTIME (like candump; received frames keep
   // their kernel timestamp); otherwise the inner bus's clock (deterministic for
   // the in-process bus).
-  explicit LoggedBus(Bus& inner, std::size_t capacity = 1u << 14, bool wall_clock = true);
+  // Lines name `iface` (default: the inner bus's name).
+  explicit LoggedBus(Bus& inner, std::size_t capacity = 1u << 14, bool wall_clock = true, const char* iface = nullptr);
   SendStatus send(const Frame& f) noexcept override;
   RecvStatus receive(Frame& out, Nanos timeout) noexcept override;
   Nanos now() const noexcept override { return inner_.now(); }
@@ -40,12 +42,17 @@ class LoggedBus final : public Bus {
   // critical section (it formats and does I/O).
   std::size_t flush(std::FILE* out) noexcept;
   std::size_t dropped() const noexcept { return dropped_.load(std::memory_order_relaxed); }
+  std::size_t queued() const noexcept {  // frames not flushed yet
+    return head_.load(std::memory_order_acquire) - tail_.load(std::memory_order_acquire);
+  }
+  std::size_t capacity() const noexcept { return ring_.size(); }
 
  private:
   struct Entry { Frame f; Nanos t; };
   void record(const Frame& f) noexcept;
   Bus& inner_;
   bool wall_clock_;
+  std::string iface_;
   std::vector<Entry> ring_;
   std::size_t mask_;
   std::atomic<std::size_t> head_{0}, tail_{0};

@@ -32,6 +32,7 @@ struct RunReport {
   LifecycleReport lifecycle;  // how the run ended and how each drive stopped
   std::string realtime; // what real-time set-up achieved
   std::string bus_budget;
+  std::string bus_log;  // --bus-log FILE ("" without)
   double payload_kg = 0;
   std::string payload_source;  // "--payload", "the trajectory's", "robot.payload"
   // run.csv: which rows (--record), how many reached it, of how many the logger saw.

@@ -49,6 +49,7 @@ struct RunOptions {
   std::optional<Job> job;           // instead of `trajectory` and `path`
   std::optional<DriveMode> mode;    // default: the config's
   std::string bus = "sim";          // "sim" or a SocketCAN interface (vcan0, can0)
+  std::string bus_log;              // every frame sent and received, in candump log format ("": none; run/bus_log_file.hpp)
   std::string out_dir = "out";
   double duration = -1;             // path duration [s]; < 0: the trajectory's own
   double dwell = 0.1;               // hold the final pose this long before stopping [s]
