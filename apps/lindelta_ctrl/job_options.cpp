@@ -42,24 +42,40 @@ Vec3 point(const std::string& flag, const std::string& text) {
 void add_job_options(CLI::App* sub, JobArgs& a) {
   sub->add_option("--moves", a.moves, "the user's moves (YAML, docs/motion.md) instead of --trajectory");
   sub->add_flag("--pick-place", a.pick_place, "pick-and-place cycles (--pick, --place, --lift) instead of --trajectory");
-  sub->add_option("--pick", a.pick, "pick point X,Y,Z [m]");
-  sub->add_option("--place", a.place, "place point X,Y,Z [m]");
-  add_number(sub, "--lift", a.lift, "rise and descend this far above pick and place [m]", kLift)->capture_default_str();
-  add_number(sub, "--blend", a.blend, "corner radius above pick and place [m] (default: lift / 2)", kBlend);
-  sub->add_option("--cycles", a.cycles, "pick-and-place cycles (pick → place → pick)")->capture_default_str()
-      ->check(CLI::Range(1, 100000));
-  sub->add_option("--profile", a.profile, "time-optimal | jerk-limited (default: the moves file's, else time-optimal)")
-      ->check(CLI::IsMember({"time-optimal", "jerk-limited"}));
-  add_number(sub, "--jerk", a.jerk, "path jerk of the jerk-limited profile [m/s³] (default 2000)", kJerk);
+  a.for_pick_place = {
+      sub->add_option("--pick", a.pick, "pick point X,Y,Z [m]"),
+      sub->add_option("--place", a.place, "place point X,Y,Z [m]"),
+      add_number(sub, "--lift", a.lift, "rise and descend this far above pick and place [m]", kLift)->capture_default_str(),
+      add_number(sub, "--blend", a.blend, "corner radius above pick and place [m] (default: lift / 2)", kBlend),
+      sub->add_option("--cycles", a.cycles, "pick-and-place cycles (pick → place → pick)")->capture_default_str()
+          ->check(CLI::Range(1, 100000))};
+  a.for_a_job = {
+      sub->add_option("--profile", a.profile, "time-optimal | jerk-limited (default: the moves file's, else time-optimal)")
+          ->check(CLI::IsMember({"time-optimal", "jerk-limited"})),
+      add_number(sub, "--jerk", a.jerk, "path jerk of the jerk-limited profile [m/s³] (default 2000)", kJerk)};
+}
+
+void check_job_flags(const JobArgs& a) {
+  const auto usage = [](const CLI::Option* o, const char* what) {
+    return run::StatusError(run::ExitStatus::Usage, fmt::format("{}: {}", o->get_name(), what));
+  };
+  if (a.pick_place && !a.moves.empty()) throw run::StatusError(run::ExitStatus::Usage, "--moves and --pick-place: give one job");
+  if (!a.pick_place)
+    for (const CLI::Option* o : a.for_pick_place)
+      if (o->count()) throw usage(o, "only with --pick-place");
+  if (!wants_job(a))
+    for (const CLI::Option* o : a.for_a_job)
+      if (o->count()) throw usage(o, "only with a job (--moves or --pick-place)");
+  if (wants_job(a))
+    for (const CLI::Option* o : a.not_with_a_job)
+      if (o->count()) throw usage(o, "not with a job (--moves, --pick-place): give one");
 }
 
 bool wants_job(const JobArgs& a) { return a.pick_place || !a.moves.empty(); }
 
 JobSpec make_job(const JobArgs& a, const Setup& setup) {
   const auto usage = [](const std::string& s) { return run::StatusError(run::ExitStatus::Usage, s); };
-  if (a.pick_place && !a.moves.empty()) throw usage("--moves and --pick-place: give one job");
-  if (!a.pick_place && (!a.pick.empty() || !a.place.empty())) throw usage("--pick/--place need --pick-place");
-  if (!a.pick_place && a.cycles != 1) throw usage("--cycles is for --pick-place");
+  check_job_flags(a);
   JobSpec job;
   const ControllerConfig& cfg = setup.config;
   if (a.pick_place) {

@@ -21,6 +21,9 @@ struct JobArgs {
   double lift = 0.025;
   std::optional<double> blend, jerk;
   int cycles = 1;
+  // Flags that mean something only with --pick-place, only with a job, or only without one
+  // (check_job_flags): given where they do not apply they are an error, never ignored.
+  std::vector<const CLI::Option*> for_pick_place, for_a_job, not_with_a_job;
 };
 
 // Adds the options to `sub`; `payload` is the subcommand's own --payload.
@@ -39,6 +42,8 @@ struct JobSpec {
   int cycles = 0;                  // pick-and-place cycles (0: a moves file)
 };
 bool wants_job(const JobArgs& a);
+// Throws StatusError (usage) naming a flag given where it does not apply.
+void check_job_flags(const JobArgs& a);
 JobSpec make_job(const JobArgs& a, const lindelta::Setup& setup);
 // The moves from `from`: to the job's start first if it is elsewhere.
 std::vector<lindelta::Move> moves_from(const JobSpec& job, const lindelta::Vec3& from);

@@ -9,6 +9,7 @@
 #include "lindelta/config/load.hpp"
 #include "lindelta/io/write_error.hpp"
 #include "lindelta/run/exit_status.hpp"
+#include "options.hpp"
 
 using lindelta::run::code;
 using lindelta::run::ExitStatus;
@@ -30,6 +31,12 @@ int main(int argc, char** argv) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
     fmt::print(stderr, "lindelta_ctrl: {} (see lindelta_ctrl --help)\n", lindelta_ctrl::one_line(e.what()));
     return code(ExitStatus::Usage);
+  }
+  try {
+    lindelta_ctrl::reject_empty_values(app);
+  } catch (const lindelta::run::StatusError& e) {
+    fmt::print(stderr, "lindelta_ctrl: {} (see lindelta_ctrl --help)\n", e.what());
+    return code(e.status());
   }
   if (!action) {
     fmt::print(stderr, "lindelta_ctrl: a subcommand is required: plan, run, plot or identify (see lindelta_ctrl --help)\n");

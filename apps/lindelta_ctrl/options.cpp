@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "lindelta/run/exit_status.hpp"
+
 namespace lindelta_ctrl {
 
 CLI::Validator number_in(const lindelta::NumberRange& r) {
@@ -14,6 +16,15 @@ CLI::Validator number_in(const lindelta::NumberRange& r) {
         return {};
       },
       r.integer ? "INT" : "NUMBER");
+}
+
+void reject_empty_values(const CLI::App& app) {
+  for (const CLI::Option* o : app.get_options())
+    for (const std::string& r : o->results())
+      if (r.empty())
+        throw lindelta::run::StatusError(lindelta::run::ExitStatus::Usage,
+                                         fmt::format("{}: an empty value (give one, or leave the flag out)", o->get_name()));
+  for (const CLI::App* sub : app.get_subcommands()) reject_empty_values(*sub);
 }
 
 }  // namespace lindelta_ctrl

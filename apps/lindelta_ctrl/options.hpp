@@ -22,6 +22,11 @@ inline constexpr lindelta::NumberRange kCheckDuration{0.1, 3600, false, false, "
 // A CLI11 check (and canonical re-spelling) of a number in `r`.
 CLI::Validator number_in(const lindelta::NumberRange& r);
 
+// An empty word is never a value: `--out ""`, `--sim-fault ""` or `plot ""`
+// is a usage error naming the flag (StatusError), not a default in disguise.
+// Checks `app` and the subcommand given.
+void reject_empty_values(const CLI::App& app);
+
 // --flag NUMBER checked against `r`; the help names the range.
 template <typename T>
 CLI::Option* add_number(CLI::App* sub, const std::string& flag, T& var, const std::string& help,

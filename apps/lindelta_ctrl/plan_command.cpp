@@ -68,6 +68,7 @@ int plan_job(const Globals& g, const PlanArgs& a) {
 }
 
 int plan(const Globals& g, const PlanArgs& a) {
+  check_job_flags(a.job);
   if (wants_job(a.job)) return plan_job(g, a);
   if (a.trajectory.empty())
     throw run::StatusError(run::ExitStatus::Usage, "plan needs --trajectory, --moves or --pick-place");
@@ -112,11 +113,14 @@ int plan(const Globals& g, const PlanArgs& a) {
 void add_plan_command(CLI::App& app, Globals& g, Action& action) {
   auto* sub = app.add_subcommand("plan", "sample a trajectory and write its model torques (CSV)");
   auto a = std::make_shared<PlanArgs>();
-  sub->add_option("--trajectory", a->trajectory, "spiral | load-x | load-y | excitation (for identify)");
+  const CLI::Option* trajectory =
+      sub->add_option("--trajectory", a->trajectory, "spiral | load-x | load-y | excitation (for identify)");
   add_job_options(sub, a->job);
-  sub->add_option("--scaling", a->scaling, "with a job: also write its time scaling (CSV) and plot it (PNG beside it)");
+  a->job.for_a_job.push_back(
+      sub->add_option("--scaling", a->scaling, "with a job: also write its time scaling (CSV) and plot it (PNG beside it)"));
   add_number(sub, "--rate", a->rate, "sample rate [Hz]", kSampleRate)->capture_default_str();
-  add_number(sub, "--duration", a->duration, "duration [s] (default: the trajectory's)", kPathDuration);
+  a->job.not_with_a_job = {trajectory,
+                           add_number(sub, "--duration", a->duration, "duration [s] (default: the trajectory's)", kPathDuration)};
   add_number(sub, "--payload", a->payload, "payload [kg] (default: the trajectory's, else robot.payload)", kPayload);
   sub->add_option("--out", a->out, "CSV file to write")->required();
   sub->add_option("--config", g.config_path, "controller config (YAML)");

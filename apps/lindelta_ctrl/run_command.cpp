@@ -14,6 +14,7 @@
 #include "lindelta/run/output_dir.hpp"
 #include "lindelta/run/run.hpp"
 #include "lindelta/run/sim_fault.hpp"
+#include "lindelta/trajectory/paper_trajectory.hpp"
 #include "options.hpp"
 
 namespace lindelta_ctrl {
@@ -60,6 +61,11 @@ struct RunArgs {
 constexpr double kCstTorqueHeadroom = 0.05;
 
 int run_cmd(const Globals& g, RunArgs a) {
+  check_job_flags(a.job);
+  if (!wants_job(a.job) && a.opt.trajectory != "excitation" && !paper_trajectory(a.opt.trajectory))
+    throw run::StatusError(run::ExitStatus::Usage,
+                           fmt::format("--trajectory: unknown trajectory {} (known: spiral, load-x, load-y, excitation)",
+                                       quote_input(a.opt.trajectory)));
   install_signal_handlers();
   run::RunOptions& opt = a.opt;
   std::string why;
@@ -81,7 +87,6 @@ int run_cmd(const Globals& g, RunArgs a) {
   }
   const Setup setup = load_setup(g.config_path);
   if (wants_job(a.job)) {
-    if (opt.duration >= 0) throw run::StatusError(run::ExitStatus::Usage, "--duration is for --trajectory; a job lasts as long as its moves");
     JobSpec spec = make_job(a.job, setup);
     // Computed torque needs room above the planned torque for its feedback.
     const DriveMode mode = opt.mode.value_or(setup.config.mode);
@@ -134,6 +139,9 @@ int run_cmd(const Globals& g, RunArgs a) {
   print_line(run::format_report(r.report));
   print_line(fmt::format("record: {}/run.csv ({} rows), {}/report.txt, {}/report.json", opt.out_dir,
                          r.report.rows_written, opt.out_dir, opt.out_dir));
+  if (injector && injector->injected_cycle() == 0)  // e.g. @approach of a job, which starts where the robot stands
+    print_line(fmt::format("warning: --sim-fault {} was never injected: the run had no such phase, or not for that long",
+                           a.sim_fault));
   if (!a.no_plot && r.report.rows_written > 0 && r.status != run::ExitStatus::WriteError && !g_stop.requested())
     draw_torque_plot(opt.out_dir);
   if (!r.completed) {
@@ -151,7 +159,8 @@ void add_run_command(CLI::App& app, Globals& g, Action& action) {
   auto* sub = app.add_subcommand("run", "move the robot along a trajectory and record the load test");
   auto a = std::make_shared<RunArgs>();
   run::RunOptions& o = a->opt;
-  sub->add_option("--trajectory", o.trajectory, "spiral | load-x | load-y | excitation (for identify)")->capture_default_str();
+  a->job.not_with_a_job.push_back(
+      sub->add_option("--trajectory", o.trajectory, "spiral | load-x | load-y | excitation (for identify)")->capture_default_str());
   add_job_options(sub, a->job);
   sub->add_option("--mode", a->mode, "csp | cst (default: the config's)")->check(CLI::IsMember({"csp", "cst"}));
   sub->add_option("--bus", o.bus, "sim, or a SocketCAN interface (vcan0, can0)")->capture_default_str();
@@ -160,7 +169,8 @@ void add_run_command(CLI::App& app, Globals& g, Action& action) {
                   "canplayer); --bus sim in its virtual time")
       ->type_name("FILE");
   sub->add_option("--out", o.out_dir, "output folder (run.csv, report.txt, report.json, torque.png): new or empty, or --force")->capture_default_str();
-  add_number(sub, "--duration", o.duration, "path duration [s] (default: the trajectory's)", kPathDuration);
+  a->job.not_with_a_job.push_back(
+      add_number(sub, "--duration", o.duration, "path duration [s] (default: the trajectory's)", kPathDuration));
   add_number(sub, "--dwell", o.dwell, "hold the final pose this long before stopping [s]", kHoldTime)
       ->capture_default_str();
   add_number(sub, "--payload", o.payload, "payload [kg] (default: the trajectory's, else robot.payload)", kPayload);
