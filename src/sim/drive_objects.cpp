@@ -46,7 +46,8 @@ void SimDrive::Impl::build_objects() {
     od.add(rc, 1, 4, Rw, valid | (cob::rpdo1 + 0x100u * k + n));
     od.add(rc, 2, 1, Rw, 255);
     od.add(tc, 0, 1, Const, 5);
-    od.add(tc, 1, 4, Rw, valid | (cob::tpdo1 + 0x100u * k + n));
+    // Bit 30 set: no RTR allowed, since the drive answers no remote frames (CiA 301, 0x1800 sub 1).
+    od.add(tc, 1, 4, Rw, valid | 0x40000000u | (cob::tpdo1 + 0x100u * k + n));
     od.add(tc, 2, 1, Rw, 255);
     od.add(tc, 3, 2, Rw, 0);
     od.add(tc, 5, 2, Rw, 0);
