@@ -33,3 +33,12 @@ if(TARGET lindelta_simdrives)
             --config ${PROJECT_SOURCE_DIR}/config/lindelta.yaml --interface vcan0)
   set_tests_properties(interop.canopen_master_vs_simdrives PROPERTIES LABELS "vcan;interop" RESOURCE_LOCK vcan0 TIMEOUT 300)
 endif()
+
+# lindelta's master (its SDO client, NMT) against a python-canopen LocalNode.
+if(TARGET lindelta_canopen)
+  lindelta_add_test(lindelta_master_vs_canopen
+    SOURCES lindelta_master_vs_canopen.cpp
+    LIBS lindelta::canopen
+    LABELS vcan interop)
+  target_compile_definitions(lindelta_master_vs_canopen PRIVATE LINDELTA_CANOPEN_PYTHON="${_py}")
+endif()

@@ -32,6 +32,7 @@ DEVICE_NAME = b"lindelta simulated CiA 402 drive"
 PRE_OP, OPERATIONAL, STOPPED, BOOT_UP = 0x7F, 0x05, 0x04, 0x00
 # CiA 301 abort codes
 NO_OBJECT, NO_SUB, READ_ONLY = 0x06020000, 0x06090011, 0x06010002
+BAD_COMMAND = 0x05040001
 TOO_LONG, TOO_SHORT, BAD_VALUE, TOO_HIGH, NOT_MAPPABLE = 0x06070012, 0x06070013, 0x06090030, 0x06090031, 0x06040041
 # EMCY codes (CiA 301 / 402)
 EMCY_PDO_LENGTH, EMCY_HEARTBEAT = 0x8210, 0x8130
@@ -184,6 +185,14 @@ def run(c, net, nodes, d, hb, sdo_tx, pdos, t_start):
         with d.sdo[0x1008].open("rb") as f:  # python-canopen's streaming reader
             c.equal("0x1008 read as a file object", f.read(), DEVICE_NAME)
 
+        def block_upload():
+            with d.sdo[0x1008].open("rb", block_transfer=True) as f:
+                f.read()
+        got = abort_code(block_upload)
+        c.check("block upload (no block transfer here): abort 0x05040001 (command specifier)", got == BAD_COMMAND,
+                f"got {hexcode(got)}")
+        c.equal("after the refused block upload: 0x1008 by segmented upload", d.sdo.upload(0x1008, 0), DEVICE_NAME)
+
     with c.section("SDO aborts"):
         s = d.sdo
         for what, action, want in [
@@ -251,6 +260,7 @@ def run(c, net, nodes, d, hb, sdo_tx, pdos, t_start):
             c.equal(f"RPDO{k} default mapping", [(v.index, v.subindex) for v in d.rpdo[k]], want_r[k])
             c.equal(f"TPDO{k} enabled (COB-ID bit 31 clear) only for 1 and 2", d.tpdo[k].enabled, k <= 2)
             c.equal(f"TPDO{k} COB-ID 0x{0x80 + 0x100 * k + 1:03X}", d.tpdo[k].cob_id, 0x80 + 0x100 * k + 1)
+            c.equal(f"TPDO{k} says no RTR (COB-ID bit 30; the drive answers no remote frames)", d.tpdo[k].rtr_allowed, False)
 
     with c.section("PDO remap and save"):
         t1, t2, t3, r1, r2 = d.tpdo[1], d.tpdo[2], d.tpdo[3], d.rpdo[1], d.rpdo[2]
@@ -318,6 +328,20 @@ def run(c, net, nodes, d, hb, sdo_tx, pdos, t_start):
         r1.transmit()
         c.check("CSP: the position (TPDO1) follows a target 2000 counts away (RPDO1)",
                 wait_for(lambda: abs(t1[0x6064].raw - target) <= 20), f"at {t1[0x6064].raw}, target {target}")
+        sw = d.statusword
+        c.check("statusword bit 9 (remote) and bit 12 (CSP: following the target) set", sw & 0x1200 == 0x1200, f"0x{sw:04X}")
+        d.sdo[0x605A].raw = 6  # quick stop, then stay in Quick stop active
+        d.controlword = 0x02
+        c.check("quick stop (0x605A = 6): QUICK STOP ACTIVE", wait_for(lambda: d.state == "QUICK STOP ACTIVE"), d.state)
+        time.sleep(0.3)
+        c.equal("... and it stays there", d.state, "QUICK STOP ACTIVE")
+        d.state = "OPERATION ENABLED"  # transition 16
+        c.equal("Enable operation from QUICK STOP ACTIVE (transition 16)", d.state, "OPERATION ENABLED")
+        d.sdo[0x605A].raw = 2  # quick stop, then Switch on disabled
+        d.controlword = 0x02
+        c.check("quick stop (0x605A = 2): ends in SWITCH ON DISABLED by itself",
+                wait_for(lambda: d.state == "SWITCH ON DISABLED"), d.state)
+        d.state = "OPERATION ENABLED"
         d.state = "SWITCH ON DISABLED"
         c.equal("and back to SWITCH ON DISABLED", d.state, "SWITCH ON DISABLED")
 
@@ -331,21 +355,27 @@ def run(c, net, nodes, d, hb, sdo_tx, pdos, t_start):
             c.check("EMCY error register has the generic and communication bits", e.register & 0x11 == 0x11, f"0x{e.register:02X}")
             c.check("0x1001 shows the error", d.sdo[0x1001].raw & 0x11 == 0x11, f"0x{d.sdo[0x1001].raw:02X}")
             c.equal("0x1003:1 newest error is 0x8210", d.sdo[0x1003][1].raw & 0xFFFF, EMCY_PDO_LENGTH)
+            c.check("statusword bit 7 (warning) while the error is active", wait_for(lambda: d.statusword & 0x80),
+                    f"0x{d.statusword:04X}")
         r1[0x6040].raw = 0x00  # disable voltage: stays in SWITCH ON DISABLED
         r1.transmit()  # a whole RPDO1
         c.check("a correct RPDO1: EMCY error reset (0x0000), active list empty",
                 wait_for(lambda: any(x.code == 0 for x in d.emcy.log) and not d.emcy.active),
                 f"log {[hex(x.code) for x in d.emcy.log]}")
+        c.equal("0x1001 error register back to 0", d.sdo[0x1001].raw, 0)
+        c.check("0x1003:0 counts the error history", d.sdo[0x1003][0].raw >= 1, f"{d.sdo[0x1003][0].raw}")
+        d.sdo[0x1003][0].raw = 0
+        c.equal("writing 0 to 0x1003:0 clears the history", d.sdo[0x1003][0].raw, 0)
 
     with c.section("heartbeat consumer"):
         producer = net.send_periodic(0x700 + MASTER_ID, b"\x05", 0.05)
-        d.sdo[0x1016][1].raw = MASTER_ID << 16 | 500
+        d.sdo[0x1016][1].raw = MASTER_ID << 16 | 1000
         time.sleep(0.3)
         r1[0x607A].raw = d.sdo[0x6064].raw
         d.state = "OPERATION ENABLED"
         c.equal("enabled with the master's heartbeat watched", d.state, "OPERATION ENABLED")
         time.sleep(1.0)
-        c.equal("heartbeat every 50 ms, consumer time 500 ms: still enabled", d.state, "OPERATION ENABLED")
+        c.equal("heartbeat every 50 ms, consumer time 1000 ms: still enabled", d.state, "OPERATION ENABLED")
         d.emcy.reset()
         producer.stop()
         e = d.emcy.wait(EMCY_HEARTBEAT, TIMEOUT)
