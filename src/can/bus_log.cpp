@@ -134,7 +134,7 @@ RecvStatus LoggedBus::receive(Frame& out, Nanos timeout) noexcept {
   return s;
 }
 
-std::size_t LoggedBus::flush(std::FILE* out) noexcept {
+std::size_t LoggedBus::flush(std::FILE* out, bool sync) noexcept {
   std::size_t t = tail_.load(std::memory_order_relaxed);
   const std::size_t h = head_.load(std::memory_order_acquire);
   std::size_t n = 0;
@@ -145,7 +145,7 @@ std::size_t LoggedBus::flush(std::FILE* out) noexcept {
     if (len && out) std::fwrite(line, 1, len, out);
   }
   tail_.store(t, std::memory_order_release);
-  if (out) std::fflush(out);
+  if (out && sync) std::fflush(out);
   return n;
 }
 

@@ -8,8 +8,11 @@
 namespace lindelta::run {
 
 namespace {
-// How often the writer empties the ring: 35 frames a cycle's worth at 1 kHz x 5.
-constexpr auto kWriteInterval = std::chrono::milliseconds(5);
+// How often the writer empties the ring (140 frames at 1 kHz), into a stdio
+// buffer large enough that the file sees a write only every few hundred ms:
+// writes are cheap in the cycle's terms, not on a network or a guest's 9p folder.
+constexpr auto kWriteInterval = std::chrono::milliseconds(20);
+constexpr std::size_t kFileBuffer = 1u << 16;
 }  // namespace
 
 BusLogFile::BusLogFile(can::Bus& inner, const std::string& path, const char* iface, bool wall_clock,
@@ -17,6 +20,8 @@ BusLogFile::BusLogFile(can::Bus& inner, const std::string& path, const char* ifa
     : log_(inner, capacity, wall_clock, iface), path_(path) {
   file_ = std::fopen(path.c_str(), "w");
   if (!file_) throw io::WriteError(path, errno);
+  buffer_.resize(kFileBuffer);
+  std::setvbuf(file_, buffer_.data(), _IOFBF, buffer_.size());
   thread_ = std::thread([this] {
     while (!stop_.load(std::memory_order_acquire)) {
       drain();
@@ -31,7 +36,7 @@ BusLogFile::~BusLogFile() { finish(); }
 void BusLogFile::drain() noexcept {
   std::FILE* out = failed() ? nullptr : file_;
   errno = 0;
-  const std::size_t n = log_.flush(out);
+  const std::size_t n = log_.flush(out, false);
   if (!out) return;
   if (std::ferror(out)) {
     error_ = io::write_error_text(path_, errno ? errno : EIO);

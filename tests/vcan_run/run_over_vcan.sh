@@ -10,9 +10,14 @@ set -euo pipefail
 ctrl=$1 simdrives=$2 source=$3 out=$4 mode=$5
 rm -rf "$out" && mkdir -p "$out"
 cp "$source/config/lindelta.urdf" "$out/"
+# The guest stalls up to ~25 ms (no torque update meanwhile): the CST
+# following-error supervision gets a window to match (4 mm / 10 ms failed
+# about one run in three there, with or without --bus-log).
 sed -e 's/^\(  heartbeat_timeout:\) *[0-9.]*/\1 1.0/' -e 's/^\(  pdo_timeout_cycles:\) *[0-9]*/\1 200/' \
+  -e 's/^\(    window:\) *[0-9.]*/\1 0.02/' -e 's/^\(    time:\) *[0-9.]*/\1 0.05/' \
   "$source/config/lindelta.yaml" >"$out/lindelta.yaml"
 grep -q 'heartbeat_timeout: 1.0' "$out/lindelta.yaml"
+grep -q '^    window: 0.02 ' "$out/lindelta.yaml"
 grep -q 'pdo_timeout_cycles: 200' "$out/lindelta.yaml"
 ip link show vcan0 >/dev/null 2>&1 || { echo "run_over_vcan: no vcan0 here" >&2; exit 1; }
 "$simdrives" --robot --config "$out/lindelta.yaml" --interface vcan0 --log "$out/bus.log" >"$out/simdrives.txt" 2>&1 &

@@ -38,9 +38,10 @@ class LoggedBus final : public Bus {
   const char* name() const noexcept override { return inner_.name(); }
 
   void enable(bool on) noexcept { enabled_.store(on, std::memory_order_relaxed); }
-  // Writes all queued frames to `out`; returns how many. Not for the cycle thread's
-  // critical section (it formats and does I/O).
-  std::size_t flush(std::FILE* out) noexcept;
+  // Writes all queued frames to `out` (then fflush, unless `sync` is false:
+  // stdio's buffer then decides when the file sees them); returns how many.
+  // Not for the cycle thread's critical section (it formats and does I/O).
+  std::size_t flush(std::FILE* out, bool sync = true) noexcept;
   std::size_t dropped() const noexcept { return dropped_.load(std::memory_order_relaxed); }
   std::size_t queued() const noexcept {  // frames not flushed yet
     return head_.load(std::memory_order_acquire) - tail_.load(std::memory_order_acquire);

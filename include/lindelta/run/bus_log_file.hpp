@@ -2,14 +2,15 @@
 // receives, in candump's log format, on SocketCAN and on the simulated bus
 // alike. The master talks through bus(), a can::LoggedBus: the cycle only
 // copies each frame into a ring preallocated here (no allocation, no lock, no
-// I/O); a thread of this object formats and writes the ring every few
-// milliseconds, and the rest at finish().
+// I/O); a thread of this object formats the ring into the file's buffer every
+// 20 ms, and the rest at finish().
 #pragma once
 #include <atomic>
 #include <cstdint>
 #include <cstdio>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "lindelta/can/bus_log.hpp"
 
@@ -51,6 +52,7 @@ class BusLogFile {
   void drain() noexcept;
   can::LoggedBus log_;
   std::string path_, error_;
+  std::vector<char> buffer_;  // the file's stdio buffer
   std::FILE* file_ = nullptr;
   std::atomic<std::uint64_t> written_{0};
   std::atomic<bool> failed_{false}, stop_{false};
