@@ -11,3 +11,13 @@ if(TARGET lindelta_ctrl AND TARGET lindelta_simdrives)
     set_tests_properties(vcan_lindelta_ctrl_run_${mode} PROPERTIES LABELS vcan TIMEOUT 600 RESOURCE_LOCK vcan0)
   endforeach()
 endif()
+# A fault scripted into lindelta_simdrives (--faults) stops lindelta_ctrl run
+# over vcan0, its report naming the node and the cause.
+if(TARGET lindelta_ctrl AND TARGET lindelta_simdrives)
+  foreach(fault emcy heartbeat)
+    add_test(NAME vcan_fault_script_${fault}
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fault_over_vcan.sh $<TARGET_FILE:lindelta_ctrl>
+              $<TARGET_FILE:lindelta_simdrives> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fault-${fault} ${fault})
+    set_tests_properties(vcan_fault_script_${fault} PROPERTIES LABELS vcan TIMEOUT 300 RESOURCE_LOCK vcan0)
+  endforeach()
+endif()
