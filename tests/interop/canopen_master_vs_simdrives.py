@@ -3,7 +3,8 @@
 lindelta_simdrives on a real SocketCAN bus: boot-up, NMT, SDO (expedited,
 segmented, aborts), PDO mapping read and remapped with python-canopen's PDO
 API, SYNC-driven TPDOs, the CiA 402 state machine by canopen.profiles.p402,
-EMCY and the heartbeat consumer. Each check passes or fails with a message;
+EMCY (also from a fault script, tests/interop/faults.yaml) and the heartbeat
+consumer. Each check passes or fails with a message;
 the exit status is 1 if any failed.
 
   canopen_master_vs_simdrives.py --simdrives PATH --config YAML [--interface vcan0]
@@ -106,7 +107,8 @@ def main():
 
     log = tempfile.NamedTemporaryFile(prefix="simdrives-", suffix=".out", delete=False)
     t_start = time.monotonic()
-    proc = subprocess.Popen([args.simdrives, "--config", args.config, "--interface", args.interface],
+    proc = subprocess.Popen([args.simdrives, "--config", args.config, "--interface", args.interface,
+                             "--faults", os.path.join(os.path.dirname(os.path.abspath(__file__)), "faults.yaml")],
                             stdout=log, stderr=subprocess.STDOUT)
     try:
         run(c, net, nodes, d, hb, sdo_tx, pdos, t_start)
@@ -131,6 +133,16 @@ def main():
         if any(not ok for _, ok, _ in c.results):
             print("lindelta_simdrives output:\n" + out)
     return c.summary()
+
+
+def emcy_in_log(node, code):
+    """The first EMCY with this code in the node's EMCY log (waiting for it), or None."""
+    found = []
+
+    def seen():
+        found[:] = [e for e in node.emcy.log if e.code == code]
+        return bool(found)
+    return found[0] if wait_for(seen) else None
 
 
 def heartbeat_state(hb, n, t0, state):
@@ -390,6 +402,36 @@ def run(c, net, nodes, d, hb, sdo_tx, pdos, t_start):
         c.equal("reset_from_fault: back to OPERATION ENABLED", d.state, "OPERATION ENABLED")
         d.state = "SWITCH ON DISABLED"
         c.equal("disabled at the end", d.state, "SWITCH ON DISABLED")
+        net.sync.stop()
+
+    with c.section("EMCY from a fault script (lindelta_simdrives --faults)"):
+        n2, n3 = nodes[2], nodes[3]
+        n2.emcy.reset()
+        n3.emcy.reset()
+        t0 = time.monotonic()
+        for n in (2, 3):
+            nodes[n].nmt.state = "OPERATIONAL"
+            c.check(f"node {n}: operational (heartbeat 0x05)", heartbeat_state(hb, n, t0, OPERATIONAL), "none")
+        net.sync.start(0.01)  # the script counts SYNCs processed while operational
+        e = emcy_in_log(n2, 0x2310)
+        c.check("node 2, after 30 SYNCs: EMCY 0x2310 (output current too high)", e is not None,
+                f"log {[hex(x.code) for x in n2.emcy.log]}")
+        if e is not None:
+            c.check("node 2: error register generic + current bits", e.register & 0x03 == 0x03, f"0x{e.register:02X}")
+        c.equal("node 2: FAULT by its statusword (SDO)", n2.sdo[0x6041].raw & 0x4F, 0x08)
+        c.equal("node 2: 0x603F error code 0x2310", n2.sdo[0x603F].raw, 0x2310)
+        e = emcy_in_log(n3, 0xFF01)  # both come in the same SYNC: look in the log, not for the next one
+        c.check("node 3: warning EMCY 0xFF01 (manufacturer specific)", e is not None,
+                f"log {[hex(x.code) for x in n3.emcy.log]}")
+        if e is not None:
+            c.check("node 3: error register generic + manufacturer bits", e.register & 0x81 == 0x81, f"0x{e.register:02X}")
+        c.check("node 3: a warning, no fault (statusword bit 7, not bit 3)", n3.sdo[0x6041].raw & 0x88 == 0x80,
+                f"0x{n3.sdo[0x6041].raw:04X}")
+        n2.sdo[0x6040].raw = 0x00
+        n2.sdo[0x6040].raw = 0x80  # fault reset: a rising edge of bit 7
+        c.check("node 2: fault reset gives the EMCY error reset (0x0000)",
+                wait_for(lambda: any(x.code == 0 for x in n2.emcy.log)), f"log {[hex(x.code) for x in n2.emcy.log]}")
+        c.equal("node 2: SWITCH ON DISABLED after the reset", n2.sdo[0x6041].raw & 0x4F, 0x40)
         net.sync.stop()
 
 
