@@ -44,6 +44,7 @@ struct Sample {
   std::uint64_t cycle = 0;
   long rss_kb = -1;
   std::size_t allocations = 0;  // by the control thread, since it started
+  std::size_t process_allocations = 0;  // by every thread (the logger's too)
 };
 
 TEST(Soak, MillionCyclesFlatMemoryNoAllocationInTheCycle) {
@@ -82,7 +83,8 @@ TEST(Soak, MillionCyclesFlatMemoryNoAllocationInTheCycle) {
     enabled = enabled || v.state == run::LifecycleState::Enabling;
     if (v.cycle == kFrom || v.cycle == 100'000 || v.cycle == 500'000 || v.cycle == kTo) {
       const std::size_t a = test::thread_allocation_count();  // before reading: the read allocates nothing anyway
-      samples.push_back({v.cycle, resident_kb(), a});
+      const std::size_t all = test::allocation_count();
+      samples.push_back({v.cycle, resident_kb(), a, all});
     }
   };
   const run::RunResult r = run::run(setup, opt);
@@ -96,9 +98,11 @@ TEST(Soak, MillionCyclesFlatMemoryNoAllocationInTheCycle) {
   for (const Sample& s : samples)
     std::printf("cycle %8llu: VmRSS %ld kB, control-thread allocations so far %zu\n",
                 static_cast<unsigned long long>(s.cycle), s.rss_kb, s.allocations);
-  std::printf("RSS growth %ld kB between cycle %llu and %llu; %zu allocations in the cycle; %llu cycles, %llu rows written\n",
+  std::printf("RSS growth %ld kB between cycle %llu and %llu; %zu allocations in the cycle, %zu in the whole process; "
+              "%llu cycles, %llu rows written\n",
               b.rss_kb - a.rss_kb, static_cast<unsigned long long>(a.cycle), static_cast<unsigned long long>(b.cycle),
-              b.allocations - a.allocations, static_cast<unsigned long long>(r.report.cycles.cycles),
+              b.allocations - a.allocations, b.process_allocations - a.process_allocations,
+              static_cast<unsigned long long>(r.report.cycles.cycles),
               static_cast<unsigned long long>(r.report.rows_written));
   EXPECT_LT(b.rss_kb - a.rss_kb, 1024) << "resident set grew with the run";
   EXPECT_EQ(b.allocations - a.allocations, 0u) << "allocations in the cycle";
