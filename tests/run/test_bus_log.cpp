@@ -45,6 +45,8 @@ struct BusLogRun : ::testing::Test {
                                "--dwell", "0.05"};
     a.insert(a.end(), extra.begin(), extra.end());
     CtrlProcess p(a);
+    // wait() stops reading after 1 s without output (a slow build's motion): read up to the last line first.
+    p.wait_for("lifecycle: ", 300);
     const int status = p.wait();
     output = p.output();
     return status;
@@ -163,9 +165,8 @@ TEST_F(BusLogRun, AFullDiskIsNamedAndExit8) {
   CtrlProcess p({LINDELTA_CTRL, "run", "--config", std::string(LINDELTA_SOURCE_DIR) + "/config/lindelta.yaml", "--bus",
                  "sim", "--out", (dir / "full").string(), "--bus-log", "/dev/full", "--no-plot", "--no-realtime",
                  "--no-pace", "--trajectory", "load-x", "--duration", "0.3", "--dwell", "0.05"});
+  EXPECT_TRUE(p.wait_for("error: bus log not written: /dev/full: No space left on device", 300)) << p.output();
   EXPECT_EQ(p.wait(), 8) << p.output();
-  EXPECT_NE(p.output().find("error: bus log not written: /dev/full: No space left on device"), std::string::npos)
-      << p.output();
   EXPECT_NE(slurp((dir / "full" / "report.json").string()).find("\"bus_log\": \"/dev/full\""), std::string::npos);
 }
 
