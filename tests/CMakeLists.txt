@@ -7,14 +7,26 @@ function(lindelta_add_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main lindelta_warnings)
   target_compile_definitions(${name} PRIVATE LINDELTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  # gtest_discover_tests takes PROPERTIES as a flat list: escape the labels' ';'.
-  string(REPLACE ";" "\\;" _labels "${T_LABELS}")
+  # gtest_discover_tests (CMake 3.25) writes PROPERTIES unquoted into the test
+  # file, so of several labels only the first survived ("LABELS soak nosan"
+  # made nosan a property name, and the soak test ran under the sanitizers).
+  # The labels go into an include file ctest reads after the discovered tests.
+  set(_props)
   if("vcan" IN_LIST T_LABELS)  # all vcan tests share one bus: never two at once
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${_labels}" RESOURCE_LOCK vcan0)
-  elseif(T_TIMEOUT)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${_labels}" TIMEOUT ${T_TIMEOUT})
+    list(APPEND _props RESOURCE_LOCK vcan0)
+  endif()
+  if(T_TIMEOUT)
+    list(APPEND _props TIMEOUT ${T_TIMEOUT})
+  endif()
+  if(_props)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${_props})
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${_labels}")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
+  if(T_LABELS)
+    set(_inc "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+    file(WRITE "${_inc}" "foreach(_t IN LISTS ${name}_TESTS)\n  set_tests_properties(\"\${_t}\" PROPERTIES LABELS \"${T_LABELS}\")\nendforeach()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${_inc}")
   endif()
 endfunction()
 
