@@ -69,3 +69,5 @@ ok = ids.get("080", 0) == cycles and all(ids.get(f"18{i}", 0) > 1000 and ids.get
 sys.exit(0 if ok and first > 1e9 else 1)
 PY
 test "$(log2long <"$out/ctrl-bus.log" | wc -l)" -eq "$(wc -l <"$out/ctrl-bus.log")"
+# ... and canplayer replays every line of it onto vcan0 (the drives are gone by now).
+test "$(canplayer -v -t -I "$out/ctrl-bus.log" vcan0=vcan0 | wc -l)" -eq "$(wc -l <"$out/ctrl-bus.log")"
