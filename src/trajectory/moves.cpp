@@ -44,6 +44,21 @@ struct Pending {
   std::vector<int> move;  // the move each leg belongs to (legs = points − 1)
 };
 
+// A rest-to-rest run already planned (pick-and-place repeats the same two):
+// the same points and blends give the same path and scaling, so a repeated
+// run shares them instead of planning (and holding) them again; only its
+// samples at the new start time are checked again.
+struct PlannedRun {
+  std::vector<Vec3> points;
+  std::vector<double> blend;
+  std::shared_ptr<const BlendedPath> path;
+  std::shared_ptr<const TimeScaledPath> motion;
+  SpeedProfile prof;
+  std::vector<PathLimits> jerk_limits;
+  double margin = 0;
+};
+constexpr std::size_t kPlannedRunsKept = 16;
+
 }  // namespace
 
 int MovePlan::move_at(double t) const noexcept {
@@ -99,16 +114,24 @@ MovePlan plan_moves(const Robot& robot_in, const Vec3& start, const std::vector<
   Pending run;
   run.points.push_back(start);
   run.blend.push_back(0);
+  std::vector<PlannedRun> planned;
 
   // Plans the pending run of moves as one rest-to-rest path starting at t.
   const auto close_run = [&]() {
     if (run.points.size() < 2) return;
     run.blend.back() = 0;
+    const PlannedRun* same = nullptr;
+    for (const PlannedRun& p : planned)
+      if (p.points == run.points && p.blend == run.blend) same = &p;
     std::shared_ptr<const BlendedPath> path;
-    try {
-      path = std::make_shared<const BlendedPath>(run.points, run.blend);
-    } catch (const std::invalid_argument& e) {
-      throw MoveError(run.move.front() + 1, run.points.back(), fmt::format("{}: {}", name(run.move.front()), e.what()));
+    if (same) {
+      path = same->path;
+    } else {
+      try {
+        path = std::make_shared<const BlendedPath>(run.points, run.blend);
+      } catch (const std::invalid_argument& e) {
+        throw MoveError(run.move.front() + 1, run.points.back(), fmt::format("{}: {}", name(run.move.front()), e.what()));
+      }
     }
     const auto move_of = [&](double s) { return run.move[static_cast<std::size_t>(path->leg(s))]; };
     MovePlan::Segment seg;
@@ -118,33 +141,39 @@ MovePlan plan_moves(const Robot& robot_in, const Vec3& start, const std::vector<
     // Plan inside the limits by `margin`; if a sample of the exact model still
     // exceeds one (between grid points, where the path bends fastest), plan
     // again that much further inside.
-    double margin = opt.margin;
+    double margin = same ? same->margin : opt.margin;
     std::shared_ptr<const TimeScaledPath> motion;
     SpeedProfile prof;
     for (int attempt = 0;; ++attempt) {
-      ScalingProblem pb;
-      try {
-        pb = torque_problem(robot, *path, inside(L, margin), default_grid(*path));
-      } catch (const PathError& e) {
-        const int k = move_of(e.s);
-        throw MoveError(k + 1, e.point, fmt::format("{}: {}", name(k), e.what()));
-      }
-      try {
-        prof = solve_time_optimal(pb);
-        if (opt.profile == Profile::JerkLimited) {
-          double a_max = 0;
-          for (double a : prof.a) a_max = std::max(a_max, std::abs(a));
-          JerkLimitedChoice jl = choose_jerk_limited(pb, *path, opt.jerk, 1.2 * a_max, 1.0);
-          prof = std::move(jl.profile);
-          seg.jerk_limits = std::move(jl.limits);
+      if (attempt == 0 && same) {
+        motion = same->motion;
+        prof = same->prof;
+        seg.jerk_limits = same->jerk_limits;
+      } else {
+        ScalingProblem pb;
+        try {
+          pb = torque_problem(robot, *path, inside(L, margin), default_grid(*path));
+        } catch (const PathError& e) {
+          const int k = move_of(e.s);
+          throw MoveError(k + 1, e.point, fmt::format("{}: {}", name(k), e.what()));
         }
-      } catch (const InfeasibleError& e) {
-        const int k = move_of(e.s);
-        const PathPoint pp = path->eval(e.s);
-        throw MoveError(k + 1, pp.p, fmt::format("{}: at ({:.4f}, {:.4f}, {:.4f}) m: {}", name(k), pp.p.x(), pp.p.y(),
-                                                 pp.p.z(), e.what()));
+        try {
+          prof = solve_time_optimal(pb);
+          if (opt.profile == Profile::JerkLimited) {
+            double a_max = 0;
+            for (double a : prof.a) a_max = std::max(a_max, std::abs(a));
+            JerkLimitedChoice jl = choose_jerk_limited(pb, *path, opt.jerk, 1.2 * a_max, 1.0);
+            prof = std::move(jl.profile);
+            seg.jerk_limits = std::move(jl.limits);
+          }
+        } catch (const InfeasibleError& e) {
+          const int k = move_of(e.s);
+          const PathPoint pp = path->eval(e.s);
+          throw MoveError(k + 1, pp.p, fmt::format("{}: at ({:.4f}, {:.4f}, {:.4f}) m: {}", name(k), pp.p.x(), pp.p.y(),
+                                                   pp.p.z(), e.what()));
+        }
+        motion = std::make_shared<const TimeScaledPath>(path, prof, robot.m_load, "moves");
       }
-      motion = std::make_shared<const TimeScaledPath>(path, prof, robot.m_load, "moves");
       // Every sample the run will take (t = q / check_rate of the whole plan)
       // against the exact model and the limits themselves.
       Data data;
@@ -160,9 +189,10 @@ MovePlan plan_moves(const Robot& robot_in, const Vec3& start, const std::vector<
         const Status st = evaluate(robot, data, motion->sample(tq), smp);
         const int k = move_of(prof.at(tq).s);
         const Vec3& p = smp.ref.p;
-        const std::string head = fmt::format("{}: at ({:.4f}, {:.4f}, {:.4f}) m", name(k), p.x(), p.y(), p.z());
+        // Formatted only for a message: the check runs over every sample of every repetition.
+        const auto head = [&] { return fmt::format("{}: at ({:.4f}, {:.4f}, {:.4f}) m", name(k), p.x(), p.y(), p.z()); };
         if (st != Status::Ok)
-          throw MoveError(k + 1, p, fmt::format("{}: {}{}", head, to_string(st),
+          throw MoveError(k + 1, p, fmt::format("{}: {}{}", head(), to_string(st),
                                                 data.chain >= 0 ? fmt::format(" (chain {})", data.chain + 1) : ""));
         for (int i = 0; i < 3; ++i) {
           const double r[3] = {std::abs(smp.tau[i]) / L.torque[i], std::abs(smp.d_dot[i]) / L.slider_velocity,
@@ -172,11 +202,12 @@ MovePlan plan_moves(const Robot& robot_in, const Vec3& start, const std::vector<
             worst = r[c];
             violation_move = k;
             violation_point = p;
-            violation = c == 0   ? fmt::format("{}: motor {} torque {:.4f} N·m > limit {} N·m", head, i + 1,
+            if (worst > 1.0)
+              violation = c == 0   ? fmt::format("{}: motor {} torque {:.4f} N·m > limit {} N·m", head(), i + 1,
                                                   std::abs(smp.tau[i]), L.torque[i])
-                        : c == 1 ? fmt::format("{}: slider {} speed {:.4f} m/s > limit {} m/s", head, i + 1,
+                        : c == 1 ? fmt::format("{}: slider {} speed {:.4f} m/s > limit {} m/s", head(), i + 1,
                                                   std::abs(smp.d_dot[i]), L.slider_velocity)
-                                 : fmt::format("{}: slider {} acceleration {:.3f} m/s² > limit {} m/s²", head, i + 1,
+                                 : fmt::format("{}: slider {} acceleration {:.3f} m/s² > limit {} m/s²", head(), i + 1,
                                                   std::abs(smp.d_ddot[i]), L.slider_acceleration);
           }
         }
@@ -198,6 +229,10 @@ MovePlan plan_moves(const Robot& robot_in, const Vec3& start, const std::vector<
       sp.begin = j == 0 ? t : plan.spans_[static_cast<std::size_t>(run.move[j - 1])].end;
       sp.arrive = j + 1 == run.move.size() ? t + motion->duration() : t + time_at(prof, s_end);
       sp.end = sp.arrive;
+    }
+    if (!same || same->motion != motion) {
+      if (planned.size() == kPlannedRunsKept) planned.erase(planned.begin());
+      planned.push_back(PlannedRun{run.points, run.blend, path, motion, prof, seg.jerk_limits, margin});
     }
     seg.motion = std::move(motion);
     t += seg.motion->duration();

@@ -3,6 +3,8 @@
 // when it cannot be planned.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "lindelta/trajectory/moves.hpp"
 #include "lindelta/trajectory/torque_sample.hpp"
 
@@ -94,6 +96,36 @@ TEST(Moves, JerkLimitedIsSlowerBlendsAreFasterThanStopsDwellsAddTheirTime) {
   const TrajectoryPoint mid = dwell.sample(dwell.spans()[2].arrive + 0.1);
   EXPECT_LT((mid.p - kPlace).norm(), 1e-9);
   EXPECT_EQ(mid.v.norm(), 0.0);
+}
+
+// Repeated cycles share the two planned runs: memory grows by the moves'
+// spans only, not by a path and a scaling per cycle (27 kB per cycle before).
+TEST(Moves, RepeatedCyclesShareTheirPlannedRunsAndRepeatExactly) {
+  const Robot robot = reference_robot();
+  PickPlace pp;
+  pp.pick = kPick;
+  pp.place = kPlace;
+  pp.cycles = 50;
+  for (Profile profile : {Profile::TimeOptimal, Profile::JerkLimited}) {
+    MovePlanOptions opt;
+    opt.profile = profile;
+    const MovePlan one = plan_moves(robot, kPick, pick_place_moves(PickPlace{kPick, kPlace, 0.025, -1, 0, 1}), opt, 0.1);
+    const MovePlan many = plan_moves(robot, kPick, pick_place_moves(pp), opt, 0.1);
+    ASSERT_EQ(many.segments().size(), 100u);
+    for (std::size_t k = 2; k < many.segments().size(); ++k)
+      EXPECT_EQ(many.segments()[k].motion, many.segments()[k % 2].motion) << "segment " << k;
+    EXPECT_NEAR(many.duration(), 50 * one.duration(), 1e-9);
+    // Cycle 37 moves exactly as cycle 1 does.
+    for (double t = 0; t < one.duration(); t += 0.0137) {
+      const TrajectoryPoint a = one.sample(t), b = many.sample(t + 36 * one.duration());
+      EXPECT_LT((a.p - b.p).norm(), 1e-12);
+      EXPECT_LT((a.v - b.v).norm(), 1e-9);
+      // P̈ jumps where the time-optimal s̈ switches: the shifted time may fall on either side.
+      const double e = std::min({(a.a - b.a).norm(), (one.sample(t - 1e-9).a - b.a).norm(),
+                                 (one.sample(t + 1e-9).a - b.a).norm()});
+      EXPECT_LT(e, 1e-5) << "t " << t;
+    }
+  }
 }
 
 TEST(Moves, AnUnreachableTargetIsAnErrorNamingTheMoveItsLineAndThePoint) {
