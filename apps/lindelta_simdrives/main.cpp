@@ -13,6 +13,8 @@
 // receive in candump log format. --faults scripts what goes wrong, by time or
 // SYNC count and node (docs/simulated-drives.md); each fault is printed as it
 // is applied. The drives behave as the YAML's sim.drive profile says.
+// Exit status: 0 stopped by a signal, 2 command line, 3 the config, URDF or
+// fault script (file:line: key: what), 1 anything else (the interface).
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -147,6 +149,9 @@ int main(int argc, char** argv) {
       std::fclose(log);
     }
     return 0;
+  } catch (const lindelta::ConfigError& e) {  // the YAML, the URDF or the fault script: file:line: key: what
+    std::fprintf(stderr, "lindelta_simdrives: %s\n", e.what());
+    return 3;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lindelta_simdrives: %s\n", e.what());
     return 1;
