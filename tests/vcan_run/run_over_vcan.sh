@@ -12,10 +12,15 @@ rm -rf "$out" && mkdir -p "$out"
 cp "$source/config/lindelta.urdf" "$out/"
 # The guest stalls up to ~25 ms (no torque update meanwhile): the CST
 # following-error supervision gets a window to match (4 mm / 10 ms failed
-# about one run in three there, with or without --bus-log).
+# about one run in three there, with or without --bus-log). In CSP a stalled
+# guest makes the setpoints jump, so the drives' own window (0x6065) is
+# widened to ~1.5 motor turns too (a following error there failed one CSP run
+# in three at a host load of 7). This test checks the protocol and the stop.
 sed -e 's/^\(  heartbeat_timeout:\) *[0-9.]*/\1 1.0/' -e 's/^\(  pdo_timeout_cycles:\) *[0-9]*/\1 200/' \
   -e 's/^\(    window:\) *[0-9.]*/\1 0.02/' -e 's/^\(    time:\) *[0-9.]*/\1 0.05/' \
+  -e 's/^    # following_error_window: 20000 .*/    following_error_window: 1500000/' \
   "$source/config/lindelta.yaml" >"$out/lindelta.yaml"
+grep -q '^    following_error_window: 1500000' "$out/lindelta.yaml"
 grep -q 'heartbeat_timeout: 1.0' "$out/lindelta.yaml"
 grep -q '^    window: 0.02 ' "$out/lindelta.yaml"
 grep -q 'pdo_timeout_cycles: 200' "$out/lindelta.yaml"
