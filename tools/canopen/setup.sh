@@ -12,6 +12,7 @@
 # already installed. On failure explains why on stderr, prints nothing on
 # stdout and exits 1 (the interop tests then fail: tools/test.sh stops).
 set -uo pipefail
+. "$(dirname "${BASH_SOURCE[0]}")/../pypi-venv.sh"
 packages=(canopen==2.4.1 python-can==4.6.1 wrapt==1.17.3 packaging==26.4 typing_extensions==4.16.0)
 build=${1:?usage: tools/canopen/setup.sh BUILD_DIR}
 mkdir -p "$build" || exit 1
@@ -23,15 +24,7 @@ works() { "$python" -c 'import canopen, can' 2>/dev/null; }
 
 if [ -f "$stamp" ] && works; then echo "$python"; exit 0; fi
 
-echo "canopen setup: installing ${packages[*]} into $venv" >&2
-if ! { [ -x "$python" ] || python3 -m venv "$venv" >&2; }; then
-  echo "canopen setup: cannot create a virtual environment (python3-venv missing?)" >&2
-  exit 1
-fi
-if ! "$python" -m pip install --disable-pip-version-check -q "${packages[@]}" >&2; then
-  echo "canopen setup: pip install ${packages[*]} failed (offline? PyPI unreachable?)" >&2
-  exit 1
-fi
+pypi_install canopen "$venv" "${packages[@]}" || exit 1
 if ! works; then
   echo "canopen setup: installed, but '$python -c \"import canopen, can\"' fails" >&2
   exit 1

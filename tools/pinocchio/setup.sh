@@ -9,6 +9,7 @@
 # line on stdout and exits 0; quick when already installed. On failure explains
 # why on stderr, prints nothing on stdout and exits 1 (the oracle test then skips).
 set -uo pipefail
+. "$(dirname "${BASH_SOURCE[0]}")/../pypi-venv.sh"
 version=4.1.0
 build=${1:?usage: tools/pinocchio/setup.sh BUILD_DIR}
 mkdir -p "$build" || exit 1
@@ -29,15 +30,7 @@ PY
 
 if [ -f "$stamp" ] && p=$(prefix); then echo "$p"; exit 0; fi
 
-echo "pinocchio setup: installing pin==$version into $venv" >&2
-if ! { [ -x "$venv/bin/python" ] || python3 -m venv "$venv" >&2; }; then
-  echo "pinocchio setup: cannot create a virtual environment (python3-venv missing?)" >&2
-  exit 1
-fi
-if ! "$venv/bin/python" -m pip install --disable-pip-version-check -q "pin==$version" >&2; then
-  echo "pinocchio setup: pip install pin==$version failed (offline? no wheel for this platform?)" >&2
-  exit 1
-fi
+pypi_install pinocchio "$venv" "pin==$version" || exit 1
 if ! p=$(prefix); then
   echo "pinocchio setup: pin installed but no cmeel.prefix/lib/cmake/pinocchio found in $venv" >&2
   exit 1

@@ -11,6 +11,7 @@
 # installed. On failure explains why on stderr, prints nothing on stdout and
 # exits 1 (lindelta then cannot be configured).
 set -uo pipefail
+. "$(dirname "${BASH_SOURCE[0]}")/../pypi-venv.sh"
 version=0.19.4
 build=${1:?usage: tools/ruckig/setup.sh BUILD_DIR}
 mkdir -p "$build" || exit 1
@@ -27,15 +28,7 @@ prefix() {
 
 if [ -f "$stamp" ] && p=$(prefix); then echo "$p"; exit 0; fi
 
-echo "ruckig setup: installing ruckig==$version into $venv" >&2
-if ! { [ -x "$venv/bin/python" ] || python3 -m venv "$venv" >&2; }; then
-  echo "ruckig setup: cannot create a virtual environment (python3-venv missing?)" >&2
-  exit 1
-fi
-if ! "$venv/bin/python" -m pip install --disable-pip-version-check -q "ruckig==$version" >&2; then
-  echo "ruckig setup: pip install ruckig==$version failed (offline? no wheel for this platform?)" >&2
-  exit 1
-fi
+pypi_install ruckig "$venv" "ruckig==$version" || exit 1
 if ! p=$(prefix); then
   echo "ruckig setup: ruckig installed but no lib64/cmake/ruckig found in $venv" >&2
   exit 1

@@ -13,6 +13,7 @@
 # line on stdout and exits 0; quick when already installed. On failure explains
 # why on stderr, prints nothing on stdout and exits 1 (the TOPP-RA tests then fail).
 set -uo pipefail
+. "$(dirname "${BASH_SOURCE[0]}")/../pypi-venv.sh"
 version=0.6.8
 build=${1:?usage: tools/toppra/setup.sh BUILD_DIR}
 mkdir -p "$build" || exit 1
@@ -29,15 +30,7 @@ prefix() {
 
 if [ -f "$stamp" ] && p=$(prefix); then echo "$p"; exit 0; fi
 
-echo "toppra setup: installing cmeel-toppra==$version into $venv" >&2
-if ! { [ -x "$venv/bin/python" ] || python3 -m venv "$venv" >&2; }; then
-  echo "toppra setup: cannot create a virtual environment (python3-venv missing?)" >&2
-  exit 1
-fi
-if ! "$venv/bin/python" -m pip install --disable-pip-version-check -q --no-deps "cmeel-toppra==$version" >&2; then
-  echo "toppra setup: pip install cmeel-toppra==$version failed (offline? no wheel for this platform?)" >&2
-  exit 1
-fi
+pypi_install toppra "$venv" --no-deps "cmeel-toppra==$version" || exit 1
 if ! p=$(prefix); then
   echo "toppra setup: cmeel-toppra installed but no cmeel.prefix/lib/cmake/toppra found in $venv" >&2
   exit 1
