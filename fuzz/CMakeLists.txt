@@ -17,7 +17,11 @@ function(lindelta_add_fuzzer name)
   endif()
   add_test(NAME ${name} COMMAND ${name} -max_total_time=${F_SECONDS} -timeout=10 -rss_limit_mb=2048 ${_corpus} ${_seeds})
   set_tests_properties(${name} PROPERTIES LABELS fuzz)
+  add_dependencies(lindelta_fuzzers ${name})
 endfunction()
+
+# Builds the fuzz targets and only the layers they link (tools/test.sh).
+add_custom_target(lindelta_fuzzers)
 
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "LINDELTA_FUZZ needs clang (CXX=clang++)")

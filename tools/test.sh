@@ -57,8 +57,10 @@ stage "tests on a kernel vcan bus"
 no_skips tools/vcan/run-tests.sh build || status=1
 
 stage "build (AddressSanitizer + UndefinedBehaviorSanitizer)"
-cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLINDELTA_SANITIZE=ON \
-  -DLINDELTA_BUILD_BENCH=OFF "${motion_libs[@]}" "${strict[@]}" >/dev/null
+# -O1 -g1, as the sanitizers' own docs advise: half the build time of -O2 -g
+# here (7.5 vs 13.5 min on 2 cores), stack traces still with file:line.
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
+  -DLINDELTA_SANITIZE=ON -DLINDELTA_BUILD_BENCH=OFF "${motion_libs[@]}" "${strict[@]}" >/dev/null
 cmake --build build-asan -j"$jobs"
 stage "tests (ASan + UBSan)"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
@@ -68,8 +70,8 @@ stage "fuzz targets (libFuzzer, clang)"
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DLINDELTA_FUZZ=ON -DLINDELTA_BUILD_TESTS=OFF -DLINDELTA_BUILD_BENCH=OFF -DLINDELTA_BUILD_APPS=OFF \
   "${motion_libs[@]}" >/dev/null
-cmake --build build-fuzz -j"$jobs"
-no_skips ctest --test-dir build-fuzz -L fuzz --output-on-failure --no-tests=error || status=1
+cmake --build build-fuzz -j"$jobs" --target lindelta_fuzzers
+no_skips ctest --test-dir build-fuzz -L fuzz --output-on-failure --no-tests=error -j"$jobs" || status=1
 
 echo
 if [ "$status" -eq 0 ]; then echo "tools/test.sh: all stages passed"; else echo "tools/test.sh: FAILED"; fi

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "lindelta/can/bus_log.hpp"
 #include "lindelta/can/socketcan_bus.hpp"
@@ -20,25 +21,52 @@
 using namespace lindelta;
 using namespace std::chrono_literals;
 
-TEST(Vcan, SimdrivesProgramAgainstTheMaster) {
-  const std::string yaml = std::string(LINDELTA_SOURCE_DIR) + "/config/lindelta.yaml";
-  const std::string log = std::string(LINDELTA_BINARY_DIR) + "/simdrives_test.log";
-  can::SocketCanBus bus("vcan0");  // fails the test (throws) when there is no vcan0
+namespace {
+
+// Starts lindelta_simdrives --config YAML --interface vcan0 EXTRA... and gives
+// it time to open its socket.
+pid_t start_simdrives(const std::string& yaml, const std::vector<std::string>& extra) {
+  std::vector<std::string> args = {LINDELTA_SIMDRIVES, "--config", yaml, "--interface", "vcan0"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
   const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
   if (pid == 0) {
-    execl(LINDELTA_SIMDRIVES, LINDELTA_SIMDRIVES, "--config", yaml.c_str(), "--interface", "vcan0", "--log",
-          log.c_str(), static_cast<char*>(nullptr));
+    execv(LINDELTA_SIMDRIVES, argv.data());
     _exit(127);
   }
-  std::this_thread::sleep_for(300ms);  // let it open its socket
-  const lindelta::Setup setup = load_setup(yaml);
-  auto cfg = master_config(setup.config);
+  std::this_thread::sleep_for(300ms);
+  return pid;
+}
+
+// The master the shipped config makes, in CSP, with timeouts for guest timing.
+canopen::MasterConfig guest_master_config(const std::string& yaml) {
+  auto cfg = master_config(load_setup(yaml).config);
   cfg.mode = DriveMode::Csp;
   cfg.bus.sdo_timeout = 2.0;
   cfg.bus.heartbeat_timeout = 2.0;
   cfg.bus.pdo_timeout_cycles = 1000;
-  canopen::Master m(bus, cfg);
+  return cfg;
+}
+
+// SIGTERM, then the program's wait status.
+int stop_simdrives(pid_t pid) {
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return status;
+}
+
+}  // namespace
+
+TEST(Vcan, SimdrivesProgramAgainstTheMaster) {
+  const std::string yaml = std::string(LINDELTA_SOURCE_DIR) + "/config/lindelta.yaml";
+  const std::string log = std::string(LINDELTA_BINARY_DIR) + "/simdrives_test.log";
+  can::SocketCanBus bus("vcan0");  // fails the test (throws) when there is no vcan0
+  const pid_t pid = start_simdrives(yaml, {"--log", log});
+  ASSERT_GE(pid, 0);
+  canopen::Master m(bus, guest_master_config(yaml));
   std::string error;
   try {
     m.configure();
@@ -62,9 +90,7 @@ TEST(Vcan, SimdrivesProgramAgainstTheMaster) {
   } catch (const std::exception& e) {
     error = e.what();
   }
-  kill(pid, SIGTERM);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  const int status = stop_simdrives(pid);
   ASSERT_TRUE(error.empty()) << error;
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status;
   std::ifstream in(log);
@@ -99,21 +125,9 @@ TEST(Vcan, SimdrivesFaultScriptReachesTheMaster) {
            "  - {cycle: 150, node: 3, fault: short_tpdo}\n";
   }
   can::SocketCanBus bus("vcan0");
-  const pid_t pid = fork();
+  const pid_t pid = start_simdrives(yaml, {"--faults", script});
   ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    execl(LINDELTA_SIMDRIVES, LINDELTA_SIMDRIVES, "--config", yaml.c_str(), "--interface", "vcan0", "--faults",
-          script.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  std::this_thread::sleep_for(300ms);
-  const lindelta::Setup setup = load_setup(yaml);
-  auto cfg = master_config(setup.config);
-  cfg.mode = DriveMode::Csp;
-  cfg.bus.sdo_timeout = 2.0;
-  cfg.bus.heartbeat_timeout = 2.0;
-  cfg.bus.pdo_timeout_cycles = 1000;
-  canopen::Master m(bus, cfg);
+  canopen::Master m(bus, guest_master_config(yaml));
   std::string error;
   bool emcy = false, malformed = false, healthy1 = true;
   try {
@@ -133,9 +147,7 @@ TEST(Vcan, SimdrivesFaultScriptReachesTheMaster) {
   } catch (const std::exception& e) {
     error = e.what();
   }
-  kill(pid, SIGTERM);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  const int status = stop_simdrives(pid);
   std::remove(script.c_str());
   ASSERT_TRUE(error.empty()) << error;
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status;

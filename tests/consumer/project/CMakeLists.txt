@@ -9,4 +9,10 @@ else()
   find_package(lindelta 0.1 REQUIRED)
 endif()
 add_executable(consumer main.cpp)
-target_link_libraries(consumer PRIVATE lindelta::lindelta)
+if(LINDELTA_SOURCE)
+  # One layer, as a user linking only what they use: it must bring its own
+  # dependencies (model, io, Ruckig), and only those get built.
+  target_link_libraries(consumer PRIVATE lindelta::trajectory)
+else()
+  target_link_libraries(consumer PRIVATE lindelta::lindelta)
+endif()
