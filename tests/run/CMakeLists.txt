@@ -24,19 +24,14 @@ endif()
 lindelta_add_test(test_fault_matrix
   SOURCES test_fault_matrix.cpp
   LIBS lindelta::run)
-# Real signals to a real lindelta_ctrl process, one per phase.
+# A real lindelta_ctrl process: real signals, one per phase (signals), and its
+# `run --bus-log` read back, also by can-utils' log2long (bus_log).
 if(TARGET lindelta_ctrl)
-  lindelta_add_test(test_run_signals
-    SOURCES test_signals.cpp
-    LIBS lindelta::run)
-  target_compile_definitions(test_run_signals PRIVATE LINDELTA_CTRL="$<TARGET_FILE:lindelta_ctrl>")
-  add_dependencies(test_run_signals lindelta_ctrl)
-endif()
-# `run --bus-log` of a real lindelta_ctrl process, read back (and by can-utils' log2long).
-if(TARGET lindelta_ctrl)
-  lindelta_add_test(test_run_bus_log
-    SOURCES test_bus_log.cpp
-    LIBS lindelta::run)
-  target_compile_definitions(test_run_bus_log PRIVATE LINDELTA_CTRL="$<TARGET_FILE:lindelta_ctrl>")
-  add_dependencies(test_run_bus_log lindelta_ctrl)
+  foreach(t signals bus_log)
+    lindelta_add_test(test_run_${t}
+      SOURCES test_${t}.cpp
+      LIBS lindelta::run)
+    target_compile_definitions(test_run_${t} PRIVATE LINDELTA_CTRL="$<TARGET_FILE:lindelta_ctrl>")
+    add_dependencies(test_run_${t} lindelta_ctrl)
+  endforeach()
 endif()
