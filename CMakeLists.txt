@@ -31,11 +31,15 @@ if(LINDELTA_SANITIZE)
 endif()
 
 include(GNUInstallDirs)
-set(LINDELTA_EXPORTED_TARGETS "" CACHE INTERNAL "")
-# lindelta_add_layer(NAME SOURCES... [DEPS ...]): one static library per layer
-# (the list below), all under lindelta::.
+set(LINDELTA_COMPONENTS "" CACHE INTERNAL "")
+# lindelta_add_layer(NAME SOURCES... [DEPS ...] [PRIVATE_DEPS ...] [PACKAGES ...]):
+# one static library per layer (the list below), lindelta::NAME, installed
+# as its own find_package component. DEPS are public (lindelta layers,
+# Eigen, Threads), PRIVATE_DEPS stay out of the headers; PACKAGES are the
+# find_package names a consumer of the installed component needs (a static
+# library's private dependencies are still linked by whoever links it).
 function(lindelta_add_layer name)
-  cmake_parse_arguments(L "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(L "" "" "SOURCES;DEPS;PRIVATE_DEPS;PACKAGES" ${ARGN})
   add_library(lindelta_${name} STATIC ${L_SOURCES})
   add_library(lindelta::${name} ALIAS lindelta_${name})
   target_include_directories(lindelta_${name} PUBLIC
@@ -43,21 +47,43 @@ function(lindelta_add_layer name)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(lindelta_${name} PUBLIC ${L_DEPS} PRIVATE ${L_PRIVATE_DEPS} $<BUILD_INTERFACE:lindelta_warnings>)
   set_target_properties(lindelta_${name} PROPERTIES EXPORT_NAME ${name})
-  set(LINDELTA_EXPORTED_TARGETS ${LINDELTA_EXPORTED_TARGETS} lindelta_${name} CACHE INTERNAL "")
+  set(components)
+  foreach(d ${L_DEPS})
+    if(d MATCHES "^lindelta::(.+)$")
+      list(APPEND components ${CMAKE_MATCH_1})
+    endif()
+  endforeach()
+  set(LINDELTA_COMPONENTS ${LINDELTA_COMPONENTS} ${name} CACHE INTERNAL "")
+  set(LINDELTA_${name}_COMPONENTS "${components}" CACHE INTERNAL "")
+  set(LINDELTA_${name}_PACKAGES "${L_PACKAGES}" CACHE INTERNAL "")
+  install(TARGETS lindelta_${name} EXPORT lindelta-${name}
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT lindelta-${name} NAMESPACE lindelta:: FILE lindelta-${name}-targets.cmake
+    DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lindelta)
 endfunction()
 
+# Ruckig (the trajectory layer's jerk-limited profiles) as its own imported
+# target, found before the layers so that every directory sees it.
+include(${PROJECT_SOURCE_DIR}/cmake/ruckig.cmake)
+
 # Layers, in dependency order; a layer's folder holds its own CMakeLists.txt.
-foreach(layer io model trajectory control can canopen sim config identify rt run)
+foreach(layer io model trajectory control can canopen sim rt controller config identify)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${layer}/CMakeLists.txt)
     add_subdirectory(src/${layer})
   endif()
 endforeach()
 
-# The umbrella target users link.
+# The umbrella target: every layer.
 add_library(lindelta INTERFACE)
 add_library(lindelta::lindelta ALIAS lindelta)
-target_link_libraries(lindelta INTERFACE ${LINDELTA_EXPORTED_TARGETS})
+foreach(c ${LINDELTA_COMPONENTS})
+  target_link_libraries(lindelta INTERFACE lindelta_${c})
+endforeach()
 
+# The runner of lindelta_ctrl (app-only: not installed, not exported).
+if(LINDELTA_BUILD_APPS OR LINDELTA_BUILD_TESTS OR LINDELTA_BUILD_BENCH OR LINDELTA_BUILD_EXAMPLES)
+  add_subdirectory(apps/run)
+endif()
 if(LINDELTA_BUILD_APPS)
   add_subdirectory(apps)
 endif()
@@ -80,14 +106,16 @@ if(LINDELTA_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-# Install + export so another project can find_package(lindelta).
+# Install: find_package(lindelta [COMPONENTS model trajectory ...]) loads only
+# the components asked for (and those they need), each with its own packages.
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/lindelta DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS lindelta ${LINDELTA_EXPORTED_TARGETS} EXPORT lindeltaTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(EXPORT lindeltaTargets NAMESPACE lindelta:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lindelta)
+set(_deps "")
+foreach(c ${LINDELTA_COMPONENTS})
+  string(APPEND _deps "set(_lindelta_${c}_components \"${LINDELTA_${c}_COMPONENTS}\")\n")
+  string(APPEND _deps "set(_lindelta_${c}_packages \"${LINDELTA_${c}_PACKAGES}\")\n")
+endforeach()
+set(LINDELTA_COMPONENT_DEPENDENCIES "${_deps}")
 configure_package_config_file(cmake/lindeltaConfig.cmake.in
   ${PROJECT_BINARY_DIR}/lindeltaConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lindelta)
@@ -95,3 +123,4 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/lindeltaConfigVersion.cma
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/lindeltaConfig.cmake ${PROJECT_BINARY_DIR}/lindeltaConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lindelta)
+lindelta_install_ruckig()

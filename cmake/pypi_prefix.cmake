@@ -2,10 +2,12 @@
 # that tools/<NAME>/setup.sh installs from PyPI into <build>/<NAME>-venv.
 # Taken from the cache variable LINDELTA_<NAME>_PREFIX if set (the scripts in
 # tools/ pass it), else found in this build folder's venv (GLOB, relative to
-# the venv, names the prefix), else — with LINDELTA_AUTO_SETUP (default ON) —
-# installed now by running the script, so that a plain `cmake -B build` works
-# too. OUT is empty if none of that gives one.
-option(LINDELTA_AUTO_SETUP "Install Ruckig / TOPP-RA from PyPI into the build folder when not found" ON)
+# the venv, names the prefix), else — with LINDELTA_AUTO_SETUP (default ON
+# for lindelta's own build, OFF when another project includes it with
+# add_subdirectory: nothing runs pip behind its back) — installed now by
+# running the script, so that a plain `cmake -B build` works too. OUT is
+# empty if none of that gives one.
+option(LINDELTA_AUTO_SETUP "Install Ruckig / TOPP-RA from PyPI into the build folder when not found" ${PROJECT_IS_TOP_LEVEL})
 function(lindelta_pypi_prefix out name glob)
   string(TOUPPER ${name} upper)
   set(LINDELTA_${upper}_PREFIX "" CACHE PATH "install prefix of the pip-installed ${name} (tools/${name}/setup.sh)")

@@ -19,6 +19,8 @@ controller:
   following_error:           # CST: |d_ref − d| beyond the window for longer than the time stops the run
     window: 0.004            # [m]  (CSP: the drive's own following error, 0x6065 / 0x6066, applies)
     time: 0.01               # [s]
+  # overspeed: 1.25          # [m/s] a measured slider speed above this stops the motion, CSP and CST
+                             #     (default 1.25 × limits.velocity)
 
 limits:
   position: [0.30, 0.90]     # [m] slider travel used by the controller (optional;

@@ -26,7 +26,8 @@ def main(argv):
     csv_path = out / "run.csv"
     try:
         with open(csv_path, newline="") as f:
-            rows = [r for r in csv.DictReader(f) if r.get("phase") in ("approach", "path", "stop")]
+            # "segment" (older records: "phase"): which part of the motion a row is.
+            rows = [r for r in csv.DictReader(f) if r.get("segment", r.get("phase")) in ("approach", "path", "stop")]
         t = [float(r["t"]) for r in rows]
         model = [[float(r[f"tau_model{i}"]) for r in rows] for i in (1, 2, 3)]
         meas = [[float(r[f"tau_meas{i}"]) for r in rows] for i in (1, 2, 3)]
@@ -45,7 +46,7 @@ def main(argv):
         ax.plot(t, meas[i - 1], label="measured", lw=0.9, alpha=0.85)
         ax.set_ylabel(f"motor {i} torque [N·m]")
         ax.grid(True, alpha=0.3)
-    path = [ti for ti, r in zip(t, rows) if r["phase"] == "path"]
+    path = [ti for ti, r in zip(t, rows) if r.get("segment", r.get("phase")) == "path"]
     if path:
         for ax in axes:
             ax.axvspan(path[0], path[-1], color="0.92", zorder=0)

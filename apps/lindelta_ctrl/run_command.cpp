@@ -9,6 +9,7 @@
 #include "command.hpp"
 #include "job_options.hpp"
 #include "lindelta/config/load.hpp"
+#include "lindelta/controller/controller.hpp"
 #include "lindelta/io/write_error.hpp"
 #include "lindelta/run/exit_status.hpp"
 #include "lindelta/run/output_dir.hpp"
@@ -56,10 +57,6 @@ struct RunArgs {
   JobArgs job;
 };
 
-// A job planned for CST keeps this share of every limit free: the computed-
-// torque law adds its feedback on top of the planned torque (docs/motion.md).
-constexpr double kCstTorqueHeadroom = 0.05;
-
 int run_cmd(const Globals& g, RunArgs a) {
   check_job_flags(a.job);
   if (!wants_job(a.job) && a.opt.trajectory != "excitation" && !paper_trajectory(a.opt.trajectory))
@@ -76,7 +73,7 @@ int run_cmd(const Globals& g, RunArgs a) {
     throw run::StatusError(run::ExitStatus::Usage, "--sim-fault and --sim-sdo-delay are only for --bus sim");
   opt.pace = !a.no_pace;
   opt.realtime = !a.no_rt;
-  opt.sim_sdo_delay = a.sim_sdo_delay;
+  opt.sim.sdo_delay = a.sim_sdo_delay;
   std::unique_ptr<run::FaultInjector> injector;
   if (!a.sim_fault.empty()) {
     try {
@@ -88,9 +85,9 @@ int run_cmd(const Globals& g, RunArgs a) {
   const Setup setup = load_setup(g.config_path);
   if (wants_job(a.job)) {
     JobSpec spec = make_job(a.job, setup);
-    // Computed torque needs room above the planned torque for its feedback.
-    const DriveMode mode = opt.mode.value_or(setup.config.mode);
-    if (mode == DriveMode::Cst) spec.options.margin = std::max(spec.options.margin, kCstTorqueHeadroom);
+    // A law with feedback on top of the planned torque (CST) needs room for it.
+    const auto law = controller::make_law(opt.mode.value_or(setup.config.mode), setup.config.gains);
+    spec.options.margin = std::max(spec.options.margin, law->torque_headroom());
     run::Job job;
     job.name = spec.name;
     job.payload = spec.payload;
@@ -110,8 +107,8 @@ int run_cmd(const Globals& g, RunArgs a) {
     const auto k = static_cast<std::size_t>(axis);
     *injector = run::FaultInjector(injector->fault(), 1.0 / setup.config.cycle_rate, setup.robot.chain[k].d_max,
                                    setup.config.axis[k]);
-    opt.on_cycle = [&injector](const run::CycleView& v) {
-      if (v.rig && injector->tick(*v.rig, v.cycle, v.state, v.part)) {
+    opt.hooks.on_cycle = [&injector](const run::CycleView& v) {
+      if (v.rig && injector->tick(*v.rig, v.cycle, v.state, v.segment)) {
         print_line(fmt::format("sim-fault: {} on axis {} in cycle {}", run::to_string(injector->fault().what),
                                injector->fault().axis + 1, v.cycle));
         // An operator stop is a real signal, through the kernel, to this process.
@@ -121,21 +118,10 @@ int run_cmd(const Globals& g, RunArgs a) {
   }
   opt.stop = &g_stop;
   opt.info = print_line;
-  opt.on_phase = [](const std::string& p) { print_line("phase: " + p); };
-  run::RunResult r;
-  try {
-    r = run::run(setup, opt);
-  } catch (const std::invalid_argument& e) {
-    throw run::StatusError(run::ExitStatus::Usage, e.what());
-  } catch (const ConfigError&) {
-    throw;
-  } catch (const run::StatusError&) {
-    throw;
-  } catch (const io::WriteError&) {
-    throw;
-  } catch (const std::exception& e) {  // before anything is enabled: the interface
-    throw run::StatusError(run::ExitStatus::Bus, e.what());
-  }
+  opt.hooks.on_step = [](const std::string& p) { print_line("state: " + p); };
+  // Before the bus is up run() throws what says its status (StatusError,
+  // ConfigError, io::WriteError); after that every outcome is in the result.
+  const run::RunResult r = run::run(setup, opt);
   print_line(run::format_report(r.report));
   print_line(fmt::format("record: {}/run.csv ({} rows), {}/report.txt, {}/report.json", opt.out_dir,
                          r.report.rows_written, opt.out_dir, opt.out_dir));

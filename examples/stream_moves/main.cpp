@@ -20,10 +20,10 @@
 #include "lindelta/config/load.hpp"
 #include "lindelta/control/motion_check.hpp"
 #include "lindelta/model/kinematics.hpp"
+#include "lindelta/controller/controller.hpp"
+#include "lindelta/controller/move_stream.hpp"
 #include "lindelta/rt/periodic.hpp"
-#include "lindelta/run/cycle.hpp"
-#include "lindelta/run/move_stream.hpp"
-#include "lindelta/run/sim_rig.hpp"
+#include "lindelta/sim/rig.hpp"
 #include "lindelta/trajectory/moves.hpp"
 
 using namespace lindelta;
@@ -44,48 +44,39 @@ int main(int argc, char** argv) {
   }
   try {
     // Set-up (may allocate and throw): the robot, the bus, the drives.
-    Setup setup = load_setup(config);
-    setup.robot.m_load = 0.1;
-    const double T = 1.0 / setup.config.cycle_rate;
+    const Setup setup = load_setup(config);
+    const ControllerConfig& cfg = setup.config;
     const Vec3 pick(-0.1525, 0, -0.98);
-    run::SimRig rig(setup.robot, setup.config, pick);
-    canopen::Master master(rig.master_bus(), master_config(setup.config));
-    master.configure();
-    master.start();
-    // The lifecycle decides every drive's goal; this program only says when to enable and when the moves are done.
-    run::Lifecycle lifecycle(setup.config.lifecycle, T,
-                             {master.drive(0).node(), master.drive(1).node(), master.drive(2).node()});
-    lifecycle.configured(rig.hub().now());
-    run::CycleController ctl(setup.robot, setup.config, master, nullptr, lifecycle);
-    run::MoveStream stream(pick);
-    ctl.set_motion(&stream);
-
-    double t = 0;
+    sim::Rig rig(setup.robot, cfg.sim, cfg.axis, pick);
+    controller::Controller ctl(setup.robot, rig.master_bus(), master_config(cfg), cycle_config(cfg),
+                               controller::make_law(cfg.mode, cfg.gains));
+    ctl.set_payload(0.1);
+    ctl.configure();
+    // Moves arrive through this queue while the loop runs; the controller follows them.
+    controller::MoveStream stream(pick);
+    ctl.follow(&stream);
+    const double T = ctl.period();
     rt::PeriodicClock clock(static_cast<std::int64_t>(T * 1e9 + 0.5));
     clock.start(rt::monotonic_ns());
-    const auto tick = [&](bool moves_done = false) -> const run::CycleState& {  // one control cycle: noexcept work only
+    const auto tick = [&]() -> const controller::CycleState& {  // one control cycle: noexcept work only
       if (pace) clock.wait();
-      stream.advance(t + T);
-      run::CycleInput in;
-      in.now = rig.hub().now();
-      in.t = t;
-      in.motion_done = moves_done;
-      const run::CycleState& st = ctl.step(in);
+      ctl.read(rig.now());
+      ctl.update(rig.now());
+      ctl.write(rig.now());
       rig.advance(T);
-      t += T;
-      return st;
+      return ctl.cycle_state();
     };
-    for (int k = 0; k < 100 && !lifecycle.settled(); ++k) tick();
-    if (!lifecycle.ready(rig.hub().now()) || !lifecycle.enable(rig.hub().now()))
-      throw std::runtime_error("no feedback from the simulated drives");
-    for (int k = 0; k < 500 && lifecycle.state() != run::LifecycleState::Moving; ++k) tick();
-    if (lifecycle.state() != run::LifecycleState::Moving) throw std::runtime_error("the simulated drives did not enable");
+    for (int k = 0; k < 100 && !ctl.lifecycle().settled(); ++k) tick();
+    if (!ctl.enable()) throw std::runtime_error("no feedback from the simulated drives");
+    for (int k = 0; k < 500 && ctl.state() != controller::LifecycleState::Moving; ++k) tick();
+    if (ctl.state() != controller::LifecycleState::Moving) throw std::runtime_error("the simulated drives did not enable");
 
     // The planner: place points along a row, each half-cycle planned from
     // where the previous move ends, while the loop runs.
     MovePlanOptions opt;
     opt.profile = jerk_limited ? Profile::JerkLimited : Profile::TimeOptimal;
-    opt.limits = scaling_limits(setup.config.limits, torque_limit(setup.config));
+    opt.limits = scaling_limits(cfg.limits, ctl.torque_limit());
+    opt.margin = std::max(opt.margin, ctl.law().torque_headroom());
     std::atomic<bool> done{false};
     std::string error;
     std::vector<double> plan_ms;
@@ -111,21 +102,23 @@ int main(int argc, char** argv) {
     // The loop: until every move has run and the robot holds the last pose.
     double worst = 0;
     std::uint64_t hold_cycles = 0;
-    const double t_begin = t;
+    const double t_begin = ctl.motion_time();
     while (!(done && stream.finished() == stream.submitted() && stream.holding())) {
-      const run::CycleState& st = tick();
+      const controller::CycleState& st = tick();
       if (st.fault) {
         error = st.reason;
         break;
       }
       hold_cycles += stream.holding();
       Data ref;
-      if (inverse_kinematics(setup.robot, ref, stream.sample(t - 2 * T).p) == Status::Ok)
+      if (inverse_kinematics(setup.robot, ref, stream.sample(ctl.motion_time() - 2 * T).p) == Status::Ok)
         worst = std::max(worst, (ref.d - ctl.measured_position()).cwiseAbs().maxCoeff());
     }
-    const double busy = t - t_begin;
+    const double busy = ctl.motion_time() - t_begin;
     planner.join();
-    while (!lifecycle.finished()) tick(true);  // hold the last pose to standstill, then power off
+    ctl.disable();  // hold the last pose to standstill, then power off
+    while (!ctl.lifecycle().finished()) tick();
+    ctl.release();
     if (!error.empty()) {
       std::fprintf(stderr, "stream_moves: %s\n", error.c_str());
       return 1;

@@ -10,7 +10,7 @@ namespace lindelta::canopen {
 void DriveProxy::request_fault_reset() noexcept {
   goal_ = Cia402Goal::DisableVoltage;
   health_.reset_failed = false;
-  if (fb_.state == Cia402State::Fault || fb_.state == Cia402State::FaultReactionActive) {
+  if (in_fault(fb_.state)) {
     reset_phase_ = 1;
   } else {
     clear_events();
@@ -75,7 +75,7 @@ void DriveProxy::on_emcy(const Emcy& e, bool stops) noexcept {
 }
 
 void DriveProxy::check(can::Nanos now, bool running) noexcept {
-  const bool fault = fb_.state == Cia402State::Fault || fb_.state == Cia402State::FaultReactionActive;
+  const bool fault = in_fault(fb_.state);
   if (fault && !health_.fault) {
     if (reset_phase_ == 0) goal_ = Cia402Goal::DisableVoltage;  // never re-enable on its own after a fault
     detail::set_first(reason_, "node {}: drive in {} (0x603F error code 0x{:04X} {})", node_, to_string(fb_.state), emcy_.code,
@@ -104,7 +104,7 @@ void DriveProxy::check(can::Nanos now, bool running) noexcept {
 
 can::Frame DriveProxy::make_rpdo(double, can::Nanos now) noexcept {
   const Cia402State st = fb_.state;
-  const bool fault = st == Cia402State::Fault || st == Cia402State::FaultReactionActive;
+  const bool fault = in_fault(st);
   std::uint16_t cw;
   switch (reset_phase_) {
     case 1:  // bit 7 clear first, so the next frame is a real rising edge

@@ -116,7 +116,7 @@ void Master::dispatch(const can::Frame& f, can::Nanos now) noexcept {
       if (!d) break;
       Emcy e;
       if (!decode_emcy(f, e)) return malformed();
-      const bool in_fault = d->fb_.state == Cia402State::Fault || d->fb_.state == Cia402State::FaultReactionActive;
+      const bool in_fault = canopen::in_fault(d->fb_.state);
       const bool stops = emcy_stops(cfg_.emcy, e, in_fault);
       if (emcy_count_ < emcy_log_capacity) emcy_log_[emcy_count_] = {now, d->node_, e, stops};
       ++emcy_count_;

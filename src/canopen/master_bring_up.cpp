@@ -6,6 +6,7 @@
 
 #include "drive_setup.hpp"
 #include "lindelta/canopen/master.hpp"
+#include "lindelta/canopen/pdo.hpp"
 #include "seconds.hpp"
 
 namespace lindelta::canopen {
@@ -48,16 +49,71 @@ void Master::reset_nodes() {
                                    missing, cfg_.bus.boot_timeout, bus_.name()));
 }
 
+struct Master::SetupLinkImpl final : detail::SetupLink {
+  Master& m;
+  explicit SetupLinkImpl(Master& master) : m(master) {}
+
+  // A transfer's end as the set-up sees it: a reboot or a cancel thrown, the
+  // drive's abort code returned, any other failure thrown as SdoFailed.
+  std::uint32_t finish(int node, SdoDirection dir, std::uint16_t index, std::uint8_t sub, Transfer t,
+                       std::span<const std::uint8_t> data) const {
+    if (t.end == Transfer::End::Rebooted) throw detail::NodeRebooted{};
+    if (t.end == Transfer::End::Cancelled) m.throw_cancelled(node, index, sub);
+    const std::uint32_t abort = t.end == Transfer::End::Failed && t.failure == SdoFailure::AbortedByDrive ? t.abort_code : 0;
+    if (t.end == Transfer::End::Failed && !abort) throw BringUpError(m.sdo_error(node, dir, index, sub, t, data));
+    return abort;
+  }
+  std::uint32_t upload(int node, std::uint16_t index, std::uint8_t sub, std::uint32_t& abort) override {
+    Transfer t = m.transfer(node, SdoDirection::Upload, index, sub);
+    const auto data = m.sdo_.data();
+    if (t.end == Transfer::End::Done && (data.empty() || data.size() > 4)) t = {Transfer::End::Failed, SdoFailure::BadLength, 0};
+    abort = finish(node, SdoDirection::Upload, index, sub, t, {});
+    return abort ? 0 : get_le(data.data(), static_cast<int>(data.size()));
+  }
+  void download(int node, std::uint16_t index, std::uint8_t sub, std::span<const std::uint8_t> data,
+                std::uint32_t& abort) override {
+    abort = finish(node, SdoDirection::Download, index, sub, m.transfer(node, SdoDirection::Download, index, sub, data), data);
+  }
+  SdoError aborted(int node, SdoDirection dir, std::uint16_t index, std::uint8_t sub, std::uint32_t abort,
+                   std::span<const std::uint8_t> data) const override {
+    return m.sdo_error(node, dir, index, sub, {Transfer::End::Failed, SdoFailure::AbortedByDrive, abort}, data);
+  }
+  void pause(int node, can::Nanos t) override {
+    const can::Nanos until = m.bus_.now() + t;
+    while (m.bus_.now() < until) {
+      const Wait w = m.receive_one(until - m.bus_.now());
+      if (w == Wait::Cancelled) m.throw_cancelled(node);
+      m.check(w, "waiting");
+    }
+  }
+  can::Nanos now() const override { return m.bus_.now(); }
+  void consumer_changed(int node, std::uint8_t sub, std::uint32_t before) override {
+    m.consumer_[static_cast<std::size_t>(m.by_node_[node])] = {sub, before, true};
+  }
+  void fault_cleared(int node, std::uint16_t code) override { m.cleared_.push_back({node, code}); }
+};
+
 void Master::configure_with_retries(DriveProxy& d) {
   // A node can send a boot-up after we already saw one (its power-on boot-up crossing
   // our reset on the bus): then it lost what we wrote, so configure it again.
   constexpr int attempts = 3;
+  const AxisConfig& axis = cfg_.axes[static_cast<std::size_t>(by_node_[d.node_])];
   for (int attempt = 1; attempt <= attempts; ++attempt) {
     guard_node_ = d.node_;
     guard_boots_ = d.boots_;
-    const bool done = DriveSetup(*this, d).run();
-    guard_node_ = 0;
-    if (done) return;
+    try {
+      SetupLinkImpl link(*this);
+      const detail::DriveSetupResult r = detail::DriveSetup(link, cfg_, axis, period_).run();
+      guard_node_ = 0;
+      d.scale_.rated_torque = r.rated_torque;
+      d.fb_.position_counts = r.position_counts;
+      d.fb_.position = d.scale_.to_metres(r.position_counts);
+      d.fb_.statusword = r.statusword;
+      d.fb_.state = decode_state(r.statusword);
+      return;
+    } catch (const detail::NodeRebooted&) {
+      guard_node_ = 0;
+    }
     consumer_[static_cast<std::size_t>(by_node_[d.node_])] = {};  // the reboot put 0x1016 back itself
     const Wait w = wait_until(bus_.now() + detail::seconds(cfg_.bus.boot_timeout), &Master::all_booted);
     if (w != Wait::Timeout) check(w, "waiting for boot-up");

@@ -6,7 +6,7 @@ namespace lindelta {
 
 Vec3 torque_limit(const ControllerConfig& c) noexcept {
   Vec3 t;
-  for (int i = 0; i < 3; ++i) t[i] = std::min(c.axis[i].max_torque, c.limits.max_torque);
+  for (int i = 0; i < kAxes; ++i) t[i] = std::min(c.axis[static_cast<std::size_t>(i)].max_torque, c.limits.max_torque);
   return t;
 }
 
@@ -20,6 +20,16 @@ canopen::MasterConfig master_config(const ControllerConfig& c) {
   m.emcy = c.emcy;
   m.reset_faults = c.reset_faults;
   return m;
+}
+
+controller::CycleConfig cycle_config(const ControllerConfig& c) {
+  controller::CycleConfig k;
+  k.cycle_rate = c.cycle_rate;
+  k.torque_limit = torque_limit(c);
+  k.overspeed = c.overspeed > 0 ? c.overspeed : kOverspeedFactor * c.limits.max_velocity;
+  k.following_error = c.following_error;
+  k.lifecycle = c.lifecycle;
+  return k;
 }
 
 }  // namespace lindelta

@@ -163,7 +163,7 @@ void read_following_error(const Map& f, FollowingErrorLimit& fe) {
 }
 
 // lifecycle: the run's timeouts, standstill and the final power state; every key optional.
-void read_lifecycle(const Map& top, LifecycleConfig& lc) {
+void read_lifecycle(const Map& top, controller::LifecycleConfig& lc) {
   const Map m = top.map("lifecycle", {"feedback_timeout", "settle_time", "enable_timeout", "start_hold",
                                       "standstill_velocity", "standstill_cycles", "standstill_timeout",
                                       "disable_timeout", "final_state"});
@@ -177,8 +177,8 @@ void read_lifecycle(const Map& top, LifecycleConfig& lc) {
   lc.disable_timeout = m.number_or("disable_timeout", positive(600), lc.disable_timeout);
   if (m.has("final_state")) {
     const std::string f = m.string("final_state");
-    if (f == "disable_voltage") lc.final_state = FinalState::DisableVoltage;
-    else if (f == "shutdown") lc.final_state = FinalState::Shutdown;
+    if (f == "disable_voltage") lc.final_state = controller::FinalState::DisableVoltage;
+    else if (f == "shutdown") lc.final_state = controller::FinalState::Shutdown;
     else m.fail("final_state", "must be disable_voltage (Switch on disabled) or shutdown (Ready to switch on), got '" + f + "'");
   }
 }
@@ -212,7 +212,7 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
   singular.min_transmission = sing.number("min_transmission", Range{0, 1, true, true});
   singular.min_det_Jx = sing.number("min_det_jx", Range{0, 1, true, true});
 
-  const Map c = top.map("controller", {"cycle_rate", "mode", "gains", "following_error"});
+  const Map c = top.map("controller", {"cycle_rate", "mode", "gains", "following_error", "overspeed"});
   cfg.cycle_rate = c.number("cycle_rate", positive(1e5));
   if (!canopen::interpolation_period(1.0 / cfg.cycle_rate))
     c.fail("cycle_rate", cycle_rate_problem(cfg.cycle_rate));
@@ -228,6 +228,7 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
   cfg.gains.kp = g.vec3("kp", positive(1e8));
   cfg.gains.kd = g.vec3("kd", non_negative(1e5));
   if (c.has("following_error")) read_following_error(c.map("following_error", {"window", "time"}), cfg.following_error);
+  cfg.overspeed = c.number_or("overspeed", positive(100), 0.0);  // 0: kOverspeedFactor × limits.velocity
   if (cfg.mode == DriveMode::Cst) {
     if (const int i = gains_too_fast_for(cfg.gains, cfg.cycle_rate); i >= 0)
       g.fail("kd", gains_rate_problem(cfg.gains, i, cfg.cycle_rate));

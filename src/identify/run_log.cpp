@@ -67,7 +67,7 @@ void read_report(const fs::path& dir, RunLog& log) {
 
 }  // namespace
 
-const char* const required_columns[10] = {"cycle", "t", "phase", "d1", "d2", "d3", "tau_meas1", "tau_meas2", "tau_meas3", nullptr};
+const char* const required_columns[10] = {"cycle", "t", "segment", "d1", "d2", "d3", "tau_meas1", "tau_meas2", "tau_meas3", nullptr};
 
 RunLog parse_run_log(const std::string& text, const std::string& path) {
   RunLog log;
@@ -89,7 +89,8 @@ RunLog parse_run_log(const std::string& text, const std::string& path) {
   int col[9];
   std::vector<std::string> missing;
   for (int k = 0; k < 9; ++k) {
-    const auto it = std::find(header.begin(), header.end(), required_columns[k]);
+    auto it = std::find(header.begin(), header.end(), required_columns[k]);
+    if (k == 2 && it == header.end()) it = std::find(header.begin(), header.end(), "phase");  // logs before 0.2
     col[k] = it == header.end() ? -1 : static_cast<int>(it - header.begin());
     if (col[k] < 0) missing.emplace_back(required_columns[k]);
   }
@@ -117,11 +118,11 @@ RunLog parse_run_log(const std::string& text, const std::string& path) {
       throw IdentifyError(fmt::format("{}:{}: cycle is not a count ('{}')", path, line_no, f[static_cast<std::size_t>(col[0])]));
     r.cycle = static_cast<std::uint64_t>(cycle);
     r.t = number(1);
-    const std::string_view phase = f[static_cast<std::size_t>(col[2])];
-    if (phase == "approach" || phase == "path" || phase == "stop")
+    const std::string_view segment = f[static_cast<std::size_t>(col[2])];
+    if (segment == "approach" || segment == "path" || segment == "stop")
       r.motion = true;
-    else if (phase != "hold" && phase != "halt" && phase != "fault")
-      throw IdentifyError(fmt::format("{}:{}: unknown phase '{}'", path, line_no, phase));
+    else if (segment != "hold" && segment != "halt" && segment != "fault")
+      throw IdentifyError(fmt::format("{}:{}: unknown segment '{}'", path, line_no, segment));
     for (int i = 0; i < 3; ++i) {
       r.d[i] = number(3 + i);
       r.tau[i] = number(6 + i);

@@ -4,6 +4,5 @@ lindelta_add_layer(trajectory
           path.cpp speed_profile.cpp time_scaled_path.cpp time_optimal.cpp jerk_limited.cpp moves.cpp
           motion_summary.cpp kinematic_limits.cpp
   DEPS lindelta::model lindelta::io
-  PRIVATE_DEPS fmt::fmt)
-include(${PROJECT_SOURCE_DIR}/cmake/ruckig.cmake)
-lindelta_add_ruckig(lindelta_trajectory)
+  PRIVATE_DEPS fmt::fmt ruckig::ruckig
+  PACKAGES fmt ruckig)

@@ -199,7 +199,7 @@ TEST(Setup, LifecycleAndFollowingErrorKeys) {
   y = replaced(y, "    window: 0.004 ", "    window: 0.002 ");
   const lindelta::Setup s = parse_setup(y, kYaml);
   EXPECT_EQ(s.config.lifecycle.standstill_cycles, 35);
-  EXPECT_EQ(s.config.lifecycle.final_state, FinalState::Shutdown);
+  EXPECT_EQ(s.config.lifecycle.final_state, controller::FinalState::Shutdown);
   EXPECT_EQ(s.config.following_error.window, 0.002);
   EXPECT_EQ(s.config.lifecycle.enable_timeout, 2.0);
   // Both sections are optional: without them, the defaults.
@@ -207,7 +207,7 @@ TEST(Setup, LifecycleAndFollowingErrorKeys) {
   none.erase(none.find("\nlifecycle:"), none.find("\n# The simulated robot") - none.find("\nlifecycle:"));
   none.erase(none.find("  following_error:"), none.find("\nlimits:") - none.find("  following_error:"));
   const lindelta::Setup d = parse_setup(none, kYaml);
-  EXPECT_EQ(d.config.lifecycle.standstill_cycles, LifecycleConfig{}.standstill_cycles);
+  EXPECT_EQ(d.config.lifecycle.standstill_cycles, controller::LifecycleConfig{}.standstill_cycles);
   EXPECT_EQ(d.config.following_error.window, FollowingErrorLimit{}.window);
   try {
     parse_setup(replaced(slurp(kYaml), "  final_state: disable_voltage", "  final_state: off"), kYaml);

@@ -19,7 +19,7 @@ lindelta_add_test(test_identify
   LIBS lindelta::identify)
 lindelta_add_test(test_identify_sim
   SOURCES test_identify_sim.cpp
-  LIBS lindelta::identify lindelta::run)
+  LIBS lindelta::identify lindelta_run)
 lindelta_add_test(test_sim_plant_config
   SOURCES test_sim_plant_config.cpp
   LIBS lindelta::identify)

@@ -17,7 +17,7 @@ inline run::RunOptions fast_options(const std::string& trajectory, DriveMode mod
   o.mode = mode;
   o.pace = false;
   o.realtime = false;
-  o.keep_rows = true;  // the tests compare run.csv with the rows
+  o.hooks.keep_rows = true;  // the tests compare run.csv with the rows
   o.out_dir = (std::filesystem::temp_directory_path() / ("lindelta-test-" + tag + "-" + std::to_string(::getpid()))).string();
   return o;
 }

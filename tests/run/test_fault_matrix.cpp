@@ -74,7 +74,7 @@ Vec3 near_the_entry() {
 
 struct Timeline {
   std::vector<LifecycleState> state{LifecycleState::Unconfigured};  // after each cycle (index = cycle)
-  std::vector<run::Phase> part{run::Phase::Hold};
+  std::vector<run::Segment> segment{run::Segment::Hold};
   std::uint64_t injected = 0;
   std::vector<std::array<std::uint16_t, 3>> cw{{0, 0, 0}};  // latched by each drive, per cycle
   bool ever_enabled = false;
@@ -118,7 +118,7 @@ class FaultMatrix : public ::testing::TestWithParam<Case> {};
 TEST_P(FaultMatrix, StopsAtOnceAndEndsAtStandstillWithThePowerOff) {
   const Case c = GetParam();
   auto o = test::fast_options("load-x", c.mode, "matrix-" + name(c));
-  o.sim_start = near_the_entry();
+  o.sim.start = near_the_entry();
   o.dwell = 0.5;  // a fault in the stop part is seen before the run ends (a heartbeat takes 150-200 ms)
   run::StopRequest stop;
   o.stop = &stop;
@@ -130,12 +130,12 @@ TEST_P(FaultMatrix, StopsAtOnceAndEndsAtStandstillWithThePowerOff) {
   const lindelta::Setup setup = test::shipped_setup();
   run::FaultInjector inject(f, 1e-3, setup.robot.chain[kAxis].d_max, setup.config.axis[kAxis]);
   Timeline tl;
-  o.on_cycle = [&](const run::CycleView& v) {
+  o.hooks.on_cycle = [&](const run::CycleView& v) {
     tl.state.push_back(v.state);
     tl.cw.push_back({v.rig->drive(0).last_sync().controlword, v.rig->drive(1).last_sync().controlword,
                      v.rig->drive(2).last_sync().controlword});
-    tl.part.push_back(v.part);
-    if (inject.tick(*v.rig, v.cycle, v.state, v.part)) {
+    tl.segment.push_back(v.segment);
+    if (inject.tick(*v.rig, v.cycle, v.state, v.segment)) {
       tl.injected = v.cycle;
       if (c.what == FaultClass::Signal) stop.request(SIGINT);
     }
@@ -159,11 +159,11 @@ TEST_P(FaultMatrix, StopsAtOnceAndEndsAtStandstillWithThePowerOff) {
   ASSERT_GE(lr.seen_cycle, tl.injected);
   const std::size_t before = static_cast<std::size_t>(lr.seen_cycle - 1);
   const LifecycleState seen_in = tl.state.at(before);
-  const std::string want_phase = seen_in == LifecycleState::Moving ? std::string("moving (") + run::to_string(tl.part.at(before)) + ")"
+  const std::string want_phase = seen_in == LifecycleState::Moving ? std::string("moving (") + run::to_string(tl.segment.at(before)) + ")"
                                  : seen_in == LifecycleState::Stopping ? "holding the final pose"
                                  : seen_in == LifecycleState::Configured ? "reading the start position"
                                                                          : run::to_string(seen_in);
-  EXPECT_EQ(lr.phase, want_phase);
+  EXPECT_EQ(lr.seen_while, want_phase);
   // What a drive or the bus reports at once is seen within a few cycles, in the
   // phase it happened in; a lost heartbeat takes the consumer time, a sagging
   // axis until it leaves the window.
@@ -172,7 +172,7 @@ TEST_P(FaultMatrix, StopsAtOnceAndEndsAtStandstillWithThePowerOff) {
   EXPECT_LE(lr.seen_cycle - tl.injected, c.what == FaultClass::HeartbeatLost ? 205u : delayed ? 500u
                                          : c.when == FaultPhase::BringUp ? settle : 4u);
   if (!delayed && c.when != FaultPhase::BringUp) {
-    EXPECT_NE(lr.phase.find(run::to_string(c.when)), std::string::npos) << "seen in another phase: " << lr.phase;
+    EXPECT_NE(lr.seen_while.find(run::to_string(c.when)), std::string::npos) << "seen in another phase: " << lr.seen_while;
   }
 
   if (seen_in < LifecycleState::Enabling) {
@@ -216,7 +216,7 @@ TEST_P(FaultMatrix, StopsAtOnceAndEndsAtStandstillWithThePowerOff) {
     }
   }
   // The table line.
-  Row row{name(c), lr.phase, lr.final_state, "", static_cast<long>(lr.seen_cycle - tl.injected), -1, -1};
+  Row row{name(c), lr.seen_while, lr.final_state, "", static_cast<long>(lr.seen_cycle - tl.injected), -1, -1};
   for (int i = 0; i < 3; ++i) {
     const run::DriveStopReport& d = lr.drives[static_cast<std::size_t>(i)];
     row.states += (i ? ", " : "") + (d.reachable ? d.final_state : std::string("not heard (") + canopen::to_string(tl.last_state[static_cast<std::size_t>(i)]) + ")");

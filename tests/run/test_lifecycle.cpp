@@ -4,10 +4,10 @@
 
 #include <csignal>
 
-#include "lindelta/run/lifecycle.hpp"
+#include "lindelta/controller/lifecycle.hpp"
 
 using namespace lindelta;
-using namespace lindelta::run;
+using namespace lindelta::controller;
 using S = canopen::Cia402State;
 using L = LifecycleState;
 
@@ -40,7 +40,7 @@ struct Bench {
     o.signal = signal;
     o.signals = signals;
     o.motion_done = done;
-    o.part = Phase::Path;
+    o.segment = Segment::Path;
     last = lc.update(o);
     fault = Event{};
     return last;
@@ -109,8 +109,8 @@ TEST(Lifecycle, CompletedRunHoldsTheEndUntilStandstillThenDisables) {
   const L want[] = {L::Configured, L::Ready, L::Enabling, L::Moving, L::Stopping, L::Disabling, L::Released};
   ASSERT_EQ(b.lc.transition_count(), 7);
   for (int k = 0; k < 7; ++k) {
-    EXPECT_EQ(b.lc.transitions()[k].to, want[k]) << k;
-    EXPECT_FALSE(b.lc.transitions()[k].timed_out) << k;
+    EXPECT_EQ(b.lc.transition(k).to, want[k]) << k;
+    EXPECT_FALSE(b.lc.transition(k).timed_out) << k;
   }
 }
 
@@ -191,7 +191,7 @@ TEST(Lifecycle, AStandstillThatNeverComesTimesOutAndThePowerGoesOffAnyway) {
   while (b.lc.state() == L::Stopping) b.step();
   EXPECT_EQ(b.lc.state(), L::Disabling);
   EXPECT_NEAR(static_cast<double>(b.cycle - stop) * kT, b.cfg.standstill_timeout, 1e-9);
-  const Transition& tr = b.lc.transitions()[b.lc.transition_count() - 1];
+  const Transition& tr = b.lc.transition(b.lc.transition_count() - 1);
   EXPECT_EQ(tr.from, L::Stopping);
   EXPECT_TRUE(tr.timed_out);
   EXPECT_TRUE(b.all(DriveGoal::DisableVoltage));
@@ -214,7 +214,7 @@ TEST(Lifecycle, ADriveThatWillNotDisableEndsFaultedAtTheTimeout) {
   while (!b.lc.finished()) b.step();
   EXPECT_EQ(b.lc.state(), L::Faulted);
   EXPECT_NEAR(static_cast<double>(b.cycle - start) * kT, c.disable_timeout, 1e-9);
-  EXPECT_TRUE(b.lc.transitions()[b.lc.transition_count() - 1].timed_out);
+  EXPECT_TRUE(b.lc.transition(b.lc.transition_count() - 1).timed_out);
   EXPECT_NE(b.lc.drives()[0].final_cycle, 0u);
   EXPECT_EQ(b.lc.drives()[1].final_cycle, 0u);
 }
@@ -277,7 +277,7 @@ TEST(Lifecycle, EnablingTimesOutNamingTheDriveThatDidNotEnable) {
   EXPECT_EQ(b.lc.outcome().cause, Cause::Timeout);
   EXPECT_EQ(b.lc.outcome().node, 2);
   EXPECT_NE(std::string(b.lc.outcome().text).find("switched on"), std::string::npos) << b.lc.outcome().text;
-  EXPECT_TRUE(b.lc.transitions()[b.lc.transition_count() - 1].timed_out);
+  EXPECT_TRUE(b.lc.transition(b.lc.transition_count() - 1).timed_out);
   EXPECT_TRUE(b.all(DriveGoal::QuickStop));
 }
 
@@ -322,6 +322,108 @@ TEST(Lifecycle, ABeforeMotionFaultAbortsAndAbortIsRefusedOnceEnabling) {
   c.to_enabling();
   EXPECT_FALSE(c.lc.abort(Event{Cause::Refused, 0, "too late"}, can::Nanos{0}));
   EXPECT_EQ(c.lc.state(), L::Enabling);
+}
+
+}  // namespace
+
+namespace {
+
+// A stop the operator began, or the end of a completed motion, that never
+// reaches standstill is a fault of its own: the cause says so, and where the
+// power went.
+TEST(Lifecycle, AnOperatorStopThatNeverReachesStandstillEndsAsATimeoutFault) {
+  Bench b;
+  b.to_moving();
+  b.signal = SIGINT;
+  b.signals = 1;
+  b.step();
+  b.state.fill(S::QuickStopActive);
+  b.speed = {0.0, 0.3, 0.0};  // node 2 still slides
+  while (b.lc.state() == L::Stopping) b.step();
+  EXPECT_EQ(b.lc.outcome().cause, Cause::Timeout);
+  EXPECT_EQ(b.lc.outcome().node, 2);
+  EXPECT_EQ(b.lc.outcome().signal, SIGINT);  // who began the stop is kept
+  const std::string text = b.lc.outcome().text;
+  EXPECT_NE(text.find("standstill not confirmed"), std::string::npos) << text;
+  EXPECT_NE(text.find("300 mm/s"), std::string::npos) << text;
+  EXPECT_NE(text.find("holding brake"), std::string::npos) << text;
+  b.state.fill(S::SwitchOnDisabled);
+  while (!b.lc.finished()) b.step();
+  EXPECT_EQ(b.lc.state(), L::Faulted);
+}
+
+TEST(Lifecycle, AFaultStopThatTimesOutKeepsTheFaultAsItsCause) {
+  Bench b;
+  b.to_moving();
+  b.fault = Event{Cause::Emcy, 3, "node 3: EMCY 0x2310"};
+  b.step();
+  b.state.fill(S::QuickStopActive);
+  b.speed.fill(0.05);
+  while (!b.lc.finished()) {
+    if (b.lc.state() == L::Disabling) b.state.fill(S::SwitchOnDisabled);
+    b.step();
+  }
+  EXPECT_EQ(b.lc.state(), L::Faulted);
+  EXPECT_EQ(b.lc.outcome().cause, Cause::Emcy);
+}
+
+TEST(Lifecycle, AFinalHoldThatDoesNotSettleBecomesAQuickStop) {
+  Bench b;
+  b.to_moving();
+  b.done = true;
+  b.speed = {0.05, 0.0, 0.0};  // node 1 keeps moving while it should hold
+  b.step();
+  ASSERT_TRUE(b.lc.following());
+  const std::uint64_t start = b.cycle;
+  while (b.lc.following()) b.step();
+  EXPECT_NEAR(static_cast<double>(b.cycle - start + 1) * kT, b.cfg.standstill_timeout, 2 * kT);
+  EXPECT_EQ(b.lc.state(), L::Stopping);
+  EXPECT_TRUE(b.lc.quick_stop());
+  EXPECT_TRUE(b.all(DriveGoal::QuickStop));
+  EXPECT_EQ(b.lc.outcome().cause, Cause::Timeout);
+  EXPECT_EQ(b.lc.outcome().node, 1);
+  EXPECT_NE(std::string(b.lc.outcome().text).find("did not settle"), std::string::npos) << b.lc.outcome().text;
+}
+
+// A resident controller: after a final state it starts again, as often as it
+// is asked, and keeps the newest transitions.
+TEST(Lifecycle, RearmStartsAgainFromEveryFinalState) {
+  Bench b;
+  EXPECT_FALSE(b.lc.rearm(can::Nanos{0}));  // not before a final state
+  for (int round = 0; round < 12; ++round) {
+    b.state.fill(S::SwitchOnDisabled);
+    b.speed.fill(0);
+    if (round == 0) {
+      ASSERT_TRUE(b.lc.configured(can::Nanos{0}));
+    }
+    while (!b.lc.settled()) b.step();
+    ASSERT_TRUE(b.lc.ready(can::Nanos{0}));
+    ASSERT_TRUE(b.lc.enable(can::Nanos{0}));
+    b.step();
+    b.state.fill(S::OperationEnabled);
+    b.step();
+    ASSERT_EQ(b.lc.state(), L::Moving) << round;
+    if (round % 2) b.fault = Event{Cause::DriveFault, 2, "node 2: fault"};
+    else b.done = true;
+    while (!b.lc.finished()) {
+      if (b.lc.state() == L::Stopping && !b.lc.following()) b.state.fill(S::QuickStopActive);
+      if (b.lc.state() == L::Disabling) b.state.fill(S::SwitchOnDisabled);
+      b.step();
+    }
+    b.done = false;
+    EXPECT_EQ(b.lc.state(), L::Released) << round;  // a fault stop that reached standstill is a clean release
+    EXPECT_EQ(b.lc.outcome().cause, round % 2 ? Cause::DriveFault : Cause::Completed);
+    ASSERT_TRUE(b.lc.rearm(can::Nanos{0}));
+    EXPECT_EQ(b.lc.state(), L::Configured);
+    EXPECT_EQ(b.lc.outcome().cause, Cause::None);
+    EXPECT_FALSE(b.lc.settled());
+    EXPECT_EQ(b.lc.stop_cycle(), 0u);
+  }
+  EXPECT_GT(b.lc.transitions_total(), Lifecycle::max_transitions);
+  EXPECT_EQ(static_cast<std::size_t>(b.lc.transition_count()), Lifecycle::max_transitions);
+  // Oldest first, each one where the previous ended, the newest the last rearm.
+  for (int k = 1; k < b.lc.transition_count(); ++k) EXPECT_EQ(b.lc.transition(k).from, b.lc.transition(k - 1).to) << k;
+  EXPECT_EQ(b.lc.transition(b.lc.transition_count() - 1).to, L::Configured);
 }
 
 }  // namespace

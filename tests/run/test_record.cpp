@@ -40,7 +40,7 @@ TEST(TorqueStats, MatchesATwoPassComputationOnAnOffsetSignal) {
   double e2 = 0, peak = 0;
   for (int k = 0; k < 200000; ++k) {
     CycleRecord r;
-    r.phase = k % 10 == 0 ? Phase::Hold : Phase::Path;
+    r.segment = k % 10 == 0 ? Segment::Hold : Segment::Path;
     const double model = 1000.0 + 1e-3 * std::sin(1e-3 * k);
     const double meas = model + noise(rng);
     r.tau_model = Vec3::Constant(model);
@@ -49,7 +49,7 @@ TEST(TorqueStats, MatchesATwoPassComputationOnAnOffsetSignal) {
     r.d = Vec3::Constant(0.1 - 2e-5);
     path.add(r);
     motion.add(r);
-    if (r.phase != Phase::Path) continue;
+    if (r.segment != Segment::Path) continue;
     x.push_back(model);
     y.push_back(meas);
     e2 += (meas - model) * (meas - model);

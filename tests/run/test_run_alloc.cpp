@@ -18,16 +18,16 @@ namespace {
 
 void expect_allocation_free_cycle(DriveMode mode) {
   test::SimCycleFixture fx(mode, "load-x", ::testing::TempDir() + "/alloc-run.csv", true);
-  fx.tick(0);  // first Move cycle outside the count: nothing lazy left
+  fx.tick();  // first Move cycle outside the count: nothing lazy left
 
   Eigen::internal::set_is_malloc_allowed(false);
   const test::ThreadAllocationScope scope;
   for (int k = 1; k <= 10000; ++k) {
-    if (fx.tick(k * fx.T).fault) break;
+    if (fx.tick().fault) break;
   }
   const std::size_t n = scope.count();
   Eigen::internal::set_is_malloc_allowed(true);
-  EXPECT_FALSE(fx.ctl->state().fault) << fx.ctl->state().reason;
+  EXPECT_FALSE(fx.ctl->cycle_state().fault) << fx.ctl->cycle_state().reason;
   EXPECT_EQ(n, 0u) << "allocations in 10,000 cycles";
   EXPECT_GE(fx.ctl->cycles(), 10000u);
   fx.logger->finish();
@@ -47,18 +47,18 @@ TEST(Allocation, WholeCycleCspAllocatesNothing) { expect_allocation_free_cycle(D
 TEST(Allocation, WholeCycleWithBusLogAllocatesNothing) {
   const std::string log = ::testing::TempDir() + "/alloc-bus.log";
   test::SimCycleFixture fx(DriveMode::Csp, "load-x", "/dev/null", false, -0.85, log);
-  fx.tick(0);
+  fx.tick();
 
   Eigen::internal::set_is_malloc_allowed(false);
   const test::ThreadAllocationScope scope;
   for (int k = 1; k <= 10000; ++k) {
-    if (fx.tick(k * fx.T).fault) break;
+    if (fx.tick().fault) break;
     // Unpaced, as the run's loop does: wait for the writer rather than lose frames.
     while (fx.bus_log->backlog() > fx.bus_log->capacity() / 2) std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
   const std::size_t n = scope.count();
   Eigen::internal::set_is_malloc_allowed(true);
-  EXPECT_FALSE(fx.ctl->state().fault) << fx.ctl->state().reason;
+  EXPECT_FALSE(fx.ctl->cycle_state().fault) << fx.ctl->cycle_state().reason;
   EXPECT_EQ(n, 0u) << "allocations in 10,000 cycles with a bus log";
   fx.bus_log->finish();
   EXPECT_FALSE(fx.bus_log->failed()) << fx.bus_log->error();

@@ -22,7 +22,7 @@ struct Watch {
   std::uint64_t quick_stop_at[3] = {0, 0, 0};
   std::uint64_t cycles = 0;
 
-  void see(std::uint64_t cycle, run::SimRig* rig) {
+  void see(std::uint64_t cycle, sim::Rig* rig) {
     cycles = cycle;
     for (int i = 0; i < 3; ++i) {
       const sim::SimDrive& d = rig->drive(i);
@@ -47,9 +47,9 @@ TEST(RunRefuses, APathThatLeavesTheWorkspaceBeforeAnyMotion) {
   auto o = test::fast_options("spiral", DriveMode::Csp, "leaves");
   o.duration = 9.0;  // the spiral keeps descending: singular past t ≈ 5 s
   Watch w;
-  o.on_cycle = [&](const run::CycleView& v) {
+  o.hooks.on_cycle = [&](const run::CycleView& v) {
     const std::uint64_t c = v.cycle;
-    run::SimRig* rig = v.rig; w.see(c, rig); };
+    sim::Rig* rig = v.rig; w.see(c, rig); };
   const run::RunResult r = run::run(test::shipped_setup(), o);
   EXPECT_FALSE(r.completed);
   EXPECT_FALSE(r.moved);
@@ -67,9 +67,9 @@ TEST(RunRefuses, APathThatLeavesTheWorkspaceBeforeAnyMotion) {
 TEST(RunRefuses, ADriveInFault) {
   auto o = test::fast_options("load-x", DriveMode::Csp, "prefault");
   Watch w;
-  o.on_cycle = [&](const run::CycleView& v) {
+  o.hooks.on_cycle = [&](const run::CycleView& v) {
     const std::uint64_t c = v.cycle;
-    run::SimRig* rig = v.rig;
+    sim::Rig* rig = v.rig;
     if (c == 2) rig->drive(1).inject_fault(0x2310, true);  // overcurrent, persistent
     w.see(c, rig);
   };
@@ -83,9 +83,9 @@ TEST(RunRefuses, ADriveInFault) {
 
 TEST(RunRefuses, SliderPositionsOutsideTheRails) {
   auto o = test::fast_options("load-x", DriveMode::Csp, "travel");
-  o.on_cycle = [&](const run::CycleView& v) {
+  o.hooks.on_cycle = [&](const run::CycleView& v) {
     const std::uint64_t c = v.cycle;
-    run::SimRig* rig = v.rig;
+    sim::Rig* rig = v.rig;
     if (c == 1) {  // parked with slider 1 above its soft limit (0.30 m)
       Vec3 d = rig->plant().d();
       d[0] = 0.27;
@@ -100,15 +100,15 @@ TEST(RunRefuses, SliderPositionsOutsideTheRails) {
 }
 
 // Injects `what` once the path is running; the run must end in a quick stop.
-run::RunResult run_with(const char* tag, DriveMode mode, const std::function<void(run::SimRig&)>& what,
+run::RunResult run_with(const char* tag, DriveMode mode, const std::function<void(sim::Rig&)>& what,
                         Watch& w, std::string& dir, const run::StopRequest* stop = nullptr) {
   auto o = test::fast_options("load-x", mode, tag);
   dir = o.out_dir;
   o.stop = stop;
-  o.on_cycle = [&](const run::CycleView& v) {
+  o.hooks.on_cycle = [&](const run::CycleView& v) {
     const std::uint64_t c = v.cycle;
     const double t = v.t;
-    run::SimRig* rig = v.rig;
+    sim::Rig* rig = v.rig;
     if (!w.injected_at && t > 5.5) {  // inside the path (approach ≈ 5 s)
       what(*rig);
       w.injected_at = c;
@@ -134,8 +134,8 @@ void expect_stopped_and_logged(const run::RunResult& r, const Watch& w, const st
   for (std::size_t k = 1; k < r.rows.size(); ++k) ASSERT_EQ(r.rows[k].cycle, r.rows[k - 1].cycle + 1);
   bool saw_path = false, saw_fault = false;
   for (const auto& row : r.rows) {
-    saw_path = saw_path || row.phase == run::Phase::Path;
-    saw_fault = saw_fault || row.phase == run::Phase::Fault;
+    saw_path = saw_path || row.segment == run::Segment::Path;
+    saw_fault = saw_fault || row.segment == run::Segment::Fault;
   }
   EXPECT_TRUE(saw_path);
   EXPECT_TRUE(saw_fault);
@@ -146,7 +146,7 @@ TEST(RunStops, OnADriveFaultMidRun) {
   for (DriveMode mode : {DriveMode::Csp, DriveMode::Cst}) {
     Watch w;
     std::string dir;
-    const run::RunResult r = run_with("fault", mode, [](run::SimRig& rig) { rig.drive(2).inject_fault(0x7121); }, w, dir);
+    const run::RunResult r = run_with("fault", mode, [](sim::Rig& rig) { rig.drive(2).inject_fault(0x7121); }, w, dir);
     EXPECT_NE(r.error.find("node 3"), std::string::npos) << r.error;
     EXPECT_EQ(r.status, run::ExitStatus::FaultStop);
     // The EMCY arrives with the next read: the quick stop goes out in that
@@ -158,7 +158,7 @@ TEST(RunStops, OnADriveFaultMidRun) {
 TEST(RunStops, OnALostHeartbeat) {
   Watch w;
   std::string dir;
-  const run::RunResult r = run_with("heartbeat", DriveMode::Csp, [](run::SimRig& rig) { rig.drive(0).set_heartbeat(false); }, w, dir);
+  const run::RunResult r = run_with("heartbeat", DriveMode::Csp, [](sim::Rig& rig) { rig.drive(0).set_heartbeat(false); }, w, dir);
   EXPECT_NE(r.error.find("heartbeat"), std::string::npos) << r.error;
   EXPECT_NE(r.error.find("node 1"), std::string::npos) << r.error;
   // Consumer time 150 ms + the producer's last 50 ms period, then one cycle.
@@ -169,7 +169,7 @@ TEST(RunStops, OnCtrlC) {
   run::StopRequest stop;
   Watch w;
   std::string dir;
-  const run::RunResult r = run_with("sigint", DriveMode::Cst, [&](run::SimRig&) { stop.request(SIGINT); }, w, dir, &stop);
+  const run::RunResult r = run_with("sigint", DriveMode::Cst, [&](sim::Rig&) { stop.request(SIGINT); }, w, dir, &stop);
   EXPECT_NE(r.error.find("operator"), std::string::npos) << r.error;
   EXPECT_EQ(r.status, run::ExitStatus::OperatorStop);
   expect_stopped_and_logged(r, w, dir, 2);

@@ -16,11 +16,11 @@ TEST(RunOnAFullDisk, StopsTheMotionAndKeepsWholeRows) {
   LINDELTA_TINY_FS(fs, "run");
   auto o = test::fast_options("load-x", DriveMode::Csp, "fulldisk");
   o.out_dir = fs.path().string();
-  o.keep_rows = false;
+  o.hooks.keep_rows = false;
   bool enabled = false, quick_stopped[3] = {false, false, false};
   std::array<Cia402State, 3> last{};
-  o.on_cycle = [&](const run::CycleView& v) {
-    run::SimRig* rig = v.rig;
+  o.hooks.on_cycle = [&](const run::CycleView& v) {
+    sim::Rig* rig = v.rig;
     for (int i = 0; i < 3; ++i) {
       const sim::SimDrive& d = rig->drive(i);
       enabled = enabled || d.state() == Cia402State::OperationEnabled;

@@ -58,12 +58,12 @@ TEST_P(PickPlaceRun, TracksEveryMoveAndReportsIt) {
   ASSERT_TRUE(r.completed) << r.error;
   EXPECT_EQ(r.report.payload_kg, 0.1);
   EXPECT_EQ(r.report.payload_source, "the job's");
-  ASSERT_EQ(r.report.parts.size(), 13u);  // to the pick point, then 2 × 6 moves
-  ASSERT_EQ(r.report.part_names.size(), 13u);
-  EXPECT_EQ(r.report.part_names[3].substr(0, 6), "move 4");
-  for (std::size_t k = 0; k < r.report.parts.size(); ++k) {
-    const run::TorqueComparison& p = r.report.parts[k];
-    SCOPED_TRACE(r.report.part_names[k]);
+  ASSERT_EQ(r.report.moves.size(), 13u);  // to the pick point, then 2 × 6 moves
+  ASSERT_EQ(r.report.move_names.size(), 13u);
+  EXPECT_EQ(r.report.move_names[3].substr(0, 6), "move 4");
+  for (std::size_t k = 0; k < r.report.moves.size(); ++k) {
+    const run::TorqueComparison& p = r.report.moves[k];
+    SCOPED_TRACE(r.report.move_names[k]);
     EXPECT_GT(p.samples, 10);
     for (int i = 0; i < 3; ++i) EXPECT_LT(p.peak_tracking[i], csp ? 0.3e-3 : 2.5e-3) << "motor " << i + 1;
   }
@@ -83,7 +83,7 @@ TEST_P(PickPlaceRun, TracksEveryMoveAndReportsIt) {
   const std::string j((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
   EXPECT_NE(j.find("\"parts\": [{\"name\": \"move 1"), std::string::npos) << j;
   std::printf("%s %s: peak tracking of move 3 %.3f mm\n", to_string(c.profile), csp ? "csp" : "cst",
-              1e3 * r.report.parts[3].peak_tracking[0]);
+              1e3 * r.report.moves[3].peak_tracking[0]);
   std::filesystem::remove_all(o.out_dir);
 }
 

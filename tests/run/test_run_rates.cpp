@@ -12,7 +12,7 @@ run::RunResult run_at(double rate, DriveMode mode, const std::string& tag) {
   Setup s = test::shipped_setup();
   s.config.cycle_rate = rate;
   auto o = test::fast_options("load-x", mode, tag);
-  o.keep_rows = false;
+  o.hooks.keep_rows = false;
   run::RunResult r = run::run(s, o);
   std::filesystem::remove_all(o.out_dir);
   return r;

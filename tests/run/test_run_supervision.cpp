@@ -74,4 +74,47 @@ INSTANTIATE_TEST_SUITE_P(Plants, CstSupervision,
                          ::testing::Values(Mismatch{"twice_the_mass", 1.0, 0.0}, Mismatch{"heavy_friction", 0.0, 0.8}),
                          [](const auto& info) { return std::string(info.param.what); });
 
+// Issue: a plant far lighter than the model (mass_mismatch -0.9) made the CST
+// law chatter at up to 2.7 m/s while the following error stayed inside its
+// window, and nothing stopped it. The measured speed is supervised: the run
+// stops as the first slider passes the limit, names it, and ends at standstill.
+TEST(Overspeed, AChatteringCstLawIsStoppedAtTheSpeedLimit) {
+  lindelta::Setup setup = test::shipped_setup();
+  setup.config.sim.mass_mismatch = -0.9;
+  auto o = test::fast_options("load-x", DriveMode::Cst, "overspeed");
+  const run::RunResult r = run::run(setup, o);
+  EXPECT_FALSE(r.completed);
+  EXPECT_EQ(r.cause, run::Cause::Overspeed) << r.error;
+  EXPECT_EQ(r.status, run::ExitStatus::FaultStop);
+  EXPECT_NE(r.error.find("above the supervision limit 1.25 m/s"), std::string::npos) << r.error;
+  EXPECT_GT(r.report.lifecycle.node, 0);
+  double peak = 0;  // the speed the stop began at: the limit, not 2.7 m/s
+  for (const run::DriveStopReport& d : r.report.lifecycle.drives) {
+    EXPECT_TRUE(d.standstill) << "node " << d.node;
+    EXPECT_EQ(d.final_state, "switch on disabled") << "node " << d.node;
+    peak = std::max(peak, d.stop_speed);
+  }
+  EXPECT_GT(peak, 1.25);
+  EXPECT_LT(peak, 1.6);
+  std::filesystem::remove_all(o.out_dir);
+}
+
+TEST(Overspeed, TheLimitIsTheConfigsAndANormalRunNeverReachesIt) {
+  lindelta::Setup setup = test::shipped_setup();
+  for (const DriveMode mode : {DriveMode::Csp, DriveMode::Cst}) {
+    auto o = test::fast_options("load-y", mode, "overspeed-normal");
+    const run::RunResult r = run::run(setup, o);
+    EXPECT_TRUE(r.completed) << r.error;
+    std::filesystem::remove_all(o.out_dir);
+  }
+  // A limit below what the path asks: stopped on the path, in CSP too.
+  setup.config.overspeed = 0.05;
+  auto o = test::fast_options("load-x", DriveMode::Csp, "overspeed-low");
+  const run::RunResult r = run::run(setup, o);
+  EXPECT_EQ(r.cause, run::Cause::Overspeed) << r.error;
+  EXPECT_NE(r.error.find("above the supervision limit 0.05 m/s"), std::string::npos) << r.error;
+  EXPECT_EQ(r.status, run::ExitStatus::FaultStop);
+  std::filesystem::remove_all(o.out_dir);
+}
+
 }  // namespace

@@ -68,7 +68,7 @@ void expect_stopped_before_motion(const std::string& json, const std::string& si
   EXPECT_NE(json.find("\"final_state\": \"aborted\""), std::string::npos) << json;
   EXPECT_NE(json.find("\"cause\": \"operator stop\""), std::string::npos) << json;
   EXPECT_NE(json.find("\"signal\": \"" + signal + "\""), std::string::npos) << json;
-  EXPECT_NE(json.find("\"phase\": \"" + phase + "\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"seen_while\": \"" + phase + "\""), std::string::npos) << json;
   EXPECT_NE(json.find("stopped by the operator (" + signal + ") before motion"), std::string::npos) << json;
   EXPECT_EQ(count(json, "\"ever_enabled\": true"), 0) << json;
   EXPECT_EQ(count(json, "\"ever_enabled\": false"), 3) << json;
@@ -86,7 +86,7 @@ void expect_stopped_at_standstill(const std::string& json, const std::string& si
 TEST_F(SignalRun, SigtermDuringBringUpEndsItAtOnceWithNothingEnabled) {
   // 50 ms per SDO answer: configuring three drives takes seconds of real time.
   CtrlProcess p(args({"--sim-sdo-delay", "0.05"}));
-  ASSERT_TRUE(p.wait_for("phase: bring-up")) << p.output();
+  ASSERT_TRUE(p.wait_for("state: bring-up")) << p.output();
   ASSERT_TRUE(p.wait_for("bring-up: resetting")) << p.output();
   const auto sent = std::chrono::steady_clock::now();
   p.signal(SIGTERM);
@@ -99,7 +99,7 @@ TEST_F(SignalRun, SighupDuringPlanningCancelsItEvenWithTheTerminalGone) {
   // An approach at 10 µm/s: tens of millions of samples to check (seconds of planning).
   edit_config({{"  approach_speed: 0.05 ", "  approach_speed: 0.00001 "}});
   CtrlProcess p(args({}));
-  ASSERT_TRUE(p.wait_for("phase: planning")) << p.output();
+  ASSERT_TRUE(p.wait_for("state: planning")) << p.output();
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   p.close_output();  // the SSH session is gone: every later write fails
   const auto sent = std::chrono::steady_clock::now();
@@ -114,18 +114,18 @@ TEST_F(SignalRun, SigintWhileEnablingStopsEveryDrive) {
   CtrlProcess p(args({"--sim-fault", "signal@enabling"}));
   EXPECT_EQ(p.wait(), kOperatorStop) << p.output();
   const std::string json = report();
-  EXPECT_NE(json.find("\"phase\": \"enabling\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"seen_while\": \"enabling\""), std::string::npos) << json;
   expect_stopped_at_standstill(json, "SIGINT");
 }
 
 TEST_F(SignalRun, SigquitWhileMovingStopsAtStandstillWithThePowerOff) {
   CtrlProcess p(args({}));
-  ASSERT_TRUE(p.wait_for("phase: moving")) << p.output();
+  ASSERT_TRUE(p.wait_for("state: moving")) << p.output();
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   p.signal(SIGQUIT);
   EXPECT_EQ(p.wait(), kOperatorStop) << p.output();
   const std::string json = report();
-  EXPECT_NE(json.find("\"phase\": \"moving (approach)\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"seen_while\": \"moving (approach)\""), std::string::npos) << json;
   expect_stopped_at_standstill(json, "SIGQUIT");
 }
 
@@ -133,10 +133,10 @@ TEST_F(SignalRun, ASecondSignalWhileStoppingDoesNotCutTheStopShort) {
   // 1000 cycles at rest before standstill counts: the stop lasts more than 1 s.
   edit_config({{"  standstill_cycles: 20 ", "  standstill_cycles: 1000 "}});
   CtrlProcess p(args({}));
-  ASSERT_TRUE(p.wait_for("phase: moving")) << p.output();
+  ASSERT_TRUE(p.wait_for("state: moving")) << p.output();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   p.signal(SIGINT);
-  ASSERT_TRUE(p.wait_for("phase: stopping")) << p.output();
+  ASSERT_TRUE(p.wait_for("state: stopping")) << p.output();
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   p.signal(SIGTERM);
   EXPECT_EQ(p.wait(), kOperatorStop) << p.output();

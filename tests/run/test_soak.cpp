@@ -79,7 +79,7 @@ TEST(Soak, MillionCyclesFlatMemoryNoAllocationInTheCycle) {
   };
   std::vector<Sample> samples;
   samples.reserve(16);
-  opt.on_cycle = [&](const run::CycleView& v) {
+  opt.hooks.on_cycle = [&](const run::CycleView& v) {
     enabled = enabled || v.state == run::LifecycleState::Enabling;
     if (v.cycle == kFrom || v.cycle == 100'000 || v.cycle == 500'000 || v.cycle == kTo) {
       const std::size_t a = test::thread_allocation_count();  // before reading: the read allocates nothing anyway

@@ -13,9 +13,10 @@
 #include "lindelta/config/load.hpp"
 #include "lindelta/control/motion_check.hpp"
 #include "lindelta/model/kinematics.hpp"
-#include "lindelta/run/cycle.hpp"
-#include "lindelta/run/move_stream.hpp"
-#include "lindelta/run/sim_rig.hpp"
+#include "lindelta/controller/controller.hpp"
+#include "lindelta/controller/move_stream.hpp"
+#include "lindelta/run/record.hpp"
+#include "lindelta/sim/rig.hpp"
 #include "lindelta/trajectory/moves.hpp"
 
 using namespace lindelta;
@@ -28,29 +29,26 @@ void stream_moves(DriveMode mode) {
   setup.robot.m_load = 0.1;
   const double T = 1.0 / setup.config.cycle_rate;
   const Vec3 home(0, 0, -0.95);
-  run::SimRig rig(setup.robot, setup.config, home);
-  canopen::Master master(rig.master_bus(), master_config(setup.config));
-  master.configure();
-  master.start();
+  sim::Rig rig(setup.robot, setup.config.sim, setup.config.axis, home);
+  controller::Controller ctl(setup.robot, rig.master_bus(), master_config(setup.config), cycle_config(setup.config),
+                             controller::make_law(mode, setup.config.gains));
+  ctl.configure();
   run::RecordLogger logger(::testing::TempDir() + "/stream-run.csv", 1 << 16, true);
-  run::Lifecycle lifecycle(setup.config.lifecycle, T, {master.drive(0).node(), master.drive(1).node(), master.drive(2).node()});
-  lifecycle.configured(rig.hub().now());
-  run::CycleController ctl(setup.robot, setup.config, master, &logger, lifecycle);
-  run::MoveStream stream(home, 8);
-  ctl.set_motion(&stream);
-  double t = 0;
-  const auto tick = [&]() -> const run::CycleState& {
-    stream.advance(t + T);  // CSP sends the reference one period ahead
-    const run::CycleState& st = ctl.step(rig.hub().now(), t, 0);
+  controller::MoveStream stream(home, 8);
+  ctl.follow(&stream);
+  const auto tick = [&]() -> const controller::CycleState& {
+    const can::Nanos now = rig.now();
+    ctl.read(now);
+    ctl.update(now);
+    ctl.write(now);
+    if (ctl.state() >= controller::LifecycleState::Enabling) logger.push(ctl.record());
     rig.advance(T);
-    t += T;
-    return st;
+    return ctl.cycle_state();
   };
-  for (int k = 0; k < 100 && !lifecycle.settled(); ++k) tick();
-  ASSERT_TRUE(lifecycle.ready(rig.hub().now()));
-  ASSERT_TRUE(lifecycle.enable(rig.hub().now()));
-  for (int k = 0; k < 200 && lifecycle.state() != run::LifecycleState::Moving; ++k) tick();
-  ASSERT_EQ(lifecycle.state(), run::LifecycleState::Moving);
+  for (int k = 0; k < 100 && !ctl.lifecycle().settled(); ++k) tick();
+  ASSERT_TRUE(ctl.enable());
+  for (int k = 0; k < 200 && ctl.state() != controller::LifecycleState::Moving; ++k) tick();
+  ASSERT_EQ(ctl.state(), controller::LifecycleState::Moving);
   tick();  // the first Move cycle outside the count
 
   // The planner: pick-and-place style moves, each planned from where the
@@ -60,7 +58,7 @@ void stream_moves(DriveMode mode) {
   MovePlanOptions opt;
   opt.profile = Profile::JerkLimited;
   opt.limits = scaling_limits(setup.config.limits, torque_limit(setup.config));
-  if (mode == DriveMode::Cst) opt.margin = 0.05;  // room for the computed-torque feedback
+  opt.margin = ctl.law().torque_headroom();  // room for the computed-torque feedback
   std::atomic<bool> planner_done{false};
   std::string planner_error;
   std::thread planner([&] {
@@ -92,10 +90,10 @@ void stream_moves(DriveMode mode) {
     const auto t_start = std::chrono::steady_clock::now();
     while (!(planner_done && stream.finished() == stream.submitted() && stream.holding()) &&
            std::chrono::steady_clock::now() - t_start < std::chrono::seconds(60)) {
-      const run::CycleState& st = tick();
+      const controller::CycleState& st = tick();
       if (st.fault) break;
       // The reference the cycle follows never jumps: at most v·T per period.
-      const Vec3 ref = stream.sample(t).p;
+      const Vec3 ref = stream.sample(ctl.motion_time()).p;
       worst_step = std::max(worst_step, (ref - prev_ref).norm());
       prev_ref = ref;
       held_between = held_between || (stream.finished() == 4 && stream.holding());
@@ -108,7 +106,7 @@ void stream_moves(DriveMode mode) {
   Eigen::internal::set_is_malloc_allowed(true);
   planner.join();
   ASSERT_TRUE(planner_error.empty()) << planner_error;
-  EXPECT_FALSE(ctl.state().fault) << ctl.state().reason;
+  EXPECT_FALSE(ctl.cycle_state().fault) << ctl.cycle_state().reason;
   EXPECT_EQ(allocations, 0u) << "allocations in " << cycles << " cycles";
   EXPECT_EQ(stream.submitted(), targets.size());
   EXPECT_EQ(stream.started(), targets.size());
@@ -124,7 +122,7 @@ void stream_moves(DriveMode mode) {
   EXPECT_EQ(logger.dropped(), 0u);
   double worst_tracking = 0;
   for (const run::CycleRecord& r : logger.rows())
-    if (r.phase == run::Phase::Path) worst_tracking = std::max(worst_tracking, (r.d_ref - r.d).cwiseAbs().maxCoeff());
+    if (r.segment == run::Segment::Path) worst_tracking = std::max(worst_tracking, (r.d_ref - r.d).cwiseAbs().maxCoeff());
   // CST: a time-optimal move switches the torque from one bound to the other
   // within a cycle, and the computed-torque law sees the state a period late
   // through a velocity estimate that lags: its error peaks there (measured
@@ -138,7 +136,7 @@ TEST(StreamedMoves, CspFromAnotherThreadWithoutAllocationInTheCycle) { stream_mo
 TEST(StreamedMoves, CstFromAnotherThreadWithoutAllocationInTheCycle) { stream_moves(DriveMode::Cst); }
 
 TEST(MoveStream, RefusesAMoveThatDoesNotStartWhereThePreviousEnds) {
-  run::MoveStream stream(Vec3(0, 0, -0.95));
+  controller::MoveStream stream(Vec3(0, 0, -0.95));
   std::unique_ptr<const Trajectory> move = std::make_unique<MovePlan>(
       plan_moves(reference_robot(), Vec3(0.05, 0, -0.95), {{Vec3(0.1, 0, -0.95), 0, 0, 0}}, MovePlanOptions{}));
   EXPECT_THROW(stream.submit(move), std::invalid_argument);

@@ -9,7 +9,7 @@ target_link_libraries(lindelta_test_support PUBLIC lindelta::model lindelta::tra
 
 if(TARGET lindelta_run)
   add_library(lindelta_test_sim_cycle INTERFACE)  # sim_cycle_fixture.hpp
-  target_link_libraries(lindelta_test_sim_cycle INTERFACE lindelta_test_support lindelta::run)
+  target_link_libraries(lindelta_test_sim_cycle INTERFACE lindelta_test_support lindelta_run)
   target_compile_definitions(lindelta_test_sim_cycle INTERFACE LINDELTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "lindelta/canopen/sdo_error.hpp"
+#include "lindelta/error.hpp"
 
 namespace lindelta::canopen {
 
@@ -33,14 +34,14 @@ enum class BringUpFailure : std::uint8_t {
 };
 const char* to_string(BringUpFailure f) noexcept;
 
-class BringUpError : public std::runtime_error {
+class BringUpError : public Error {
  public:
   // node 0: the bus or every node; index 0: no object concerned.
   BringUpError(BringUpFailure failure, int node, std::uint16_t index, std::uint8_t subindex, std::uint32_t value,
                const std::string& text)
-      : std::runtime_error(text), failure_(failure), node_(node), index_(index), sub_(subindex), value_(value) {}
+      : Error(ErrorKind::Bus, text), failure_(failure), node_(node), index_(index), sub_(subindex), value_(value) {}
   BringUpError(const SdoError& sdo)  // SdoFailed, with the transfer's fields
-      : std::runtime_error(sdo.what()), failure_(BringUpFailure::SdoFailed), node_(sdo.node()), index_(sdo.index()),
+      : Error(ErrorKind::Bus, sdo.what()), failure_(BringUpFailure::SdoFailed), node_(sdo.node()), index_(sdo.index()),
         sub_(sdo.subindex()), value_(sdo.abort_code()), sdo_(sdo) {}
 
   BringUpFailure failure() const noexcept { return failure_; }

@@ -22,6 +22,11 @@ const char* to_string(Cia402State s) noexcept;
 
 Cia402State decode_state(std::uint16_t statusword) noexcept;
 
+// Fault or Fault reaction active: the drive is handling a fault; no goal enables it.
+constexpr bool in_fault(Cia402State s) noexcept {
+  return s == Cia402State::Fault || s == Cia402State::FaultReactionActive;
+}
+
 namespace sw {  // statusword bits
 constexpr std::uint16_t voltage_enabled = 1u << 4;
 constexpr std::uint16_t quick_stop = 1u << 5;  // 0 = quick stop active

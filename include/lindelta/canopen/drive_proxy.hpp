@@ -95,7 +95,6 @@ class DriveProxy {
 
  private:
   friend class Master;
-  friend class DriveSetup;
   void on_tpdo1(const can::Frame& f, double period) noexcept;
   void on_tpdo2(const can::Frame& f) noexcept;
   void on_emcy(const Emcy& e, bool stops) noexcept;

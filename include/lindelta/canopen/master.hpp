@@ -128,7 +128,7 @@ class Master {
   bool refresh_feedback(std::size_t i);
 
  private:
-  friend class DriveSetup;
+  struct SetupLinkImpl;  // the master's side of a drive's set-up (drive_setup.hpp)
 
   // How a blocking transfer ended (master_sdo.cpp); never thrown, the caller decides.
   struct Transfer {

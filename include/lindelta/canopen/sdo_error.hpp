@@ -3,6 +3,7 @@
 // same as a sentence ("node 2: SDO upload 0x6076:00 (motor rated torque):
 // aborted by the drive with 0x06020000 (object does not exist ...)").
 #pragma once
+#include "lindelta/error.hpp"
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -21,11 +22,11 @@ const char* to_string(SdoFailure f) noexcept;
 
 enum class SdoDirection : std::uint8_t { Upload, Download };
 
-class SdoError : public std::runtime_error {
+class SdoError : public Error {
  public:
   SdoError(int node, std::uint16_t index, std::uint8_t subindex, SdoDirection direction, SdoFailure failure,
            std::uint32_t abort_code, const std::string& text)
-      : std::runtime_error(text), node_(node), index_(index), sub_(subindex), dir_(direction), failure_(failure),
+      : Error(ErrorKind::Bus, text), node_(node), index_(index), sub_(subindex), dir_(direction), failure_(failure),
         abort_(abort_code) {}
 
   int node() const noexcept { return node_; }

@@ -6,6 +6,9 @@
 
 namespace lindelta {
 
+// A linear delta: three chains, three rails, three drives.
+inline constexpr int kAxes = 3;
+
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 

@@ -11,7 +11,7 @@ endif()
 add_executable(consumer main.cpp)
 if(LINDELTA_SOURCE)
   # One layer, as a user linking only what they use: it must bring its own
-  # dependencies (model, io, Ruckig), and only those get built.
+  # dependencies (model, io; Ruckig is the consumer's), and only those get built.
   target_link_libraries(consumer PRIVATE lindelta::trajectory)
 else()
   target_link_libraries(consumer PRIVATE lindelta::lindelta)

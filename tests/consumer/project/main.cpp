@@ -1,7 +1,7 @@
 // Computes one torque and one jerk-limited profile with lindelta: proves
-// headers, libraries and transitive dependencies (Ruckig is built into
-// lindelta's trajectory layer) come with `lindelta::lindelta` (installed) and
-// with the single layer `lindelta::trajectory` (as a subdirectory).
+// headers, libraries and transitive dependencies (Ruckig, linked by lindelta's
+// trajectory layer) come with `lindelta::lindelta` (installed) and with the
+// single layer `lindelta::trajectory` (as a subdirectory).
 #include <cstdio>
 
 #include "lindelta/model/dynamics.hpp"
