@@ -2,7 +2,8 @@
 # its cloud client): ruckig::ruckig, unless the consumer already has one.
 if(NOT TARGET ruckig::ruckig)
   add_library(ruckig::ruckig STATIC IMPORTED)
-  set_target_properties(ruckig::ruckig PROPERTIES IMPORTED_LOCATION "${CMAKE_CURRENT_LIST_DIR}/lib/libruckig.a"
-    INTERFACE_INCLUDE_DIRECTORIES "${CMAKE_CURRENT_LIST_DIR}/include" INTERFACE_COMPILE_FEATURES cxx_std_20)
+  get_filename_component(_root "${CMAKE_CURRENT_LIST_DIR}/../../.." ABSOLUTE)
+  set_target_properties(ruckig::ruckig PROPERTIES IMPORTED_LOCATION "${_root}/lib/libruckig.a"
+    INTERFACE_INCLUDE_DIRECTORIES "${_root}/include" INTERFACE_COMPILE_FEATURES cxx_std_20)
 endif()
 set(ruckig_FOUND TRUE)

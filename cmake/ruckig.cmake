@@ -52,5 +52,5 @@ function(lindelta_install_ruckig)
   install(DIRECTORY "${LINDELTA_RUCKIG_FROM_WHEEL}/include/ruckig" DESTINATION ${dest}/include
           PATTERN third_party EXCLUDE)
   install(FILES "${CMAKE_BINARY_DIR}/ruckig/libruckig.a" DESTINATION ${dest}/lib)
-  install(FILES "${PROJECT_SOURCE_DIR}/cmake/ruckig-config.cmake" DESTINATION ${dest})
+  install(FILES "${PROJECT_SOURCE_DIR}/cmake/ruckig-config.cmake" DESTINATION ${dest}/lib/cmake/ruckig)
 endfunction()

@@ -36,9 +36,13 @@ void Controller::seen(Event& ev, Cause cause, int node, const char* text) noexce
   ev = Event{cause, node, text_};
 }
 
+// A planned trajectory is held at its start before t = 0 and at its end
+// after; a live target is sampled where the cycle is (it placed its moves on
+// that clock itself).
 bool Controller::evaluate_at(double t, TorqueSample& out) noexcept {
   if (!target_) return false;
-  return evaluate(robot_, ref_data_, target_->sample(std::clamp(t, 0.0, t_end_)), out) == Status::Ok;
+  const double ts = live_ ? t : std::clamp(t, 0.0, t_end_);
+  return evaluate(robot_, ref_data_, target_->sample(ts), out) == Status::Ok;
 }
 
 Segment Controller::segment_at(double tm) const noexcept {

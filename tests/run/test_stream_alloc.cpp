@@ -59,7 +59,7 @@ void stream_moves(DriveMode mode) {
   opt.profile = Profile::JerkLimited;
   opt.limits = scaling_limits(setup.config.limits, torque_limit(setup.config));
   opt.margin = ctl.law().torque_headroom();  // room for the computed-torque feedback
-  std::atomic<bool> planner_done{false};
+  std::atomic<bool> planner_done{false}, loop_over{false};
   std::string planner_error;
   std::thread planner([&] {
     try {
@@ -67,9 +67,9 @@ void stream_moves(DriveMode mode) {
         opt.profile = i % 2 ? Profile::TimeOptimal : Profile::JerkLimited;
         std::unique_ptr<const Trajectory> move =
             std::make_unique<MovePlan>(plan_moves(setup.robot, stream.end_pose(), {{targets[i], 0, 0, 0}}, opt, 0.1));
-        while (!stream.submit(move)) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        while (!stream.submit(move) && !loop_over) std::this_thread::sleep_for(std::chrono::milliseconds(1));
         if (i == 3) {  // let the queue run dry for a while
-          while (stream.finished() < 4) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+          while (stream.finished() < 4 && !loop_over) std::this_thread::sleep_for(std::chrono::milliseconds(1));
           std::this_thread::sleep_for(std::chrono::milliseconds(30));
         }
       }
@@ -104,6 +104,7 @@ void stream_moves(DriveMode mode) {
     allocations = scope.count();
   }
   Eigen::internal::set_is_malloc_allowed(true);
+  loop_over = true;  // a fault ended the loop early: the planner must not wait for moves that never finish
   planner.join();
   ASSERT_TRUE(planner_error.empty()) << planner_error;
   EXPECT_FALSE(ctl.cycle_state().fault) << ctl.cycle_state().reason;
