@@ -53,6 +53,9 @@ foreach(layer io model trajectory control can canopen sim config identify rt run
   endif()
 endforeach()
 
+# sim.engine: pinocchio, in a library of its own (not a layer: never exported).
+add_subdirectory(src/sim_pinocchio)
+
 # The umbrella target users link.
 add_library(lindelta INTERFACE)
 add_library(lindelta::lindelta ALIAS lindelta)

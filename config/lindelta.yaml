@@ -104,6 +104,9 @@ lifecycle:
 # The simulated robot (--bus sim): how the "measured" plant differs from the model.
 # Optional; absent keys keep these defaults.
 sim:
+  engine: lindelta           # who integrates the simulated robot: lindelta (the model's own forward
+                             # dynamics) | pinocchio (Pinocchio's constrained dynamics of the URDF's tree
+                             # with its three loop closures: a machine that is not the model's code)
   mass_mismatch: 0.0         # relative error of the plant's masses (0.05 = +5 %), > -1
   friction: false            # plant has friction even when the model has none
   friction_coulomb: 0.0      # [N·m] plant friction when friction is true

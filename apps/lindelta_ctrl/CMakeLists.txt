@@ -11,3 +11,10 @@ target_compile_definitions(lindelta_ctrl PRIVATE LINDELTA_SOURCE_DIR="${PROJECT_
 install(TARGETS lindelta_ctrl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot_torque.py ${PROJECT_SOURCE_DIR}/tools/plot_scaling.py
   DESTINATION ${CMAKE_INSTALL_DATADIR}/lindelta)
+# sim.engine: pinocchio when Pinocchio was found (src/sim_pinocchio); the
+# installed program finds Pinocchio's libraries where the build found them.
+if(TARGET lindelta_sim_pinocchio)
+  target_link_libraries(lindelta_ctrl PRIVATE lindelta::sim_pinocchio)
+  target_compile_definitions(lindelta_ctrl PRIVATE LINDELTA_WITH_PINOCCHIO_ENGINE)
+  set_target_properties(lindelta_ctrl PROPERTIES INSTALL_RPATH "${LINDELTA_SIM_PINOCCHIO_RPATH}")
+endif()

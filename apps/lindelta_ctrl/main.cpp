@@ -6,6 +6,9 @@
 #include <exception>
 
 #include "command.hpp"
+#ifdef LINDELTA_WITH_PINOCCHIO_ENGINE
+#include "lindelta/sim/pinocchio_plant.hpp"
+#endif
 #include "lindelta/config/load.hpp"
 #include "lindelta/io/write_error.hpp"
 #include "lindelta/run/exit_status.hpp"
@@ -15,6 +18,9 @@ using lindelta::run::code;
 using lindelta::run::ExitStatus;
 
 int main(int argc, char** argv) {
+#ifdef LINDELTA_WITH_PINOCCHIO_ENGINE
+  lindelta::sim::use_pinocchio_engine();  // sim.engine: pinocchio
+#endif
   CLI::App app{"lindelta_ctrl: computed-torque controller for the linear delta robot"};
   app.require_subcommand(0, 1);  // an unknown word is then named ("not expected: foo")
   app.footer(lindelta::run::exit_status_table());

@@ -27,6 +27,9 @@
 #include <thread>
 #include <vector>
 
+#ifdef LINDELTA_WITH_PINOCCHIO_ENGINE
+#include "lindelta/sim/pinocchio_plant.hpp"
+#endif
 #include "lindelta/can/bus_log.hpp"
 #include "lindelta/can/socketcan_bus.hpp"
 #include "lindelta/config/fault_script_file.hpp"
@@ -35,6 +38,7 @@
 #include "lindelta/sim/drive.hpp"
 #include "lindelta/sim/drive_bank.hpp"
 #include "lindelta/sim/drive_runner.hpp"
+#include "lindelta/sim/make_plant.hpp"
 
 namespace {
 
@@ -56,6 +60,9 @@ int usage(std::FILE* out, int status) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef LINDELTA_WITH_PINOCCHIO_ENGINE
+  lindelta::sim::use_pinocchio_engine();  // sim.engine: pinocchio
+#endif
   std::string config = lindelta::default_config_path, iface, log_path, faults_path;
   bool robot = false;
   for (int i = 1; i < argc; ++i) {
@@ -98,7 +105,7 @@ int main(int argc, char** argv) {
     lindelta::can::Bus& bus = logged ? static_cast<lindelta::can::Bus&>(*logged) : socket;
     std::vector<std::unique_ptr<lindelta::sim::SimDrive>> drives;
     std::vector<lindelta::sim::SimDrive*> ptrs;
-    std::unique_ptr<lindelta::sim::RobotPlant> plant;
+    std::unique_ptr<lindelta::sim::Plant> plant;
     lindelta::Vec3 d0 = lindelta::Vec3::Zero();
     if (robot) {
       lindelta::Data data;
@@ -106,7 +113,7 @@ int main(int argc, char** argv) {
       if (lindelta::inverse_kinematics(setup.robot, data, start) != lindelta::Status::Ok)
         throw std::runtime_error("the simulated robot's start pose (0, 0, -0.85) m is not reachable for this robot");
       d0 = data.d;
-      plant = std::make_unique<lindelta::sim::RobotPlant>(setup.robot, setup.config.sim, setup.config.axis);
+      plant = lindelta::sim::make_plant(setup.robot, setup.config.sim, setup.config.axis, setup.config.urdf_path);
     }
     const auto& profiles = setup.config.sim.drives;
     const auto params = robot ? lindelta::sim::robot_drive_params(setup.config.axis, setup.robot, d0, profiles)

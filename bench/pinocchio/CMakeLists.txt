@@ -8,3 +8,9 @@ if(LINDELTA_PINOCCHIO_FOUND)
 else()
   message(STATUS "lindelta: bench_peer not built: ${LINDELTA_PINOCCHIO_REASON}")
 endif()
+# The simulated robot's cost per control period, sim.engine lindelta vs pinocchio.
+if(TARGET lindelta_sim_pinocchio)
+  add_executable(bench_plant bench_plant.cpp)
+  target_link_libraries(bench_plant PRIVATE lindelta::sim_pinocchio lindelta_test_sim_cycle benchmark::benchmark
+    lindelta_warnings)
+endif()

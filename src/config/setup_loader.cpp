@@ -149,7 +149,9 @@ void read_plant(const Map& s, const std::string& file, sim::PlantConfig& sim) {
     fail_at(path, e.mark, "YAML", "malformed: " + e.msg);
   }
   try {
-    sim.machine = parse(root, path, true).robot;
+    const Setup machine = parse(root, path, true);
+    sim.machine = machine.robot;
+    sim.machine_urdf = machine.config.urdf_path;
   } catch (const YAML::Exception& e) {
     fail_at(path, e.mark, "YAML", e.msg);
   }
@@ -288,8 +290,15 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
 
   if (top.has("sim")) {
     const Map s = top.map("sim", {"mass_mismatch", "friction", "friction_coulomb", "friction_viscous",
-                                  "torque_noise", "substeps", "seed", "plant", "drive"});
+                                  "torque_noise", "substeps", "seed", "plant", "drive", "engine"});
     sim::PlantConfig& sim = cfg.sim;
+    if (s.has("engine")) {
+      const std::string e = s.string("engine");
+      if (e == "lindelta") sim.engine = sim::Engine::Lindelta;
+      else if (e == "pinocchio") sim.engine = sim::Engine::Pinocchio;
+      else s.fail("engine", "must be lindelta (the model's own forward dynamics) or pinocchio (Pinocchio's "
+                            "constrained dynamics of the URDF's tree), got '" + e + "'");
+    }
     sim.mass_mismatch = s.number_or("mass_mismatch", Range{-1, 1, true, false}, sim.mass_mismatch);
     sim.friction = s.boolean_or("friction", sim.friction);
     sim.friction_coulomb = s.number_or("friction_coulomb", non_negative(100), sim.friction_coulomb);

@@ -45,6 +45,9 @@ std::string format_report(const RunReport& r) {
   if (!r.bus_budget.empty()) s += fmt::format("bus budget: {}\n", r.bus_budget);
   if (!r.bus_log.empty()) s += fmt::format("bus log: {} (candump log format)\n", r.bus_log);
   s += fmt::format("payload: {} kg ({})\n", r.payload_kg, r.payload_source);
+  if (!r.sim_engine.empty())
+    s += fmt::format("simulated robot: engine {}, loop-closure residual max {:.3g} m, rms {:.3g} m, velocity max {:.3g} m/s\n",
+                     r.sim_engine, r.closure_max_m, r.closure_rms_m, r.closure_velocity_max);
   s += format_lifecycle(r.lifecycle);
   s += table("measured vs model torque, path", r.path);
   s += table("measured vs model torque, whole motion (approach, path, stop)", r.motion);
@@ -88,6 +91,7 @@ std::string report_json(const RunReport& r) {
       "{{\n  \"trajectory\": \"{}\", \"mode\": \"{}\", \"bus\": \"{}\", \"rate_hz\": {},\n"
       "  \"completed\": {}, \"outcome\": \"{}\", \"realtime\": \"{}\", \"bus_budget\": \"{}\", \"bus_log\": \"{}\",\n"
       "  \"payload_kg\": {}, \"payload_source\": \"{}\", \"record\": \"{}\", \"rows_written\": {}, \"rows_seen\": {},\n"
+      "  \"sim\": {{\"engine\": \"{}\", \"closure_max_m\": {:.6g}, \"closure_rms_m\": {:.6g}, \"closure_velocity_max_m_s\": {:.6g}}},\n"
       "  \"lifecycle\": {},\n"
       "  \"path\": {},\n  \"motion\": {},\n  \"parts\": [{}],\n"
       "  \"cycles\": {{\"count\": {}, \"latency_p50_us\": {:.3f}, \"latency_p99_us\": {:.3f}, \"latency_max_us\": {:.3f}, "
@@ -98,7 +102,8 @@ std::string report_json(const RunReport& r) {
       r.completed ? "true" : "false", io::json_escape(r.outcome), io::json_escape(r.realtime),
       io::json_escape(r.bus_budget), io::json_escape(r.bus_log), r.payload_kg, io::json_escape(r.payload_source), io::json_escape(r.record),
       r.rows_written,
-      r.rows_seen, lifecycle_json(r.lifecycle), json_cmp(r.path), json_cmp(r.motion), parts, c.cycles, c.latency_p50_us,
+      r.rows_seen, io::json_escape(r.sim_engine), r.closure_max_m, r.closure_rms_m, r.closure_velocity_max,
+      lifecycle_json(r.lifecycle), json_cmp(r.path), json_cmp(r.motion), parts, c.cycles, c.latency_p50_us,
       c.latency_p99_us, c.latency_max_us, c.latency_p999_us, c.latency_mean_us, c.overruns, c.ring_drops, c.torque_clamped, c.bus_tx_full,
       c.bus_tx_errors, c.bus_rx_errors, c.bus_error_frames, c.unexpected_frames, c.malformed_frames);
 }

@@ -375,6 +375,11 @@ RunResult Runner::finish() {
   cs.bus_error_frames = ms.error_frames;
   cs.unexpected_frames = ms.unexpected;
   cs.malformed_frames = ms.malformed;
+  if (rig_) {  // sim.engine and its loop-closure drift
+    const sim::ClosureDrift drift = rig_->plant().drift();
+    rep.sim_engine = rig_->plant().engine();
+    rep.closure_max_m = drift.max_position, rep.closure_rms_m = drift.rms_position, rep.closure_velocity_max = drift.max_velocity;
+  }
   try {
     write_report_files(rep, opt_.out_dir);
   } catch (const io::WriteError& e) {  // the drives are already stopped: say so, exit 8

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "lindelta/model/kinematics.hpp"
+#include "lindelta/sim/make_plant.hpp"
 
 namespace lindelta::run {
 
@@ -23,7 +24,7 @@ SimRig::SimRig(const Robot& model, const ControllerConfig& cfg, const Vec3& star
   // The bank answers while the master waits during set-up; the robot stands
   // still (brakes on) until the cycle runs.
   bank_ = std::make_unique<sim::DriveBank>(hub_, sim::robot_drive_params(cfg.axis, machine, d, cfg.sim.drives));
-  plant_ = std::make_unique<sim::RobotPlant>(model, cfg.sim, cfg.axis);
+  plant_ = sim::make_plant(model, cfg.sim, cfg.axis, cfg.urdf_path);  // sim.engine
   plant_->reset(d, ptrs());
   bank_->power_on();
 }

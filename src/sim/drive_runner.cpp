@@ -5,7 +5,7 @@
 
 namespace lindelta::sim {
 
-DriveRunner::DriveRunner(can::Bus& bus, std::vector<SimDrive*> drives, RobotPlant* plant)
+DriveRunner::DriveRunner(can::Bus& bus, std::vector<SimDrive*> drives, Plant* plant)
     : bus_(bus), drives_(std::move(drives)), plant_(plant) {
   if (plant_ && drives_.size() != 3) throw std::invalid_argument("DriveRunner: a robot plant needs exactly three drives");
 }

@@ -7,6 +7,8 @@
 
 namespace lindelta::sim {
 
+std::string_view to_string(Engine e) noexcept { return e == Engine::Pinocchio ? "pinocchio" : "lindelta"; }
+
 void validate(const PlantConfig& c) {
   const auto bad = [](const std::string& what) { throw std::invalid_argument("simulated robot: " + what); };
   if (!(c.mass_mismatch > -1 && std::isfinite(c.mass_mismatch)))

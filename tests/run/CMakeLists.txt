@@ -24,6 +24,15 @@ endif()
 lindelta_add_test(test_fault_matrix
   SOURCES test_fault_matrix.cpp
   LIBS lindelta::run)
+# The same matrix on the Pinocchio machine (sim.engine: pinocchio; required where
+# Pinocchio is set up: tests/sim_pinocchio fails without it).
+if(TARGET lindelta_sim_pinocchio)
+  lindelta_add_test(test_fault_matrix_pinocchio
+    SOURCES test_fault_matrix.cpp
+    LIBS lindelta::run lindelta::sim_pinocchio
+    LABELS oracle nosan)
+  target_compile_definitions(test_fault_matrix_pinocchio PRIVATE LINDELTA_TEST_PINOCCHIO_ENGINE)
+endif()
 # A real lindelta_ctrl process: real signals, one per phase (signals), and its
 # `run --bus-log` read back, also by can-utils' log2long (bus_log).
 if(TARGET lindelta_ctrl)

@@ -6,10 +6,22 @@
 #include <string>
 
 #include "lindelta/run/run.hpp"
+#ifdef LINDELTA_TEST_PINOCCHIO_ENGINE
+#include "lindelta/sim/pinocchio_plant.hpp"
+#endif
 
 namespace lindelta::test {
 
-inline Setup shipped_setup() { return load_setup(std::string(LINDELTA_SOURCE_DIR) + "/config/lindelta.yaml"); }
+// The shipped setup; in a binary built with LINDELTA_TEST_PINOCCHIO_ENGINE
+// (e.g. test_fault_matrix_pinocchio) its simulated robot is Pinocchio's.
+inline Setup shipped_setup() {
+  Setup s = load_setup(std::string(LINDELTA_SOURCE_DIR) + "/config/lindelta.yaml");
+#ifdef LINDELTA_TEST_PINOCCHIO_ENGINE
+  sim::use_pinocchio_engine();
+  s.config.sim.engine = sim::Engine::Pinocchio;
+#endif
+  return s;
+}
 
 inline run::RunOptions fast_options(const std::string& trajectory, DriveMode mode, const std::string& tag) {
   run::RunOptions o;

@@ -15,7 +15,7 @@
 #include "lindelta/model/dynamics.hpp"
 #include "lindelta/model/kinematics.hpp"
 #include "lindelta/sim/drive_bank.hpp"
-#include "lindelta/sim/plant.hpp"
+#include "lindelta/sim/make_plant.hpp"
 
 using namespace lindelta;
 using namespace lindelta::canopen;
@@ -30,7 +30,7 @@ struct RobotBench {
   can::InProcEndpoint& ep = hub.endpoint("master");
   Vec3 d0, dir;  // start, and the direction the sliders move in (downhill: gravity helps)
   std::unique_ptr<sim::DriveBank> bank;
-  std::unique_ptr<sim::RobotPlant> plant;
+  std::unique_ptr<sim::Plant> plant;
   std::unique_ptr<Master> master;
   Data data;
   double s = 0, v = 0;  // commanded travel along dir [m] and its rate [m/s]
@@ -45,7 +45,7 @@ struct RobotBench {
     for (auto& p : params)
       if (tweak) tweak(p);
     bank = std::make_unique<sim::DriveBank>(hub, params);
-    plant = std::make_unique<sim::RobotPlant>(setup.robot, setup.config.sim, setup.config.axis);
+    plant = sim::make_plant(setup.robot, setup.config.sim, setup.config.axis, setup.config.urdf_path);
     plant->reset(d0, drives());
     bank->power_on();
     canopen::MasterConfig mc = master_config(setup.config);

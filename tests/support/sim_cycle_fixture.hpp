@@ -29,10 +29,12 @@ struct SimCycleFixture {
 
   // Configured, enabled and commanded to follow `trajectory` from (0, 0, start_z).
   SimCycleFixture(DriveMode mode, const std::string& trajectory, const std::string& csv, bool keep_rows,
-                  double start_z = -0.85, const std::string& bus_log_path = "")
+                  double start_z = -0.85, const std::string& bus_log_path = "",
+                  sim::Engine engine = sim::Engine::Lindelta)
       : setup(load_setup(std::string(LINDELTA_SOURCE_DIR) + "/config/lindelta.yaml")),
         path(*paper_trajectory(trajectory)) {
     setup.config.mode = mode;
+    setup.config.sim.engine = engine;
     setup.robot.m_load = *path.payload();
     T = 1.0 / setup.config.cycle_rate;
     const Vec3 start(0, 0, start_z);

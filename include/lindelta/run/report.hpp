@@ -43,6 +43,10 @@ struct RunReport {
   std::vector<std::string> part_names;
   std::vector<TorqueComparison> parts;
   CycleStats cycles;
+  // --bus sim: who integrated the simulated robot (sim.engine) and how far its
+  // loop closures drifted over the run (|rod tip − platform joint|).
+  std::string sim_engine;
+  double closure_max_m = 0, closure_rms_m = 0, closure_velocity_max = 0;
 };
 
 std::string format_report(const RunReport& r);  // text

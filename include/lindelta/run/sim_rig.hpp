@@ -22,7 +22,7 @@ class SimRig {
   can::InProcEndpoint& master_endpoint() noexcept { return *master_; }  // e.g. to deliver an error frame
   can::InProcBus& hub() noexcept { return hub_; }
   sim::SimDrive& drive(int i) noexcept { return (*bank_)[static_cast<std::size_t>(i)]; }
-  sim::RobotPlant& plant() noexcept { return *plant_; }
+  sim::Plant& plant() noexcept { return *plant_; }
 
   // Puts the robot at rest at slider positions d (e.g. beyond a soft limit).
   void place(const Vec3& d) noexcept { plant_->reset(d, ptrs()); }
@@ -41,7 +41,7 @@ class SimRig {
   can::InProcBus hub_;
   can::InProcEndpoint* master_ = nullptr;
   std::unique_ptr<sim::DriveBank> bank_;
-  std::unique_ptr<sim::RobotPlant> plant_;
+  std::unique_ptr<sim::Plant> plant_;
 };
 
 }  // namespace lindelta::run

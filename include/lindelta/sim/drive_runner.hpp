@@ -19,7 +19,7 @@ namespace lindelta::sim {
 class DriveRunner {
  public:
   // With a plant, there must be three drives (axes 1..3 in order).
-  DriveRunner(can::Bus& bus, std::vector<SimDrive*> drives, RobotPlant* plant = nullptr);
+  DriveRunner(can::Bus& bus, std::vector<SimDrive*> drives, Plant* plant = nullptr);
   void power_on() noexcept;
   // One pass: receive for up to `wait`, dispatch, tick, step the motors.
   void step(can::Nanos wait) noexcept;
@@ -32,7 +32,7 @@ class DriveRunner {
  private:
   can::Bus& bus_;
   std::vector<SimDrive*> drives_;
-  RobotPlant* plant_ = nullptr;
+  Plant* plant_ = nullptr;
   can::Nanos last_{0}, t0_{0};
   FaultSchedule* faults_ = nullptr;
   std::function<void(const std::string&)> report_;

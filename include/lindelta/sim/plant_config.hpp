@@ -4,13 +4,19 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "lindelta/model/robot.hpp"
 #include "lindelta/sim/drive_profile.hpp"
 
 namespace lindelta::sim {
 
+// Who integrates the simulated robot (sim.engine; sim/plant.hpp).
+enum class Engine { Lindelta, Pinocchio };
+std::string_view to_string(Engine e) noexcept;
+
 struct PlantConfig {
+  Engine engine = Engine::Lindelta;
   double mass_mismatch = 0.0;    // relative error of the plant's masses vs the model (0.05 = +5 %), > -1
   bool friction = false;         // plant uses the friction below even when the model has none
   double friction_coulomb = 0.0; // [N·m] plant friction when `friction` is on
@@ -24,6 +30,7 @@ struct PlantConfig {
   // is its own setup's unless the trajectory names one (then both carry that).
   std::optional<Robot> machine;
   std::string machine_setup;  // the YAML it came from, for messages
+  std::string machine_urdf;   // its URDF (the pinocchio engine builds its tree from it)
   // The simulated drives, axis by axis (sim.drive): lenient until the master
   // copes with the strict profile.
   std::array<DriveProfile, 3> drives = {DriveProfile::lenient(), DriveProfile::lenient(), DriveProfile::lenient()};
