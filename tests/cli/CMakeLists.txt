@@ -12,6 +12,7 @@ if(TARGET lindelta_ctrl)
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   add_test(NAME cli_fuzz
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli_fuzz.py $<TARGET_FILE:lindelta_ctrl>
-            --config ${PROJECT_SOURCE_DIR}/config/lindelta.yaml --jobs 2 --timeout 60)
+            --config ${PROJECT_SOURCE_DIR}/config/lindelta.yaml --jobs 2 --timeout 60
+            --min-cases 430)  # 439 today: fewer means --help lost flags or was misread
   set_tests_properties(cli_fuzz PROPERTIES LABELS "cli" TIMEOUT 300)
 endif()

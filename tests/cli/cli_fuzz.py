@@ -207,6 +207,8 @@ def main():
     ap.add_argument("--config", required=True, help="a valid config (the base commands use it)")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--timeout", type=float, default=30)
+    ap.add_argument("--min-cases", type=int, default=1,
+                    help="fail unless --help yields at least this many invocations (a broken --help parse must not pass)")
     a = ap.parse_args()
     exe = os.path.abspath(a.exe)
     global CONFIG
@@ -218,6 +220,10 @@ def main():
     root = tempfile.mkdtemp(prefix="lindelta-cli-fuzz-")
     work = [(c, v) for c in all_cases for v in VALUES]
     work += [(c, "<no job>") for c in all_cases if c[0] in ("plan", "run") and c[1] in GOOD]
+    if len(work) < a.min_cases:
+        print(f"FAIL cli_fuzz: only {len(work)} invocations from --help ({len(all_cases)} flags and positionals of "
+              f"{len(subs)} subcommands: {', '.join(subs) or 'none'}), fewer than --min-cases {a.min_cases}")
+        return 1
     with ThreadPoolExecutor(max_workers=a.jobs) as pool:
         results = list(pool.map(lambda cv: run_one(exe, cv[0], cv[1], root, a.timeout, set(documented)), work))
     shutil.rmtree(root, ignore_errors=True)

@@ -6,9 +6,9 @@ lindelta_add_test(test_config
 # The usual URDF tool accepts the shipped file (liburdfdom-tools).
 find_program(LINDELTA_CHECK_URDF check_urdf)
 if(LINDELTA_CHECK_URDF)
-  add_test(NAME config_check_urdf COMMAND ${LINDELTA_CHECK_URDF} ${PROJECT_SOURCE_DIR}/config/lindelta.urdf)
-  set_tests_properties(config_check_urdf PROPERTIES
-    PASS_REGULAR_EXPRESSION "Successfully Parsed XML" FAIL_REGULAR_EXPRESSION "Error|error")
+  add_test(NAME config_check_urdf COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/expect_exit.sh 0 "Successfully Parsed XML"
+           ${LINDELTA_CHECK_URDF} ${PROJECT_SOURCE_DIR}/config/lindelta.urdf)
+  set_tests_properties(config_check_urdf PROPERTIES FAIL_REGULAR_EXPRESSION "Error|error")
 endif()
 
 # The programs turn a bad config into one message and a non-zero exit.

@@ -2,5 +2,5 @@
 add_test(NAME consumer_find_package_and_subdirectory
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_consumer.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/work)
-set_tests_properties(consumer_find_package_and_subdirectory PROPERTIES LABELS "nosan" TIMEOUT 600
-  PASS_REGULAR_EXPRESSION "tau = .*tau = ")
+# The script checks each consumer's exit status and output itself: ctest goes by its status.
+set_tests_properties(consumer_find_package_and_subdirectory PROPERTIES LABELS "nosan" TIMEOUT 600)
