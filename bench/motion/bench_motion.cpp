@@ -3,8 +3,10 @@
 // limits: 1.91 N·m, 1 m/s, 30 m/s² per slider):
 //  - planning time of one cycle: lindelta's time-optimal (closed-form
 //    reachability) and jerk-limited (Ruckig) plans, each with the exact-model
-//    check at every 1 kHz sample; the bare time-optimal scaling; TOPP-RA's
-//    scaling of the same two paths on the same grids;
+//    check at every 1 kHz sample; the bare time-optimal scaling (end to end:
+//    grid, constraint rows from the model, solver); TOPP-RA's solver on the
+//    same rows (end to end, and solver only beside lindelta's solver only);
+//    TOPP-RA through its own interfaces (JointTorque), as its users call it;
 //  - counters: the cycle's duration and cycles per minute (time-optimal,
 //    jerk-limited, TOPP-RA, and the kinematic planner below).
 #include <benchmark/benchmark.h>
@@ -82,6 +84,61 @@ void BM_PickPlaceCycle_TimeOptimalScalingOnly(benchmark::State& state) {
   counters(state, T);
 }
 
+// Solver only, both solvers on the same precomputed constraint data (torque_problem()
+// of both halves, computed once outside the timing): lindelta's closed-form passes
+// against TOPP-RA's TOPPRA + Seidel (which also copies the rows into its own storage).
+void BM_Solver_Lindelta(benchmark::State& state) {
+  const Robot robot = loaded();
+  std::vector<ScalingProblem> problems;
+  for (const auto& p : halves()) problems.push_back(torque_problem(robot, *p, ScalingLimits{}, default_grid(*p)));
+  double T = 0;
+  for (auto _ : state) {
+    T = 0;
+    for (const ScalingProblem& pr : problems) T += solve_time_optimal(pr).duration();
+    benchmark::DoNotOptimize(&T);
+  }
+  counters(state, T);
+}
+
+void BM_Solver_Toppra(benchmark::State& state) {
+  const Robot robot = loaded();
+  std::vector<std::unique_ptr<test::ToppraSolver>> solvers;
+  for (const auto& p : halves())
+    solvers.push_back(std::make_unique<test::ToppraSolver>(torque_problem(robot, *p, ScalingLimits{}, default_grid(*p))));
+  double T = 0;
+  for (auto _ : state) {
+    T = 0;
+    for (auto& s : solvers) {
+      const test::ToppraScaling r = s->solve();
+      if (!r.ok) state.SkipWithError(r.error.c_str());
+      T += r.duration;
+    }
+    benchmark::DoNotOptimize(&T);
+  }
+  counters(state, T);
+}
+
+// End to end with the same model code: grid + lindelta's constraint rows from the
+// model (torque_problem) + the solver; only the solver differs.
+void BM_EndToEnd_Toppra(benchmark::State& state) {
+  const Robot robot = loaded();
+  const auto paths = halves();
+  double T = 0;
+  for (auto _ : state) {
+    T = 0;
+    for (const auto& p : paths) {
+      test::ToppraSolver s(torque_problem(robot, *p, ScalingLimits{}, default_grid(*p)));
+      const test::ToppraScaling r = s.solve();
+      if (!r.ok) state.SkipWithError(r.error.c_str());
+      T += r.duration;
+    }
+    benchmark::DoNotOptimize(&T);
+  }
+  counters(state, T);
+}
+
+// TOPP-RA through its own path and JointTorque interfaces (toppra_scaling): the
+// way its users call it, with our model behind its computeInverseDynamics.
 void BM_PickPlaceCycle_Toppra(benchmark::State& state) {
   const Robot robot = loaded();
   const auto paths = halves();
@@ -135,6 +192,9 @@ BENCHMARK(BM_PickPlaceCycle_TimeOptimal)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PickPlaceCycle_JerkLimited)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PickPlaceCycle_TimeOptimalScalingOnly)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PickPlaceCycle_Toppra)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Solver_Lindelta)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Solver_Toppra)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EndToEnd_Toppra)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PickPlaceCycle_Kinematic)->Arg(1)->Arg(0)->ArgName("everywhere")->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -55,3 +55,32 @@ TEST(TimeOptimalVsToppra, SameDurationOnTheSameGrid) {
 }
 
 }  // namespace
+
+// TOPP-RA's solver on lindelta's own discretised problem (the solver-only
+// comparison of bench/motion): the same rows at the same grid points and the
+// same discretisation, so the two solvers must agree to round-off, not 1 %.
+TEST(TimeOptimalVsToppra, SolversAgreeOnTheSameConstraintData) {
+  for (const Case& c : cases()) {
+    SCOPED_TRACE(c.name);
+    Robot robot = reference_robot();
+    robot.m_load = c.payload;
+    const BlendedPath path(c.points, c.blend);
+    const ScalingProblem problem = torque_problem(robot, path, ScalingLimits{}, default_grid(path));
+    const SpeedProfile mine = solve_time_optimal(problem);
+    test::ToppraSolver toppra(problem);
+    const test::ToppraScaling peer = toppra.solve();
+    ASSERT_TRUE(peer.ok) << peer.error;
+    ASSERT_EQ(peer.s.size(), mine.s.size());
+    std::printf("%s, same constraint data: lindelta %.6f s, TOPP-RA %.6f s (%+.4f %%)\n", c.name, mine.duration(),
+                peer.duration, 100 * (mine.duration() / peer.duration - 1));
+    EXPECT_NEAR(mine.duration(), peer.duration, 1e-6 * peer.duration);
+    double worst = 0, peak = 0;
+    for (std::size_t k = 0; k < peer.s.size(); ++k) {
+      worst = std::max(worst, std::abs(mine.v[k] - std::sqrt(std::max(0.0, peer.x[k]))));
+      peak = std::max(peak, mine.v[k]);
+    }
+    EXPECT_LT(worst, 1e-4 * peak) << "speed profiles differ by " << worst << " m/s";
+    // Solving twice gives the same answer (the benchmark solves one prepared problem many times).
+    EXPECT_EQ(toppra.solve().duration, peer.duration);
+  }
+}

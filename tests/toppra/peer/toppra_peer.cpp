@@ -56,7 +56,100 @@ class DeltaTorque final : public toppra::constraint::JointTorque {
   const Robot& robot_;
 };
 
+// lindelta's rows lo ≤ α u + β x + γ ≤ hi as TOPP-RA's canonical form
+// (interpolation discretisation, TOPP-RA's default and lindelta's scheme too:
+// the rows of point k+1 also bound (u_k, x_k + 2Δ_k u_k)):
+// F (a u + b x + c) ≤ g with F = E, g = 0: a = [α; −α], b = [β; −β],
+// c = [γ − hi; lo − γ]; x ∈ [0, x_max]. computeParams_impl copies them out.
+class PrecomputedRows final : public toppra::LinearConstraint {
+ public:
+  explicit PrecomputedRows(const ScalingProblem& p)
+      : LinearConstraint(2 * p.rows_per_point, 2 * p.rows_per_point, true, false, true) {
+    const int m = 2 * p.rows_per_point;
+    for (std::size_t k = 0; k < p.s.size(); ++k) {
+      toppra::Vector a(m), b(m), c(m);
+      for (int r = 0; r < p.rows_per_point; ++r) {
+        const ScalingRow& row = p.rows[k * static_cast<std::size_t>(p.rows_per_point) + static_cast<std::size_t>(r)];
+        a[r] = row.alpha, a[r + p.rows_per_point] = -row.alpha;
+        b[r] = row.beta, b[r + p.rows_per_point] = -row.beta;
+        c[r] = row.gamma - row.hi, c[r + p.rows_per_point] = row.lo - row.gamma;
+      }
+      a_.push_back(a), b_.push_back(b), c_.push_back(c);
+      toppra::Bound xb;
+      xb << 0.0, p.x_max[k];
+      x_.push_back(xb);
+    }
+  }
+
+ private:
+  void computeParams_impl(const toppra::GeometricPath&, const toppra::Vector&, toppra::Vectors& a,
+                          toppra::Vectors& b, toppra::Vectors& c, toppra::Matrices& F, toppra::Vectors& g,
+                          toppra::Bounds&, toppra::Bounds& xbound) override {
+    for (std::size_t k = 0; k < a_.size(); ++k) a[k] = a_[k], b[k] = b_[k], c[k] = c_[k], xbound[k] = x_[k];
+    F[0].setIdentity();
+    g[0].setZero();
+  }
+  toppra::Vectors a_, b_, c_;
+  toppra::Bounds x_;
+};
+
+// TOPP-RA's algorithm asks the path only for its interval here.
+class GridOnly final : public toppra::GeometricPath {
+ public:
+  explicit GridOnly(double length) : toppra::GeometricPath(1), length_(length) {}
+  toppra::Vector eval_single(toppra::value_type, int) const override { return toppra::Vector::Zero(1); }
+  toppra::Bound pathInterval() const override {
+    toppra::Bound b;
+    b << 0, length_;
+    return b;
+  }
+
+ private:
+  double length_;
+};
+
+ToppraScaling parametrization(toppra::algorithm::TOPPRA& algo) {
+  ToppraScaling out;
+  const toppra::ReturnCode rc = algo.computePathParametrization(0, 0);
+  if (rc != toppra::ReturnCode::OK) {
+    out.error = "TOPP-RA return code " + std::to_string(static_cast<int>(rc));
+    return out;
+  }
+  const toppra::ParametrizationData& pd = algo.getParameterizationData();
+  out.s.assign(pd.gridpoints.data(), pd.gridpoints.data() + pd.gridpoints.size());
+  out.x.assign(pd.parametrization.data(), pd.parametrization.data() + pd.parametrization.size());
+  for (std::size_t k = 0; k + 1 < out.s.size(); ++k)
+    out.duration += 2 * (out.s[k + 1] - out.s[k]) /
+                    (std::sqrt(std::max(0.0, out.x[k])) + std::sqrt(std::max(0.0, out.x[k + 1])));
+  out.ok = true;
+  return out;
+}
+
 }  // namespace
+
+struct ToppraSolver::Impl {
+  std::shared_ptr<GridOnly> path;
+  toppra::algorithm::TOPPRA algo;
+  Impl(const ScalingProblem& p)
+      : path(std::make_shared<GridOnly>(p.s.back())),
+        algo(toppra::LinearConstraintPtrs{std::make_shared<PrecomputedRows>(p)}, path) {
+    algo.setN(static_cast<int>(p.s.size()) - 1);
+    algo.setGridpoints(Eigen::Map<const toppra::Vector>(p.s.data(), static_cast<Eigen::Index>(p.s.size())));
+    algo.solver(std::make_shared<toppra::solver::Seidel>());
+  }
+};
+
+ToppraSolver::ToppraSolver(const ScalingProblem& problem) : impl_(new Impl(problem)) {}
+ToppraSolver::~ToppraSolver() { delete impl_; }
+ToppraScaling ToppraSolver::solve() {
+  try {
+    return parametrization(impl_->algo);
+  } catch (const std::exception& e) {
+    ToppraScaling out;
+    out.error = e.what();
+    return out;
+  }
+}
 
 ToppraScaling toppra_scaling(const Robot& robot, const BlendedPath& path, const ScalingLimits& lim,
                              const std::vector<double>& grid) {
@@ -73,18 +166,7 @@ ToppraScaling toppra_scaling(const Robot& robot, const BlendedPath& path, const 
     algo.setN(static_cast<int>(grid.size()) - 1);
     algo.setGridpoints(Eigen::Map<const toppra::Vector>(grid.data(), static_cast<Eigen::Index>(grid.size())));
     algo.solver(std::make_shared<toppra::solver::Seidel>());
-    const toppra::ReturnCode rc = algo.computePathParametrization(0, 0);
-    if (rc != toppra::ReturnCode::OK) {
-      out.error = "TOPP-RA return code " + std::to_string(static_cast<int>(rc));
-      return out;
-    }
-    const toppra::ParametrizationData& pd = algo.getParameterizationData();
-    out.s.assign(pd.gridpoints.data(), pd.gridpoints.data() + pd.gridpoints.size());
-    out.x.assign(pd.parametrization.data(), pd.parametrization.data() + pd.parametrization.size());
-    for (std::size_t k = 0; k + 1 < out.s.size(); ++k)
-      out.duration += 2 * (out.s[k + 1] - out.s[k]) /
-                      (std::sqrt(std::max(0.0, out.x[k])) + std::sqrt(std::max(0.0, out.x[k + 1])));
-    out.ok = true;
+    out = parametrization(algo);
   } catch (const std::exception& e) {
     out.error = e.what();
   }
