@@ -35,8 +35,13 @@
                            (it only translates; its frame origin is the platform centre
                            P, orientation = base): <inertial> mass = m_p.
 
-  The link inertias below are those of two slender rods 60 mm apart; the model uses
-  (m_l l^2 / 12)(E - e e^T) for a parallelogram, which is exact for slender rods.
+  The link's inertia is that of a parallelogram of two slender rods as one body: its
+  rods swing and shear with the link but never turn as a rigid pair, so it has
+  m_l l^2 / 12 about both axes across the rods and nothing about its own axis (izz: a
+  token 1e-9 to keep the tensor positive definite) - (m_l l^2 / 12)(E - e e^T), what
+  the model uses. (The rigid tensor of two rods 60 mm apart would add m_l (0.03 m)^2
+  about two axes: a different mechanism, which a simulator taking this file literally,
+  sim.engine: pinocchio, would then integrate.)
   Every <inertial> must be a real body (mass > 0, inertia positive definite);
   mass anywhere the model cannot carry it is an error, not silently dropped.
   Drive data (pulley radius, rotor inertia, friction, encoder) live in lindelta.yaml.
@@ -80,7 +85,7 @@
     <inertial>
       <origin xyz="0 0 -0.3" rpy="0 0 0"/>
       <mass value="0.12"/>
-      <inertia ixx="3.708e-3" ixy="0" ixz="0" iyy="3.6e-3" iyz="0" izz="1.08e-4"/>
+      <inertia ixx="3.6e-3" ixy="0" ixz="0" iyy="3.6e-3" iyz="0" izz="1e-9"/>
     </inertial>
   </link>
   <joint name="link_1_tip_joint" type="fixed">
@@ -124,7 +129,7 @@
     <inertial>
       <origin xyz="0 0 -0.3" rpy="0 0 2.0943951023931953"/>
       <mass value="0.12"/>
-      <inertia ixx="3.708e-3" ixy="0" ixz="0" iyy="3.6e-3" iyz="0" izz="1.08e-4"/>
+      <inertia ixx="3.6e-3" ixy="0" ixz="0" iyy="3.6e-3" iyz="0" izz="1e-9"/>
     </inertial>
   </link>
   <joint name="link_2_tip_joint" type="fixed">
@@ -168,7 +173,7 @@
     <inertial>
       <origin xyz="0 0 -0.3" rpy="0 0 4.1887902047863905"/>
       <mass value="0.12"/>
-      <inertia ixx="3.708e-3" ixy="0" ixz="0" iyy="3.6e-3" iyz="0" izz="1.08e-4"/>
+      <inertia ixx="3.6e-3" ixy="0" ixz="0" iyy="3.6e-3" iyz="0" izz="1e-9"/>
     </inertial>
   </link>
   <joint name="link_3_tip_joint" type="fixed">

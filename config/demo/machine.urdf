@@ -35,8 +35,8 @@
                            (it only translates; its frame origin is the platform centre
                            P, orientation = base): <inertial> mass = m_p.
 
-  The link inertias below are those of two slender rods 60 mm apart; the model uses
-  (m_l l^2 / 12)(E - e e^T) for a parallelogram, which is exact for slender rods.
+  The link's inertia is that of a parallelogram of two slender rods as one body,
+  (m_l l^2 / 12)(E - e e^T) (izz a token 1e-9), as in config/lindelta.urdf.
   Every <inertial> must be a real body (mass > 0, inertia positive definite);
   mass anywhere the model cannot carry it is an error, not silently dropped.
   Drive data (pulley radius, rotor inertia, friction, encoder) live in lindelta.yaml.
@@ -78,7 +78,7 @@
         <inertial>
             <origin xyz="0 0 -0.3" rpy="0 0 0" />
             <mass value="0.144" />
-            <inertia ixx="0.0044496" ixy="0" ixz="0" iyy="0.00432" iyz="0" izz="0.0001296" />
+            <inertia ixx="0.00432" ixy="0" ixz="0" iyy="0.00432" iyz="0" izz="1e-9" />
         </inertial>
     </link>
     <joint name="link_1_tip_joint" type="fixed">
@@ -121,7 +121,7 @@
         <inertial>
             <origin xyz="0 0 -0.3" rpy="0 0 2.0943951023931953" />
             <mass value="0.0984" />
-            <inertia ixx="0.00304056" ixy="0" ixz="0" iyy="0.002952" iyz="0" izz="8.856e-05" />
+            <inertia ixx="0.002952" ixy="0" ixz="0" iyy="0.002952" iyz="0" izz="1e-9" />
         </inertial>
     </link>
     <joint name="link_2_tip_joint" type="fixed">
@@ -164,7 +164,7 @@
         <inertial>
             <origin xyz="0 0 -0.3" rpy="0 0 4.1887902047863905" />
             <mass value="0.132" />
-            <inertia ixx="0.0040788" ixy="0" ixz="0" iyy="0.00396" iyz="0" izz="0.0001188" />
+            <inertia ixx="0.00396" ixy="0" ixz="0" iyy="0.00396" iyz="0" izz="1e-9" />
         </inertial>
     </link>
     <joint name="link_3_tip_joint" type="fixed">

@@ -46,13 +46,12 @@ std::vector<State> states(const Robot& robot, int n) {
   return out;
 }
 
-// The link inertia is where the two descriptions differ by design: lindelta's
-// model takes a parallelogram's rods as slender, (m_l l²/12)(E − e eᵀ); the
-// URDF's link is one rigid body with the two rods' tensor (their 30 mm offset
-// adds m_l·0.03² about two axes), and that is what Pinocchio integrates. So
-// the accelerations agree to that difference, not to round-off: measured
-// 0.1-0.3 % here; a missing rotor inertia (armature) is ~15 %, a link COM at
-// the wrong end ~10 %, gravity's sign ≫ 100 %.
+// Two independent routes to the same mechanism: lindelta's closed-form
+// M d̈ = τ − c − G − τ_f and Pinocchio's KKT solve of the URDF's tree with its
+// closures (the link as one body with the parallelogram's tensor,
+// (m_l l²/12)(E − e eᵀ)). Measured: 3.5e-10 relative at worst (the assembly's
+// tolerance). A missing rotor inertia (armature) is ~15 % off, the URDF's old
+// rigid two-rod link tensor 0.07 %.
 TEST(PinocchioPlant, ForwardDynamicsAgreesWithTheModel) {
   const lindelta::Setup s = shipped();
   sim::PinocchioPlant plant = make(s);
@@ -64,14 +63,13 @@ TEST(PinocchioPlant, ForwardDynamicsAgreesWithTheModel) {
     ASSERT_EQ(plant.slider_accelerations(x.d, x.dd, x.tau, theirs), Status::Ok);
     const double rel = (ours - theirs).norm() / ours.norm();
     worst = std::max(worst, rel);
-    EXPECT_LT(rel, 0.01) << "d " << x.d.transpose() << " ḋ " << x.dd.transpose() << "\nlindelta  " << ours.transpose()
+    EXPECT_LT(rel, 1e-8) << "d " << x.d.transpose() << " ḋ " << x.dd.transpose() << "\nlindelta  " << ours.transpose()
                          << "\npinocchio " << theirs.transpose();
   }
   std::printf("max |d̈_lindelta − d̈_pinocchio| / |d̈_lindelta| over 200 states: %.3g\n", worst);
 }
 
-// Gravity alone (τ = G(d) from lindelta's model holds the machine): the
-// Pinocchio plant barely accelerates at rest, where the link inertia plays no role.
+// Gravity alone: τ = G(d) from lindelta's model holds the Pinocchio machine at rest.
 TEST(PinocchioPlant, TheModelsGravityTorqueHoldsItAtRest) {
   const lindelta::Setup s = shipped();
   sim::PinocchioPlant plant = make(s);
@@ -130,9 +128,11 @@ TEST_P(PinocchioRun, LoadXTracksKeepsItsLoopsClosedAndTorqueMatchesTheModel) {
     std::printf("motor %d: rms(measured - model) %.5f N·m, peak %.5f, rms(model) %.3f, correlation %.5f, tracking rms %.3f mm\n",
                 i + 1, p.rms_diff[i], p.peak_diff[i], p.rms_model[i], p.correlation[i], 1e3 * p.rms_tracking[i]);
   }
-  // Baumgarte keeps the closures at round-off over the whole run.
-  EXPECT_LT(r.report.closure_max_m, 1e-9);
-  EXPECT_LT(r.report.closure_velocity_max, 1e-7);
+  // Baumgarte keeps the closures at round-off over the whole run (measured
+  // 2.5e-13 m, 9.4e-11 m/s in both modes; a brake stopping its slider carries
+  // the rest of the mechanism with it through the closures).
+  EXPECT_LT(r.report.closure_max_m, 1e-10);
+  EXPECT_LT(r.report.closure_velocity_max, 1e-8);
   std::printf("loop-closure residual: max %.3g m, rms %.3g m, velocity max %.3g m/s\n", r.report.closure_max_m,
               r.report.closure_rms_m, r.report.closure_velocity_max);
   std::filesystem::remove_all(o.out_dir);
