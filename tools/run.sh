@@ -9,7 +9,11 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 "$root/tools/setup.sh"
 ruckig_prefix=$(tools/ruckig/setup.sh build)  # Ruckig from PyPI, for the jerk-limited profiles
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DLINDELTA_RUCKIG_PREFIX="$ruckig_prefix" >/dev/null
+# Pinocchio from PyPI, for sim.engine: pinocchio (the simulated robot integrated
+# by Pinocchio); without it the program still runs, and refuses that engine in one line.
+pin_prefix=$(tools/pinocchio/setup.sh build) || { pin_prefix=""; echo "tools/run.sh: Pinocchio not installed: sim.engine: pinocchio unavailable" >&2; }
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DLINDELTA_RUCKIG_PREFIX="$ruckig_prefix" \
+  -DLINDELTA_PINOCCHIO_PREFIX="$pin_prefix" >/dev/null
 cmake --build build -j"$(nproc)" --target lindelta_ctrl
 args=("$@")
 has() { local a; for a in "${args[@]}"; do [ "$a" = "$1" ] && return 0; done; return 1; }

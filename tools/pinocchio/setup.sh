@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs Pinocchio's C++ library from PyPI (pin==4.1.0 pulls libpinocchio,
 # coal, eigenpy, cmeel-boost) into a virtual environment under a build folder,
-# for the oracle test and the peer benchmark only; lindelta itself never links it.
+# for the oracle test, the peer benchmark and sim.engine: pinocchio (the library
+# lindelta_sim_pinocchio, linked by the programs; the layers never link it).
 #
 #   tools/pinocchio/setup.sh BUILD_DIR
 #
