@@ -20,6 +20,14 @@ lindelta_add_test(test_identify
 lindelta_add_test(test_identify_sim
   SOURCES test_identify_sim.cpp
   LIBS lindelta::identify lindelta::run)
+# The same against the Pinocchio machine (sim.engine: pinocchio).
+if(TARGET lindelta_sim_pinocchio)
+  lindelta_add_test(test_identify_sim_pinocchio
+    SOURCES test_identify_sim.cpp
+    LIBS lindelta::identify lindelta::run lindelta::sim_pinocchio
+    LABELS oracle nosan)
+  target_compile_definitions(test_identify_sim_pinocchio PRIVATE LINDELTA_TEST_PINOCCHIO_ENGINE)
+endif()
 lindelta_add_test(test_sim_plant_config
   SOURCES test_sim_plant_config.cpp
   LIBS lindelta::identify)

@@ -3,6 +3,8 @@
 // the controller runs the shipped model; an excitation run, fit(), the
 // identified setup written and read back, and a validation run on another
 // path whose torque the identified model predicts to the sensor noise.
+// Built twice: against the lindelta plant (test_identify_sim) and against
+// Pinocchio's (test_identify_sim_pinocchio, LINDELTA_TEST_PINOCCHIO_ENGINE).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,6 +19,9 @@
 #include "lindelta/identify/write_setup.hpp"
 #include "lindelta/run/run.hpp"
 #include "synthetic_log.hpp"
+#ifdef LINDELTA_TEST_PINOCCHIO_ENGINE
+#include "lindelta/sim/pinocchio_plant.hpp"
+#endif
 
 using namespace lindelta;
 using namespace lindelta::identify;
@@ -55,6 +60,10 @@ struct Rig {
     replace("urdf: lindelta.urdf", "urdf: " + kSource + "/config/lindelta.urdf");
     replace("  torque_noise: 0.0 ", "  torque_noise: " + std::to_string(kNoise) + " ");
     replace("  seed: 1 ", "  plant: machine.yaml\n  seed: 7 ");
+#ifdef LINDELTA_TEST_PINOCCHIO_ENGINE
+    sim::use_pinocchio_engine();
+    replace("  engine: lindelta ", "  engine: pinocchio ");
+#endif
     std::ofstream(dir / "model.yaml") << text;
     model = load_setup((dir / "model.yaml").string());
   }
@@ -86,6 +95,10 @@ const RunLog& excitation_log() {
                                             Vec3::Constant(rig().model.config.limits.max_torque), 1000.0, o);
     run::RunOptions opt = rig().options("excitation");
     opt.path = std::make_shared<const FourierTrajectory>(ex.trajectory);
+    // CST, as docs/identification.md advises: in CSP the drive's position loop
+    // adds torque inside each period that the period-mean torque paired with
+    // the mid-period state misreads as viscous friction (+2..5 %, 5-11 σ).
+    opt.mode = DriveMode::Cst;
     const run::RunResult r = run::run(rig().model, opt);
     EXPECT_TRUE(r.completed) << r.error;
     return read_run_log(opt.out_dir);
@@ -110,17 +123,22 @@ TEST(SimPlant, TheMachineIsNotTheModel) {
   for (int i = 0; i < 3; ++i) EXPECT_GT(r.report.path.rms_diff[i], 0.02) << "motor " << i + 1;
 }
 
-TEST(IdentifySim, RecoversTheHiddenMachine) {
+// Honest to its σ: every parameter within 4 σ of the truth, plus a floor of
+// 0.1 % of the true value for what the pipeline itself leaves (measured on
+// noise-free CST runs: ≤ 0.05 % for F_v, ≤ 0.11 % for J_m, ≤ 0.23 % for the
+// link masses, whose σ is 0.6 %). A parameter off by more fails, whatever its σ.
+TEST(IdentifySim, RecoversTheHiddenMachineWithin4Sigma) {
   const Identification id = fit(rig().model.robot, {excitation_log()}, {});
   EXPECT_EQ(id.base.rank, kNumDynParams);
   DynParams truth = dyn_params(rig().machine);
   truth[0] = rig().machine.m_p;
-  std::printf("%-5s %12s %12s %12s %8s %8s\n", "", "model", "true", "identified", "error", "rel. σ");
+  std::printf("engine %s\n%-5s %12s %12s %12s %8s %8s %7s\n", to_string(rig().model.config.sim.engine).data(), "",
+              "model", "true", "identified", "error", "rel. σ", "error/σ");
   for (const Estimate& e : id.estimates) {
-    const double rel = std::abs(e.value - truth[e.index]) / truth[e.index];
-    std::printf("%-5s %12.5g %12.5g %12.5g %+7.2f%% %7.2f%%\n", e.name.c_str(), e.prior, truth[e.index], e.value,
-                100 * (e.value - truth[e.index]) / truth[e.index], 100 * e.rel_stddev);
-    EXPECT_LT(rel, e.index < DynParamIndex::coulomb ? 0.02 : 0.10)
+    const double err = e.value - truth[e.index];
+    std::printf("%-5s %12.5g %12.5g %12.5g %+7.2f%% %7.2f%% %+7.2f\n", e.name.c_str(), e.prior, truth[e.index], e.value,
+                100 * err / truth[e.index], 100 * e.rel_stddev, err / e.stddev);
+    EXPECT_LE(std::abs(err), 4 * e.stddev + 1e-3 * std::abs(truth[e.index]))
         << e.name << ": identified " << e.value << ", true " << truth[e.index] << " (σ " << e.stddev << ")";
   }
   // The fit's residual is the sensor noise through the 20 Hz filter, √(2·20/1000) of it.
