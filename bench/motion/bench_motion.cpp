@@ -86,7 +86,7 @@ void BM_PickPlaceCycle_TimeOptimalScalingOnly(benchmark::State& state) {
 
 // Solver only, both solvers on the same precomputed constraint data (torque_problem()
 // of both halves, computed once outside the timing): lindelta's closed-form passes
-// against TOPP-RA's TOPPRA + Seidel (which also copies the rows into its own storage).
+// against TOPP-RA's TOPPRA + Seidel (which also copies the rows into the storage it allocates).
 void BM_Solver_Lindelta(benchmark::State& state) {
   const Robot robot = loaded();
   std::vector<ScalingProblem> problems;
@@ -102,9 +102,10 @@ void BM_Solver_Lindelta(benchmark::State& state) {
 
 void BM_Solver_Toppra(benchmark::State& state) {
   const Robot robot = loaded();
+  std::vector<ScalingProblem> problems;
+  for (const auto& p : halves()) problems.push_back(torque_problem(robot, *p, ScalingLimits{}, default_grid(*p)));
   std::vector<std::unique_ptr<test::ToppraSolver>> solvers;
-  for (const auto& p : halves())
-    solvers.push_back(std::make_unique<test::ToppraSolver>(torque_problem(robot, *p, ScalingLimits{}, default_grid(*p))));
+  for (const ScalingProblem& pr : problems) solvers.push_back(std::make_unique<test::ToppraSolver>(pr));
   double T = 0;
   for (auto _ : state) {
     T = 0;
@@ -127,7 +128,8 @@ void BM_EndToEnd_Toppra(benchmark::State& state) {
   for (auto _ : state) {
     T = 0;
     for (const auto& p : paths) {
-      test::ToppraSolver s(torque_problem(robot, *p, ScalingLimits{}, default_grid(*p)));
+      const ScalingProblem pr = torque_problem(robot, *p, ScalingLimits{}, default_grid(*p));
+      test::ToppraSolver s(pr);
       const test::ToppraScaling r = s.solve();
       if (!r.ok) state.SkipWithError(r.error.c_str());
       T += r.duration;

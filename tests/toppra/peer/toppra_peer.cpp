@@ -60,37 +60,31 @@ class DeltaTorque final : public toppra::constraint::JointTorque {
 // (interpolation discretisation, TOPP-RA's default and lindelta's scheme too:
 // the rows of point k+1 also bound (u_k, x_k + 2Δ_k u_k)):
 // F (a u + b x + c) ≤ g with F = E, g = 0: a = [α; −α], b = [β; −β],
-// c = [γ − hi; lo − γ]; x ∈ [0, x_max]. computeParams_impl copies them out.
+// c = [γ − hi; lo − γ]; x ∈ [0, x_max].
 class PrecomputedRows final : public toppra::LinearConstraint {
  public:
   explicit PrecomputedRows(const ScalingProblem& p)
-      : LinearConstraint(2 * p.rows_per_point, 2 * p.rows_per_point, true, false, true) {
-    const int m = 2 * p.rows_per_point;
-    for (std::size_t k = 0; k < p.s.size(); ++k) {
-      toppra::Vector a(m), b(m), c(m);
-      for (int r = 0; r < p.rows_per_point; ++r) {
-        const ScalingRow& row = p.rows[k * static_cast<std::size_t>(p.rows_per_point) + static_cast<std::size_t>(r)];
-        a[r] = row.alpha, a[r + p.rows_per_point] = -row.alpha;
-        b[r] = row.beta, b[r + p.rows_per_point] = -row.beta;
-        c[r] = row.gamma - row.hi, c[r + p.rows_per_point] = row.lo - row.gamma;
-      }
-      a_.push_back(a), b_.push_back(b), c_.push_back(c);
-      toppra::Bound xb;
-      xb << 0.0, p.x_max[k];
-      x_.push_back(xb);
-    }
-  }
+      : LinearConstraint(2 * p.rows_per_point, 2 * p.rows_per_point, true, false, true), p_(p) {}
 
  private:
+  // Straight from lindelta's rows into the storage TOPP-RA allocated.
   void computeParams_impl(const toppra::GeometricPath&, const toppra::Vector&, toppra::Vectors& a,
                           toppra::Vectors& b, toppra::Vectors& c, toppra::Matrices& F, toppra::Vectors& g,
                           toppra::Bounds&, toppra::Bounds& xbound) override {
-    for (std::size_t k = 0; k < a_.size(); ++k) a[k] = a_[k], b[k] = b_[k], c[k] = c_[k], xbound[k] = x_[k];
+    const int n = p_.rows_per_point;
+    for (std::size_t k = 0; k < p_.s.size(); ++k) {
+      for (int r = 0; r < n; ++r) {
+        const ScalingRow& row = p_.rows[k * static_cast<std::size_t>(n) + static_cast<std::size_t>(r)];
+        a[k][r] = row.alpha, a[k][r + n] = -row.alpha;
+        b[k][r] = row.beta, b[k][r + n] = -row.beta;
+        c[k][r] = row.gamma - row.hi, c[k][r + n] = row.lo - row.gamma;
+      }
+      xbound[k] << 0.0, p_.x_max[k];
+    }
     F[0].setIdentity();
     g[0].setZero();
   }
-  toppra::Vectors a_, b_, c_;
-  toppra::Bounds x_;
+  const ScalingProblem& p_;
 };
 
 // TOPP-RA's algorithm asks the path only for its interval here.

@@ -32,6 +32,7 @@ ToppraScaling toppra_scaling(const Robot& robot, const BlendedPath& path, const 
 // ṡ² bounds lindelta's solve_time_optimal() takes) handed to TOPP-RA as one
 // linear constraint, interpolation discretisation (as toppra_scaling and as
 // lindelta's own passes), Seidel's LP solver. Prepare once, solve many times.
+// `problem` must outlive the solver (its rows are read at each solve).
 class ToppraSolver {
  public:
   explicit ToppraSolver(const ScalingProblem& problem);
