@@ -73,6 +73,9 @@ foreach(layer io model trajectory control can canopen sim rt controller config i
   endif()
 endforeach()
 
+# sim.engine: pinocchio, in a library of its own (not a layer: never exported).
+add_subdirectory(src/sim_pinocchio)
+
 # The umbrella target: every layer.
 add_library(lindelta INTERFACE)
 add_library(lindelta::lindelta ALIAS lindelta)

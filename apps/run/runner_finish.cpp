@@ -53,6 +53,11 @@ void Runner::statistics() {
     rep.rows_seen = logger_->rows_seen();
     rep.cycles.ring_drops = logger_->dropped();
   }
+  if (rig_) {  // sim.engine and its loop-closure drift
+    const sim::ClosureDrift drift = rig_->plant().drift();
+    rep.sim_engine = rig_->plant().engine();
+    rep.closure_max_m = drift.max_position, rep.closure_rms_m = drift.rms_position, rep.closure_velocity_max = drift.max_velocity;
+  }
   CycleStats& cs = rep.cycles;
   cs.cycles = ctl_->cycles();
   cs.torque_clamped = ctl_->clamped_cycles();

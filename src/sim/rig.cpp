@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "lindelta/model/kinematics.hpp"
+#include "lindelta/sim/make_plant.hpp"
 
 namespace lindelta::sim {
 
@@ -24,7 +25,7 @@ Rig::Rig(const Robot& model, const PlantConfig& sim, const std::array<canopen::A
   // The bank answers while the master waits during set-up; the robot stands
   // still (brakes on) until the cycle runs.
   bank_ = std::make_unique<DriveBank>(hub_, robot_drive_params(axes, machine, d, sim.drives));
-  plant_ = std::make_unique<RobotPlant>(model, sim, axes);
+  plant_ = make_plant(model, sim, axes, sim.machine_urdf);  // sim.engine
   plant_->reset(d, ptrs());
   bank_->power_on();
 }

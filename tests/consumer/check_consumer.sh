@@ -14,6 +14,14 @@ set -euo pipefail
 build=$1 source=$2 work=$3
 rm -rf "$work" && mkdir -p "$work"
 fail() { echo "check_consumer.sh: $*" >&2; exit 1; }
+# Runs a built consumer: its exit status and its torque line both decide.
+run_consumer() {
+  local out rc=0
+  out=$("$1") || rc=$?
+  echo "$out"
+  [ "$rc" -eq 0 ] || fail "$1 exited with status $rc"
+  grep -Eq '^(model only: )?tau = [-0-9.]+ [-0-9.]+ [-0-9.]+$' <<<"$out" || fail "$1 printed no torque line"
+}
 cmake --install "$build" --prefix "$work/prefix" >/dev/null
 # Our warning flags are for our own targets: the package must not carry them.
 if grep -q lindelta_warnings "$work"/prefix/lib*/cmake/lindelta/*.cmake; then fail "lindelta_warnings is exported by the installed package"; fi
@@ -25,7 +33,7 @@ ruckig=$(sed -n 's/^LINDELTA_RUCKIG_PREFIX:PATH=//p' "$build/CMakeCache.txt")
 echo "1. find_package(lindelta), every layer"
 cmake -S "$source/tests/consumer/project" -B "$work/installed" -G Ninja -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
 cmake --build "$work/installed" >/dev/null
-"$work/installed/consumer"
+run_consumer "$work/installed/consumer"
 
 echo "2. find_package(lindelta COMPONENTS model)"
 cmake -S "$source/tests/consumer/model_only" -B "$work/model" -G Ninja -DCMAKE_PREFIX_PATH="$work/prefix" >/dev/null
@@ -38,7 +46,7 @@ echo "   link: $link"
 for lib in fmt urdf yaml ruckig lindelta_trajectory lindelta_config; do
   case "$link" in *"$lib"*) fail "the link line of a COMPONENTS model consumer names $lib";; esac
 done
-"$work/model/model_only"
+run_consumer "$work/model/model_only"
 
 echo "3. a Ruckig of the consumer's own beside lindelta::trajectory"
 mkdir -p "$work/own-ruckig"  # the consumer's own build of it: the wheel's archive, without the cloud client
@@ -61,7 +69,7 @@ cmake -S "$source/tests/consumer/project" -B "$work/subdir" -G Ninja -DLINDELTA_
   -DLINDELTA_RUCKIG_PREFIX="$ruckig" >"$work/subdir.log"
 if grep -q "setup.sh" "$work/subdir.log"; then fail "add_subdirectory ran a set-up script: $(grep setup.sh "$work/subdir.log")"; fi
 cmake --build "$work/subdir" --target consumer >/dev/null
-"$work/subdir/consumer"
+run_consumer "$work/subdir/consumer"
 # Without any Ruckig: a clear error, no pip.
 if cmake -S "$source/tests/consumer/project" -B "$work/noruckig" -G Ninja -DLINDELTA_SOURCE="$source" \
      -DLINDELTA_BUILD_TESTS=OFF -DLINDELTA_BUILD_BENCH=OFF -DLINDELTA_BUILD_APPS=OFF -DLINDELTA_BUILD_EXAMPLES=OFF \

@@ -32,7 +32,7 @@ class Rig {
   can::InProcBus& hub() noexcept { return hub_; }
   can::Nanos now() const noexcept { return hub_.now(); }
   SimDrive& drive(int i) noexcept { return (*bank_)[static_cast<std::size_t>(i)]; }
-  RobotPlant& plant() noexcept { return *plant_; }
+  Plant& plant() noexcept { return *plant_; }
 
   // Puts the robot at rest at slider positions d (e.g. beyond a soft limit).
   void place(const Vec3& d) noexcept { plant_->reset(d, ptrs()); }
@@ -51,7 +51,7 @@ class Rig {
   can::InProcBus hub_;
   can::InProcEndpoint* master_ = nullptr;
   std::unique_ptr<DriveBank> bank_;
-  std::unique_ptr<RobotPlant> plant_;
+  std::unique_ptr<Plant> plant_;
 };
 
 }  // namespace lindelta::sim

@@ -56,7 +56,94 @@ class DeltaTorque final : public toppra::constraint::JointTorque {
   const Robot& robot_;
 };
 
+// lindelta's rows lo ≤ α u + β x + γ ≤ hi as TOPP-RA's canonical form
+// (interpolation discretisation, TOPP-RA's default and lindelta's scheme too:
+// the rows of point k+1 also bound (u_k, x_k + 2Δ_k u_k)):
+// F (a u + b x + c) ≤ g with F = E, g = 0: a = [α; −α], b = [β; −β],
+// c = [γ − hi; lo − γ]; x ∈ [0, x_max].
+class PrecomputedRows final : public toppra::LinearConstraint {
+ public:
+  explicit PrecomputedRows(const ScalingProblem& p)
+      : LinearConstraint(2 * p.rows_per_point, 2 * p.rows_per_point, true, false, true), p_(p) {}
+
+ private:
+  // Straight from lindelta's rows into the storage TOPP-RA allocated.
+  void computeParams_impl(const toppra::GeometricPath&, const toppra::Vector&, toppra::Vectors& a,
+                          toppra::Vectors& b, toppra::Vectors& c, toppra::Matrices& F, toppra::Vectors& g,
+                          toppra::Bounds&, toppra::Bounds& xbound) override {
+    const int n = p_.rows_per_point;
+    for (std::size_t k = 0; k < p_.s.size(); ++k) {
+      for (int r = 0; r < n; ++r) {
+        const ScalingRow& row = p_.rows[k * static_cast<std::size_t>(n) + static_cast<std::size_t>(r)];
+        a[k][r] = row.alpha, a[k][r + n] = -row.alpha;
+        b[k][r] = row.beta, b[k][r + n] = -row.beta;
+        c[k][r] = row.gamma - row.hi, c[k][r + n] = row.lo - row.gamma;
+      }
+      xbound[k] << 0.0, p_.x_max[k];
+    }
+    F[0].setIdentity();
+    g[0].setZero();
+  }
+  const ScalingProblem& p_;
+};
+
+// TOPP-RA's algorithm asks the path only for its interval here.
+class GridOnly final : public toppra::GeometricPath {
+ public:
+  explicit GridOnly(double length) : toppra::GeometricPath(1), length_(length) {}
+  toppra::Vector eval_single(toppra::value_type, int) const override { return toppra::Vector::Zero(1); }
+  toppra::Bound pathInterval() const override {
+    toppra::Bound b;
+    b << 0, length_;
+    return b;
+  }
+
+ private:
+  double length_;
+};
+
+ToppraScaling parametrization(toppra::algorithm::TOPPRA& algo) {
+  ToppraScaling out;
+  const toppra::ReturnCode rc = algo.computePathParametrization(0, 0);
+  if (rc != toppra::ReturnCode::OK) {
+    out.error = "TOPP-RA return code " + std::to_string(static_cast<int>(rc));
+    return out;
+  }
+  const toppra::ParametrizationData& pd = algo.getParameterizationData();
+  out.s.assign(pd.gridpoints.data(), pd.gridpoints.data() + pd.gridpoints.size());
+  out.x.assign(pd.parametrization.data(), pd.parametrization.data() + pd.parametrization.size());
+  for (std::size_t k = 0; k + 1 < out.s.size(); ++k)
+    out.duration += 2 * (out.s[k + 1] - out.s[k]) /
+                    (std::sqrt(std::max(0.0, out.x[k])) + std::sqrt(std::max(0.0, out.x[k + 1])));
+  out.ok = true;
+  return out;
+}
+
 }  // namespace
+
+struct ToppraSolver::Impl {
+  std::shared_ptr<GridOnly> path;
+  toppra::algorithm::TOPPRA algo;
+  Impl(const ScalingProblem& p)
+      : path(std::make_shared<GridOnly>(p.s.back())),
+        algo(toppra::LinearConstraintPtrs{std::make_shared<PrecomputedRows>(p)}, path) {
+    algo.setN(static_cast<int>(p.s.size()) - 1);
+    algo.setGridpoints(Eigen::Map<const toppra::Vector>(p.s.data(), static_cast<Eigen::Index>(p.s.size())));
+    algo.solver(std::make_shared<toppra::solver::Seidel>());
+  }
+};
+
+ToppraSolver::ToppraSolver(const ScalingProblem& problem) : impl_(new Impl(problem)) {}
+ToppraSolver::~ToppraSolver() { delete impl_; }
+ToppraScaling ToppraSolver::solve() {
+  try {
+    return parametrization(impl_->algo);
+  } catch (const std::exception& e) {
+    ToppraScaling out;
+    out.error = e.what();
+    return out;
+  }
+}
 
 ToppraScaling toppra_scaling(const Robot& robot, const BlendedPath& path, const ScalingLimits& lim,
                              const std::vector<double>& grid) {
@@ -73,18 +160,7 @@ ToppraScaling toppra_scaling(const Robot& robot, const BlendedPath& path, const 
     algo.setN(static_cast<int>(grid.size()) - 1);
     algo.setGridpoints(Eigen::Map<const toppra::Vector>(grid.data(), static_cast<Eigen::Index>(grid.size())));
     algo.solver(std::make_shared<toppra::solver::Seidel>());
-    const toppra::ReturnCode rc = algo.computePathParametrization(0, 0);
-    if (rc != toppra::ReturnCode::OK) {
-      out.error = "TOPP-RA return code " + std::to_string(static_cast<int>(rc));
-      return out;
-    }
-    const toppra::ParametrizationData& pd = algo.getParameterizationData();
-    out.s.assign(pd.gridpoints.data(), pd.gridpoints.data() + pd.gridpoints.size());
-    out.x.assign(pd.parametrization.data(), pd.parametrization.data() + pd.parametrization.size());
-    for (std::size_t k = 0; k + 1 < out.s.size(); ++k)
-      out.duration += 2 * (out.s[k + 1] - out.s[k]) /
-                      (std::sqrt(std::max(0.0, out.x[k])) + std::sqrt(std::max(0.0, out.x[k + 1])));
-    out.ok = true;
+    out = parametrization(algo);
   } catch (const std::exception& e) {
     out.error = e.what();
   }
