@@ -36,11 +36,14 @@ void WsSession::start(beast::http::request<beast::http::string_body> request) {
 void WsSession::on_accept(beast::error_code ec) {
   if (ec) return;  // the handshake failed: nothing was opened
   ctx_.accepted.fetch_add(1);
+  // The outbox's callbacks hold the session weakly and no executor: a
+  // Responder may keep the outbox after the server (and its io_context) is gone.
   const std::weak_ptr<WsSession> weak = weak_from_this();
-  const auto ex = ws_.get_executor();
   out_ = std::make_shared<Outbox>(
       ctx_.limits, ctx_.core.counters(),
-      [weak, ex] { net::post(ex, [weak] { if (auto s = weak.lock()) s->write_next(); }); },
+      [weak] {
+        if (auto s = weak.lock()) net::post(s->ws_.get_executor(), [s] { s->write_next(); });
+      },
       [weak](const std::string& why) {
         if (auto s = weak.lock()) s->abort(why);
       });
