@@ -67,12 +67,18 @@ void Outbox::drop_oldest_sample() {
 
 // A sample is due a quarter period early (publishers jitter), and the next
 // one a period after the due time, so a 250 Hz topic subscribed at 250 Hz
-// passes every sample; after a gap of more than a period it starts afresh.
+// passes every sample. After a publisher's stall the samples that come in a
+// burst catch up at most two missed periods, so the rate holds on a loaded
+// machine without a burst after a long gap.
 bool Outbox::due(std::size_t topic, Clock::time_point now) {
   if (period_ <= Clock::duration::zero()) return true;
   Clock::time_point& next = next_due_[topic];
+  if (next == Clock::time_point{}) {  // the first since subscribing
+    next = now + period_;
+    return true;
+  }
   if (now < next - period_ / 4) return false;
-  next = (now - next > period_) ? now + period_ : next + period_;
+  next = std::max(next + period_, now - 2 * period_);
   return true;
 }
 

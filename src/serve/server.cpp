@@ -68,6 +68,10 @@ void Server::Impl::accept() {
     if (!ec) {
       boost::system::error_code ignored;
       socket.set_option(tcp::no_delay(true), ignored);  // a reply is one small frame: no Nagle delay
+      // A bounded kernel buffer: a client that stops reading shows as a stalled
+      // write in a second, not after the megabytes autotuning would allow.
+      if (options.send_buffer_bytes > 0)
+        socket.set_option(net::socket_base::send_buffer_size(static_cast<int>(options.send_buffer_bytes)), ignored);
       const bool over = ctx.connections.fetch_add(1) >= options.max_connections;
       detail::ConnectionSlot slot(&ctx.connections);
       std::make_shared<detail::HttpSession>(std::move(socket), ctx, std::move(slot), over)->start();

@@ -4,7 +4,7 @@
 // --publish-hz and a record of the callbacks (method `events`).
 //   serve_test_server [--listen H:P] [--static DIR] [--token-file F] [--read-only]
 //     [--threads N] [--max-connections N] [--idle-ms N] [--stall-ms N]
-//     [--max-samples N] [--max-bytes N] [--max-pending N] [--publish-hz HZ]
+//     [--max-samples N] [--max-bytes N] [--max-pending N] [--send-buffer N] [--publish-hz HZ]
 // Prints "listening PORT" when ready; SIGTERM or SIGINT stops it (exit 0).
 // A bad option or a server that cannot start: one line on stderr, exit 2.
 #include <signal.h>
@@ -115,6 +115,7 @@ Args parse(int argc, char** argv) {
     else if (k == "--max-samples") a.options.max_queued_samples = n();
     else if (k == "--max-bytes") a.options.max_queued_bytes = n();
     else if (k == "--max-pending") a.options.max_pending_calls = n();
+    else if (k == "--send-buffer") a.options.send_buffer_bytes = n();
     else if (k == "--publish-hz") a.publish_hz = std::strtod(v.c_str(), nullptr);
     else usage_error("unknown option " + k);
   }

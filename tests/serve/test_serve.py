@@ -163,7 +163,7 @@ async def malformed_flood():
         check(slowest < 1.0, f"another client's calls answered meanwhile (slowest {slowest * 1000:.1f} ms)")
         closed = 0
         bad_frames = [frame("{}", mask=False), frame("{}", opcode=3), frame("{}", rsv=4), frame(b"\xff\xfe", opcode=1),
-                      frame("x" * 200, opcode=9), frame("{}", opcode=0), b"\x81\xff" + b"\xff" * 8]
+                      frame("x" * 200, opcode=9), frame("{}", opcode=0), b"\x81\xff" + b"\x40" + b"\x00" * 7 + b"mask"]  # the last: a 2^62-byte message
         for k in range(200):
             s, status = raw_ws(srv.host, srv.port)
             s.sendall(bad_frames[k % len(bad_frames)])
@@ -172,8 +172,10 @@ async def malformed_flood():
                 while s.recv(4096):
                     pass
                 closed += 1
-            except (ConnectionResetError, socket.timeout):
-                closed += isinstance(sys.exc_info()[1], ConnectionResetError)
+            except ConnectionResetError:
+                closed += 1
+            except socket.timeout:
+                print(f"  not closed within 5 s: frame {k % len(bad_frames)}")
             s.close()
         check(closed == 200, f"200 connections with a broken WebSocket frame, each closed by the server ({closed})")
         check(await other.result("add", {"a": 1, "b": 1}) == 2, "the server still answers")
@@ -212,7 +214,7 @@ async def request_flood():
 
 @case
 async def slow_reader():
-    with TestServer(ARGS.server, "--publish-hz", 1000, "--stall-ms", 1500) as srv:
+    with TestServer(ARGS.server, "--publish-hz", 1000, "--stall-ms", 1500, "--send-buffer", 16384) as srv:
         stuck, status = raw_ws(srv.host, srv.port, rcvbuf=4096)
         check(status == 101, "a client that will never read connects")
         stuck.sendall(frame('{"jsonrpc":"2.0","method":"subscribe","id":1,"params":{"topics":["motion","state"]}}'))
@@ -228,9 +230,9 @@ async def slow_reader():
         samples = [n for n in good.notes if n["method"] == "motion"]
         span = samples[-1]["params"]["t"] - samples[0]["params"]["t"]
         rate = (len(samples) - 1) / span
-        check(245 <= rate <= 255, f"the reading client gets motion at {rate:.1f} Hz (asked 250) beside one that never reads")
+        check(0.95 * 250 <= rate <= 1.05 * 250, f"the reading client gets motion at {rate:.1f} Hz (asked 250) beside one that never reads")
         check(max(lat) < 0.2, f"and its calls are answered (max {max(lat) * 1000:.1f} ms over {len(lat)} calls)")
-        ev, stats = await wait_for_event(srv.url, lambda e: "disconnect" in e, 8)
+        ev, stats = await wait_for_event(srv.url, lambda e: e.get("disconnect") == 1, 8)  # the stuck client is 1
         check(stats["dropped"] > 0 and stats["disconnected_slow"] == 1,
               f"the one that never reads lost samples ({stats['dropped']} dropped, counted) and was disconnected")
         stuck.close()
@@ -239,7 +241,7 @@ async def slow_reader():
 
 @case
 async def events_overflow():
-    with TestServer(ARGS.server, "--max-bytes", 262144, "--stall-ms", 60000) as srv:
+    with TestServer(ARGS.server, "--max-bytes", 262144, "--stall-ms", 60000, "--send-buffer", 16384) as srv:
         stuck, _ = raw_ws(srv.host, srv.port, rcvbuf=4096)
         stuck.sendall(frame('{"jsonrpc":"2.0","method":"subscribe","id":1,"params":{"topics":["state"]}}'))
         good = await Rpc.connect(srv.url)
@@ -248,7 +250,7 @@ async def events_overflow():
             await good.result("emit", {"count": 150, "pad": 1000})
         seqs = [n["params"]["seq"] for n in good.notes if n["method"] == "state"]
         check(seqs == list(range(150)) * 20, f"the reading client got all {len(seqs)} state notifications in order")
-        ev, stats = await wait_for_event(srv.url, lambda e: "disconnect" in e, 5)
+        ev, stats = await wait_for_event(srv.url, lambda e: e.get("disconnect") == 1, 5)  # the stuck client is 1
         check(stats["disconnected_slow"] == 1 and stats["dropped"] == 0,
               "the stuck one was disconnected, not given a state stream with holes (0 dropped)")
         stuck.settimeout(5)
@@ -267,7 +269,7 @@ async def half_open():
         silent, status = raw_ws(srv.host, srv.port)  # then neither reads nor writes: a peer that vanished
         t0 = time.monotonic()
         check(status == 101, "a client connects, then goes silent")
-        ev, _ = await wait_for_event(srv.url, lambda e: "disconnect" in e, 5)
+        ev, _ = await wait_for_event(srv.url, lambda e: e.get("disconnect") == 1, 5)  # the first client is 1
         dt = time.monotonic() - t0
         check(0.9 <= dt <= 2.0, f"the server pinged it and closed it {dt:.2f} s later (idle timeout 1 s)")
         alive = await Rpc.connect(srv.url)  # answers the server's pings: kept

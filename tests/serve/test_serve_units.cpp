@@ -89,6 +89,15 @@ TEST(Outbox, SampledTopicsArriveAtTheSubscribedRate) {
     while (same.out.next(t0)) ++passed;
   }
   EXPECT_EQ(passed, 2500);
+  Box stalls({});
+  stalls.out.subscribe({0}, 250);
+  passed = 0;
+  for (int k = 0; k < 10000; ++k) {  // 1 kHz, but every 100 ms the publisher stalls 10 ms, then bursts
+    const int late = k % 100 < 10 ? 10 - k % 100 : 0;
+    stalls.out.offer(0, true, Box::text(10), t0 + std::chrono::milliseconds(k + late));
+    while (stalls.out.next(t0)) ++passed;
+  }
+  EXPECT_NEAR(passed, 2500, 5);
 }
 
 TEST(Outbox, AClientThatDoesNotReadLosesOldSamplesNotEvents) {

@@ -45,6 +45,7 @@ struct Options {
   std::size_t max_pending_calls = 64;      // per client: calls not answered yet
   std::size_t max_queued_samples = 64;     // per client: sampled notifications waiting to go out
   std::size_t max_queued_bytes = 4 << 20;  // per client: everything waiting; over it: disconnected
+  std::size_t send_buffer_bytes = 256 << 10;  // the kernel's per-socket buffer (SO_SNDBUF); 0: system's
   std::chrono::milliseconds idle_timeout{10000};  // nothing received: ping at half, close at whole
   std::chrono::milliseconds stall_timeout{5000};  // one message not taken for this long: disconnected
   std::function<void(std::string_view)> log;      // one line per event; default: stderr
