@@ -38,8 +38,8 @@ struct Client {
   detail::Core& core_;
 };
 
-struct CoreTest : ::testing::Test {
-  CoreTest() : core(8, [](std::string_view) {}) {
+struct ServeCore : ::testing::Test {
+  ServeCore() : core(8, [](std::string_view) {}) {
     core.add_method("echo", Access::read, [](Call& c) { c.reply(c.params().text()); });
     core.add_method("move", Access::motion, [](Call& c) { c.reply(R"({"id":1})"); });
     core.add_method("stop", Access::command, [](Call& c) { c.reply("{}"); });
@@ -59,7 +59,7 @@ std::string request(const std::string& method, const std::string& params = "{}",
   return R"({"jsonrpc":"2.0","id":)" + std::to_string(id) + R"(,"method":")" + method + R"(","params":)" + params + "}";
 }
 
-TEST_F(CoreTest, MalformedJsonIsAParseErrorWithNullId) {
+TEST_F(ServeCore, MalformedJsonIsAParseErrorWithNullId) {
   Client c(core);
   for (const char* bad : {"", "{", "{\"jsonrpc\":\"2.0\",", "nul", "[1,]", "{\"a\":NaN}", "{\"a\":Infinity}", "{\"a\":1e999}"}) {
     const Json r = c.call(bad);
@@ -68,12 +68,12 @@ TEST_F(CoreTest, MalformedJsonIsAParseErrorWithNullId) {
   }
 }
 
-TEST_F(CoreTest, NestingDeeperThanTheLimitIsRefused) {
+TEST_F(ServeCore, NestingDeeperThanTheLimitIsRefused) {
   Client c(core);
   EXPECT_EQ(error_code(c.call(std::string(100, '[') + std::string(100, ']'))), code::parse_error);
 }
 
-TEST_F(CoreTest, InvalidRequestsNameWhatIsWrong) {
+TEST_F(ServeCore, InvalidRequestsNameWhatIsWrong) {
   Client c(core);
   const std::pair<const char*, const char*> cases[] = {
       {R"([])", "batches"},
@@ -96,7 +96,7 @@ TEST_F(CoreTest, InvalidRequestsNameWhatIsWrong) {
   EXPECT_EQ(c.call(R"({"jsonrpc":"2.0","method":5,"id":"a"})")["id"], "a");
 }
 
-TEST_F(CoreTest, RepliesCarryTheIdAsItCame) {
+TEST_F(ServeCore, RepliesCarryTheIdAsItCame) {
   Client c(core);
   EXPECT_EQ(c.call(R"({"jsonrpc":"2.0","method":"echo","id":"x-1","params":{"a":1}})"),
             Json::parse(R"({"jsonrpc":"2.0","id":"x-1","result":{"a":1}})"));
@@ -105,7 +105,7 @@ TEST_F(CoreTest, RepliesCarryTheIdAsItCame) {
   EXPECT_EQ(c.call(R"({"jsonrpc":"2.0","method":"echo","id":7})")["result"], Json::object());
 }
 
-TEST_F(CoreTest, UnknownMethodAndPositionalParams) {
+TEST_F(ServeCore, UnknownMethodAndPositionalParams) {
   Client c(core);
   const Json r = c.call(R"({"jsonrpc":"2.0","method":"fly","id":1})");
   EXPECT_EQ(error_code(r), code::method_not_found);
@@ -113,7 +113,7 @@ TEST_F(CoreTest, UnknownMethodAndPositionalParams) {
   EXPECT_EQ(error_code(c.call(R"({"jsonrpc":"2.0","method":"echo","id":1,"params":[1,2]})")), code::invalid_params);
 }
 
-TEST_F(CoreTest, NotificationsGetNoReplyEvenWhenTheyFail) {
+TEST_F(ServeCore, NotificationsGetNoReplyEvenWhenTheyFail) {
   Client c(core);
   for (const char* n : {R"({"jsonrpc":"2.0","method":"echo"})", R"({"jsonrpc":"2.0","method":"fly"})",
                         R"({"jsonrpc":"2.0","method":"fail"})", R"({"jsonrpc":"2.0","method":"crash"})",
@@ -123,7 +123,7 @@ TEST_F(CoreTest, NotificationsGetNoReplyEvenWhenTheyFail) {
   }
 }
 
-TEST_F(CoreTest, HandlerErrors) {
+TEST_F(ServeCore, HandlerErrors) {
   Client c(core);
   Json r = c.call(R"({"jsonrpc":"2.0","method":"fail","id":1})");
   EXPECT_EQ(r["error"], Json::parse(R"({"code":17,"message":"not homed","data":{"axis":2}})"));
@@ -140,7 +140,7 @@ TEST_F(CoreTest, HandlerErrors) {
   EXPECT_THROW(AppError(-32000, "x"), std::invalid_argument);
 }
 
-TEST_F(CoreTest, DeferredRepliesFromAnotherThreadFirstOneWins) {
+TEST_F(ServeCore, DeferredRepliesFromAnotherThreadFirstOneWins) {
   std::optional<Responder> kept;
   core.add_method("plan", Access::read, [&](Call& c) { kept = c.later(); });
   Client c(core);
@@ -160,7 +160,7 @@ TEST_F(CoreTest, DeferredRepliesFromAnotherThreadFirstOneWins) {
   EXPECT_TRUE(c.next().is_null());
 }
 
-TEST_F(CoreTest, AResponderDroppedUnansweredAnswersInternalError) {
+TEST_F(ServeCore, AResponderDroppedUnansweredAnswersInternalError) {
   std::optional<Responder> kept;
   core.add_method("plan", Access::read, [&](Call& c) { kept = c.later(); });
   Client c(core);
@@ -169,13 +169,13 @@ TEST_F(CoreTest, AResponderDroppedUnansweredAnswersInternalError) {
   EXPECT_EQ(error_code(c.next()), code::internal_error);
 }
 
-TEST_F(CoreTest, InvalidResultTextBecomesInternalError) {
+TEST_F(ServeCore, InvalidResultTextBecomesInternalError) {
   core.add_method("bad", Access::read, [](Call& c) { c.reply("{oops"); });
   Client c(core);
   EXPECT_EQ(error_code(c.call(R"({"jsonrpc":"2.0","method":"bad","id":1})")), code::internal_error);
 }
 
-TEST_F(CoreTest, PendingCallsAreBounded) {
+TEST_F(ServeCore, PendingCallsAreBounded) {
   std::vector<Responder> kept;
   core.add_method("plan", Access::read, [&](Call& c) { kept.push_back(c.later()); });
   Client c(core);
@@ -189,14 +189,14 @@ TEST_F(CoreTest, PendingCallsAreBounded) {
   EXPECT_EQ(kept.size(), 9u);
 }
 
-TEST_F(CoreTest, ReadOnlyClientsMayOnlyRead) {
+TEST_F(ServeCore, ReadOnlyClientsMayOnlyRead) {
   Client ro(core, true);
   EXPECT_EQ(ro.call(R"({"jsonrpc":"2.0","method":"echo","id":1})")["result"], Json::object());
   for (const char* m : {"move", "stop", "control"})
     EXPECT_EQ(error_code(ro.call(request(m, m == std::string("control") ? R"({"take":true})" : "{}"))), code::read_only) << m;
 }
 
-TEST_F(CoreTest, ControlIsHeldByOneClient) {
+TEST_F(ServeCore, ControlIsHeldByOneClient) {
   std::vector<std::pair<SessionId, ControlLoss>> lost;
   std::vector<SessionId> gone;
   core.on_control_lost([&](SessionId s, ControlLoss why) { lost.emplace_back(s, why); });
@@ -232,7 +232,7 @@ TEST_F(CoreTest, ControlIsHeldByOneClient) {
   EXPECT_EQ(a.call(request("move"))["result"]["id"], 1);
 }
 
-TEST_F(CoreTest, SubscriptionsChooseWhatArrives) {
+TEST_F(ServeCore, SubscriptionsChooseWhatArrives) {
   Client a(core), b(core);
   EXPECT_EQ(a.call(request("subscribe", R"({"topics":["state"]})"))["result"], Json::parse(R"({"topics":["state"],"rate":null})"));
   Json r = b.call(request("subscribe", R"({"topics":["state","wind"]})"));
@@ -252,7 +252,7 @@ TEST_F(CoreTest, SubscriptionsChooseWhatArrives) {
   EXPECT_EQ(b.call(request("session"))["result"]["topics"], Json::parse(R"(["motion"])"));
 }
 
-TEST_F(CoreTest, MethodNamesAreChecked) {
+TEST_F(ServeCore, MethodNamesAreChecked) {
   EXPECT_THROW(core.add_method("subscribe", Access::read, [](Call&) {}), std::invalid_argument);
   EXPECT_THROW(core.add_method("echo", Access::read, [](Call&) {}), std::invalid_argument);
   EXPECT_THROW(core.add_method("rpc.x", Access::read, [](Call&) {}), std::invalid_argument);

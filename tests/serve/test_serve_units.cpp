@@ -29,7 +29,7 @@ std::string bad_param(const std::function<void()>& f) {
   return "no error";
 }
 
-TEST(Params, EachGetterNamesTheParameterItRefuses) {
+TEST(ServeParams, EachGetterNamesTheParameterItRefuses) {
   const Params p = Params::parse(R"({"x":0.5,"i":3,"f":2.5,"b":true,"s":"hi","v":[1,2,"3"],"w":[1,2],"o":{"k":"no"},"n":null})");
   EXPECT_DOUBLE_EQ(p.number("x", {0, 1}), 0.5);
   EXPECT_EQ(bad_param([&] { p.number("x", {0, 0.4}); }), "x: must be in [0, 0.4], got 0.5");
@@ -52,7 +52,7 @@ TEST(Params, EachGetterNamesTheParameterItRefuses) {
   EXPECT_EQ(bad_param([] { Params::parse("[1]"); }), "params: must be an object (parameters by name)");
 }
 
-TEST(Params, NonFiniteNumbersAreRefused) {
+TEST(ServeParams, NonFiniteNumbersAreRefused) {
   // JSON has no NaN or infinity (the parser refuses them); a value made
   // otherwise still meets the check.
   auto doc = std::make_shared<const Json>(Json{{"x", std::nan("")}, {"y", INFINITY}});
@@ -69,7 +69,7 @@ struct Box {
   detail::Outbox out;
 };
 
-TEST(Outbox, SampledTopicsArriveAtTheSubscribedRate) {
+TEST(ServeOutbox, SampledTopicsArriveAtTheSubscribedRate) {
   Box b({});
   b.out.subscribe({0}, 250);
   const auto t0 = Clock::now();
@@ -100,7 +100,7 @@ TEST(Outbox, SampledTopicsArriveAtTheSubscribedRate) {
   EXPECT_NEAR(passed, 2500, 5);
 }
 
-TEST(Outbox, AClientThatDoesNotReadLosesOldSamplesNotEvents) {
+TEST(ServeOutbox, AClientThatDoesNotReadLosesOldSamplesNotEvents) {
   Box b({.max_samples = 4, .max_bytes = 1000, .stall = std::chrono::hours(1)});
   b.out.subscribe({0, 1}, 0);
   const auto now = Clock::now();
@@ -114,7 +114,7 @@ TEST(Outbox, AClientThatDoesNotReadLosesOldSamplesNotEvents) {
   EXPECT_EQ(b.aborts, 0);
 }
 
-TEST(Outbox, EventsThatDoNotFitDisconnectTheClient) {
+TEST(ServeOutbox, EventsThatDoNotFitDisconnectTheClient) {
   Box b({.max_samples = 4, .max_bytes = 100, .stall = std::chrono::hours(1)});
   const auto now = Clock::now();
   for (int k = 0; k < 9; ++k) EXPECT_TRUE(b.out.push(Box::text(10), now));
@@ -126,7 +126,7 @@ TEST(Outbox, EventsThatDoNotFitDisconnectTheClient) {
   EXPECT_EQ(b.out.next(now), nullptr);
 }
 
-TEST(Outbox, AWriteThatStallsDisconnectsTheClient) {
+TEST(ServeOutbox, AWriteThatStallsDisconnectsTheClient) {
   Box b({.max_samples = 4, .max_bytes = 1000, .stall = std::chrono::seconds(1)});
   const auto t0 = Clock::now();
   EXPECT_TRUE(b.out.push(Box::text(1), t0));
@@ -136,7 +136,7 @@ TEST(Outbox, AWriteThatStallsDisconnectsTheClient) {
   EXPECT_EQ(b.aborts, 1);
 }
 
-TEST(ListenAddress, LoopbackOrNot) {
+TEST(ServeListen, LoopbackOrNot) {
   EXPECT_TRUE(detail::parse_listen("127.0.0.1:7470").loopback);
   EXPECT_TRUE(detail::parse_listen("127.0.0.2:1").loopback);
   EXPECT_TRUE(detail::parse_listen("localhost:0").loopback);
@@ -149,7 +149,7 @@ TEST(ListenAddress, LoopbackOrNot) {
     EXPECT_THROW(detail::parse_listen(bad), ConfigError) << bad;
 }
 
-TEST(Token, HeaderOrQuery) {
+TEST(ServeToken, HeaderOrQuery) {
   const std::string t = "0123456789abcdef";
   using detail::TokenCheck;
   EXPECT_EQ(detail::check_token(t, "Bearer 0123456789abcdef", "/rpc"), TokenCheck::right);
@@ -169,7 +169,7 @@ fs::path scratch(const std::string& name) {
   return d;
 }
 
-TEST(Token, TheFileMustBePrivateAndLongEnough) {
+TEST(ServeToken, TheFileMustBePrivateAndLongEnough) {
   const fs::path d = scratch("token");
   const auto write = [&](const std::string& text, fs::perms perms) {
     const fs::path f = d / "token";
@@ -185,7 +185,7 @@ TEST(Token, TheFileMustBePrivateAndLongEnough) {
   fs::remove_all(d);
 }
 
-TEST(StaticFiles, OnlyRegularFilesUnderTheFolder) {
+TEST(ServeStatic, OnlyRegularFilesUnderTheFolder) {
   const fs::path d = scratch("www");
   fs::create_directories(d / "www" / "js");
   std::ofstream(d / "www" / "index.html") << "<html>";
