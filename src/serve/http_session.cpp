@@ -30,6 +30,13 @@ void HttpSession::read() {
 }
 
 void HttpSession::on_read(beast::error_code ec) {
+  if (ec == http::error::header_limit || ec == http::error::body_limit) {
+    Request req;
+    req.version(11);
+    const bool header = ec == http::error::header_limit;
+    return refuse(req, header ? http::status::request_header_fields_too_large : http::status::payload_too_large,
+                  header ? "request header over 8 KiB\n" : "request body over 8 KiB\n");
+  }
   if (ec) {  // end of stream, timeout, a malformed request: close
     beast::error_code ignored;
     stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);

@@ -82,12 +82,7 @@ void Server::Impl::accept() {
 
 Server::Server(Options options) : impl_(std::make_unique<Impl>(std::move(options))) {}
 
-Server::~Server() {
-  try {
-    stop();
-  } catch (...) {  // from a handler: the threads cannot be joined here; they end with the process
-  }
-}
+Server::~Server() { stop(); }
 
 void Server::add_method(std::string name, Access access, Handler handler) {
   if (impl_->started) throw std::logic_error("serve: add_method after start()");

@@ -444,7 +444,7 @@ async def static_files():
         s.close()
         check(status == 101, "from the server's own page: accepted")
         status, _, _ = http_get(h, p, "/", headers=("X-Big: " + "y" * 9000,))
-        check(status in (0, 400, 431), f"a request with a 9 kB header is refused ({status})")
+        check(status == 431, f"a request with a 9 kB header is refused ({status})")
         status, _, body = http_get(h, p, "/")
         check(status == 200 and body == index, "and the server still serves")
     shutil.rmtree(tmp)

@@ -17,7 +17,6 @@ inline constexpr int internal_error = -32603;    // a handler threw something el
 inline constexpr int read_only = -32001;         // connected without the token: only read methods
 inline constexpr int control_held = -32002;      // another client holds control (data.holder)
 inline constexpr int too_many_calls = -32003;    // this client's unanswered calls reached the limit
-inline constexpr int shutting_down = -32004;     // the server is stopping
 }  // namespace code
 
 // Thrown by a handler: the reply is {code, message[, data]}. `code` must be

@@ -68,7 +68,7 @@ class Server {
 
   // Checks the options and reads the token file; throws ConfigError.
   explicit Server(Options options);
-  ~Server();  // stop()
+  ~Server();  // stop(); from a server thread that is std::terminate (it cannot join itself)
   Server(const Server&) = delete;
   Server& operator=(const Server&) = delete;
 
