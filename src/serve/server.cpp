@@ -94,8 +94,16 @@ void Server::add_topic(std::string name, Delivery delivery) {
   impl_->core.add_topic(std::move(name), delivery);
 }
 
-void Server::on_disconnect(std::function<void(SessionId)> fn) { impl_->core.on_disconnect(std::move(fn)); }
-void Server::on_control_lost(std::function<void(SessionId, ControlLoss)> fn) { impl_->core.on_control_lost(std::move(fn)); }
+// Like the methods, the callbacks are set before the threads that call them start.
+void Server::on_disconnect(std::function<void(SessionId)> fn) {
+  if (impl_->started) throw std::logic_error("serve: on_disconnect after start()");
+  impl_->core.on_disconnect(std::move(fn));
+}
+
+void Server::on_control_lost(std::function<void(SessionId, ControlLoss)> fn) {
+  if (impl_->started) throw std::logic_error("serve: on_control_lost after start()");
+  impl_->core.on_control_lost(std::move(fn));
+}
 
 void Server::start() {
   Impl& m = *impl_;
