@@ -4,6 +4,7 @@
 #include <thread>
 
 #include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/steady_timer.hpp>
 #include <boost/asio/strand.hpp>
 #include <fmt/format.h>
 
@@ -55,6 +56,7 @@ struct Server::Impl {
   detail::NetContext ctx;
   net::io_context ioc;
   std::optional<tcp::acceptor> acceptor;
+  std::optional<net::steady_timer> retry;  // on the acceptor's strand
   std::optional<net::executor_work_guard<net::io_context::executor_type>> work;
   std::vector<std::thread> threads;
   std::uint16_t port = 0;
@@ -65,7 +67,15 @@ struct Server::Impl {
 void Server::Impl::accept() {
   acceptor->async_accept(net::make_strand(ioc), [this](boost::system::error_code ec, tcp::socket socket) {
     if (ec == net::error::operation_aborted || !acceptor->is_open()) return;
-    if (!ec) {
+    if (ec) {  // out of descriptors, say: try again shortly instead of spinning
+      core.log("serve: accept failed: " + ec.message());
+      retry->expires_after(std::chrono::milliseconds(100));
+      retry->async_wait([this](boost::system::error_code e) {
+        if (!e && acceptor->is_open()) accept();
+      });
+      return;
+    }
+    {
       boost::system::error_code ignored;
       socket.set_option(tcp::no_delay(true), ignored);  // a reply is one small frame: no Nagle delay
       // A bounded kernel buffer: a client that stops reading shows as a stalled
@@ -116,6 +126,7 @@ void Server::start() {
   if (!ec) m.acceptor->bind(at, ec);
   if (!ec) m.acceptor->listen(net::socket_base::max_listen_connections, ec);
   if (ec) throw ConfigError(fmt::format("serve: cannot listen on {}: {}", m.options.listen, ec.message()));
+  m.retry.emplace(m.acceptor->get_executor());
   m.port = m.acceptor->local_endpoint().port();
   m.started = true;
   m.work.emplace(m.ioc.get_executor());
@@ -144,6 +155,7 @@ void Server::stop() {
   net::post(m.acceptor->get_executor(), [&m] {
     boost::system::error_code ignored;
     m.acceptor->close(ignored);
+    m.retry->cancel();
   });
   for (const auto& s : m.core.sessions()) s->shutdown();
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(1);
