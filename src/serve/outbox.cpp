@@ -67,9 +67,9 @@ void Outbox::drop_oldest_sample() {
 
 // A sample is due a quarter period early (publishers jitter), and the next
 // one a period after the due time, so a 250 Hz topic subscribed at 250 Hz
-// passes every sample. After a publisher's stall the samples that come in a
-// burst catch up at most two missed periods, so the rate holds on a loaded
-// machine without a burst after a long gap.
+// passes every sample. A publisher stalled by a loaded machine publishes the
+// samples it owes in a burst; those catch up the missed periods of the last
+// 100 ms (at least two periods), so the rate holds without an unbounded burst.
 bool Outbox::due(std::size_t topic, Clock::time_point now) {
   if (period_ <= Clock::duration::zero()) return true;
   Clock::time_point& next = next_due_[topic];
@@ -78,7 +78,8 @@ bool Outbox::due(std::size_t topic, Clock::time_point now) {
     return true;
   }
   if (now < next - period_ / 4) return false;
-  next = std::max(next + period_, now - 2 * period_);
+  const Clock::duration window = std::max<Clock::duration>(2 * period_, std::chrono::milliseconds(100));
+  next = std::max(next + period_, now - window);
   return true;
 }
 

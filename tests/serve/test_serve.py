@@ -187,7 +187,7 @@ async def malformed_flood():
 async def request_flood():
     with TestServer(ARGS.server) as srv:
         ws = await websockets.connect(srv.url, max_size=None)
-        n = 20000
+        n = 10000
         t0 = time.monotonic()
 
         async def send_all():

@@ -92,8 +92,8 @@ TEST(ServeOutbox, SampledTopicsArriveAtTheSubscribedRate) {
   Box stalls({});
   stalls.out.subscribe({0}, 250);
   passed = 0;
-  for (int k = 0; k < 10000; ++k) {  // 1 kHz, but every 100 ms the publisher stalls 10 ms, then bursts
-    const int late = k % 100 < 10 ? 10 - k % 100 : 0;
+  for (int k = 0; k < 10000; ++k) {  // 1 kHz, but every 200 ms the publisher stalls 40 ms, then bursts
+    const int late = k >= 200 && k % 200 < 40 ? 40 - k % 200 : 0;
     stalls.out.offer(0, true, Box::text(10), t0 + std::chrono::milliseconds(k + late));
     while (stalls.out.next(t0)) ++passed;
   }
