@@ -11,6 +11,7 @@ import signal
 import socket
 import struct
 import subprocess
+import tempfile
 import time
 
 import websockets
@@ -21,13 +22,15 @@ class TestServer:
 
     def __init__(self, binary, *args, listen="127.0.0.1:0"):
         self.host = listen.rsplit(":", 1)[0]
+        # The server's log goes to a file: a pipe nobody drains would block its threads when full.
+        self.log_file = tempfile.TemporaryFile(mode="w+")
         self.proc = subprocess.Popen([binary, "--listen", listen, *map(str, args)], stdout=subprocess.PIPE,
-                                     stderr=subprocess.PIPE, text=True)
+                                     stderr=self.log_file, text=True)
         ready, _, _ = select.select([self.proc.stdout], [], [], 10)
         line = self.proc.stdout.readline() if ready else ""
         if not line.startswith("listening "):
             self.proc.kill()
-            raise RuntimeError(f"serve_test_server did not start: {line!r} {self.proc.stderr.read()!r}")
+            raise RuntimeError(f"serve_test_server did not start: {line!r} {self.read_log()!r}")
         self.port = int(line.split()[1])
         self.url = f"ws://{self.host}:{self.port}/rpc"
 
@@ -39,15 +42,22 @@ class TestServer:
         except subprocess.TimeoutExpired:
             self.proc.kill()
             raise AssertionError("serve_test_server did not stop within %s s of SIGTERM" % timeout)
-        self.log = self.proc.stderr.read()
+        self.log = self.read_log()
         return rc
+
+    def read_log(self):
+        self.log_file.seek(0)
+        return self.log_file.read()
 
     def __enter__(self):
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, kind, value, tb):
         if self.proc.poll() is None:
             self.stop()
+        if kind is not None:  # the case failed: what the server said, for the diagnosis
+            lines = self.read_log().splitlines()
+            print("server log (last 40 lines):\n  " + "\n  ".join(lines[-40:]))
 
 
 class Rpc:
