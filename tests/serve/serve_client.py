@@ -88,6 +88,7 @@ class Rpc:
             if "id" in m and m["id"] == id:
                 return m
             if "id" not in m:
+                m["_at"] = time.monotonic()  # when it arrived here
                 self.notes.append(m)
 
     async def result(self, method, params=None):
