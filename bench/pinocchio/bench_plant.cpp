@@ -16,7 +16,7 @@ void BM_PlantPeriod(benchmark::State& state) {
   const sim::Engine engine = state.range(0) ? sim::Engine::Pinocchio : sim::Engine::Lindelta;
   sim::use_pinocchio_engine();
   test::SimCycleFixture fx(DriveMode::Csp, "load-x", "/dev/null", false, -0.85, "", engine);
-  for (int k = 1; k <= 200; ++k) fx.tick(k * fx.T);  // moving
+  for (int k = 1; k <= 200; ++k) fx.tick();  // moving
   std::array<sim::SimDrive*, 3> drives{&fx.rig->drive(0), &fx.rig->drive(1), &fx.rig->drive(2)};
   sim::Plant& plant = fx.rig->plant();
   for (auto _ : state) {
