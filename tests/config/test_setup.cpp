@@ -218,19 +218,22 @@ TEST(Setup, LifecycleAndFollowingErrorKeys) {
 }
 
 // sim.engine picks who integrates the simulated robot; anything else is
-// refused on its line; the plant's URDF is its own setup's (sim.plant) or none.
+// refused on its line; the plant's URDF is its own setup's (sim.plant), else
+// the model's.
 TEST(Setup, SimEngineKey) {
   EXPECT_EQ(load_setup(kYaml).config.sim.engine, sim::Engine::Lindelta);
   const std::string y = slurp(kYaml);
   const lindelta::Setup p = parse_setup(replaced(y, "  engine: lindelta ", "  engine: pinocchio "), kYaml);
   EXPECT_EQ(p.config.sim.engine, sim::Engine::Pinocchio);
-  EXPECT_TRUE(p.config.sim.machine_urdf.empty());
+  EXPECT_EQ(p.config.sim.machine_urdf, p.config.urdf_path);
+  std::size_t line = 1;  // the key's own line in the shipped file
+  for (std::size_t i = 0; i < y.find("  engine: lindelta "); ++i) line += y[i] == '\n';
   try {
     parse_setup(replaced(y, "  engine: lindelta ", "  engine: mujoco "), kYaml);
     ADD_FAILURE() << "accepted sim.engine: mujoco";
   } catch (const ConfigError& e) {
     const std::string w = e.what();
-    EXPECT_NE(w.find("lindelta.yaml:107: sim.engine: must be lindelta"), std::string::npos) << w;
+    EXPECT_NE(w.find("lindelta.yaml:" + std::to_string(line) + ": sim.engine: must be lindelta"), std::string::npos) << w;
     EXPECT_NE(w.find("got 'mujoco'"), std::string::npos) << w;
   }
 }

@@ -67,7 +67,8 @@ echo "4. add_subdirectory(lindelta), one layer"
 cmake -S "$source/tests/consumer/project" -B "$work/subdir" -G Ninja -DLINDELTA_SOURCE="$source" \
   -DLINDELTA_BUILD_TESTS=OFF -DLINDELTA_BUILD_BENCH=OFF -DLINDELTA_BUILD_APPS=OFF -DLINDELTA_BUILD_EXAMPLES=OFF \
   -DLINDELTA_RUCKIG_PREFIX="$ruckig" >"$work/subdir.log"
-if grep -q "setup.sh" "$work/subdir.log"; then fail "add_subdirectory ran a set-up script: $(grep setup.sh "$work/subdir.log")"; fi
+# A set-up script leaves its venv in the build folder (a hint naming one in the log is fine).
+if ls -d "$work/subdir"/*-venv >/dev/null 2>&1; then fail "add_subdirectory ran a set-up script: $(ls -d "$work/subdir"/*-venv)"; fi
 cmake --build "$work/subdir" --target consumer >/dev/null
 run_consumer "$work/subdir/consumer"
 # Without any Ruckig: a clear error, no pip.

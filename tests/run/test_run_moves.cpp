@@ -81,7 +81,7 @@ TEST_P(PickPlaceRun, TracksEveryMoveAndReportsIt) {
   EXPECT_NE(text.find("tracking per move"), std::string::npos) << text;
   std::ifstream json(o.out_dir + "/report.json");
   const std::string j((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
-  EXPECT_NE(j.find("\"parts\": [{\"name\": \"move 1"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"moves\": [{\"name\": \"move 1"), std::string::npos) << j;
   std::printf("%s %s: peak tracking of move 3 %.3f mm\n", to_string(c.profile), csp ? "csp" : "cst",
               1e3 * r.report.moves[3].peak_tracking[0]);
   std::filesystem::remove_all(o.out_dir);
