@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "lindelta/io/file_kind.hpp"
 #include "lindelta/io/write_error.hpp"
 
 namespace lindelta::io {
@@ -17,11 +18,15 @@ std::string write_error_text(const std::string& path, int error_number) {
 }
 
 WriteError::WriteError(const std::string& path, int error_number)
-    : std::runtime_error(write_error_text(path, error_number)), path_(path), errno_(error_number) {}
+    : WriteError(path, error_number, std::strerror(error_number)) {}
+
+WriteError::WriteError(const std::string& path, int error_number, const std::string& reason)
+    : std::runtime_error(path + ": " + reason), path_(path), errno_(error_number), reason_(reason) {}
 
 LineWriter::LineWriter(std::string path, std::size_t buffer_bytes) : path_(std::move(path)), cap_(buffer_bytes) {
-  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw WriteError(path_, errno);
+  std::string why;
+  fd_ = open_for_writing(path_, why);
+  if (fd_ < 0) throw WriteError(path_, errno, why);
   buf_.reserve(cap_ + 4096);
 }
 
@@ -86,8 +91,8 @@ std::string LineWriter::error_text() const { return write_error_text(path_, errn
 void LineWriter::throw_error() const { throw WriteError(path_, errno_); }
 
 void write_file(const std::string& path, std::string_view text) {
-  struct stat st{};
-  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {  // a device or a pipe: no rename there
+  if (const std::string why = write_problem(path); !why.empty()) throw WriteError(path, EINVAL, why);
+  if (file_kind(path) == FileKind::CharDevice) {  // /dev/null, /dev/full: no rename there
     LineWriter w(path, text.size() + 1);
     if (!(w.append(text) && w.close())) w.throw_error();
     return;
@@ -100,7 +105,7 @@ void write_file(const std::string& path, std::string_view text) {
     ok = w.append(text) && w.close();
     err = w.error_number();
   } catch (const WriteError& e) {
-    throw WriteError(path, e.error_number());
+    throw WriteError(path, e.error_number(), e.reason());
   }
   if (ok && std::rename(tmp.c_str(), path.c_str()) != 0) {
     ok = false;

@@ -10,12 +10,16 @@ namespace lindelta::io {
 class WriteError : public std::runtime_error {
  public:
   WriteError(const std::string& path, int error_number);
+  // With the reason in words instead of strerror's ("is a FIFO (named pipe), not a regular file").
+  WriteError(const std::string& path, int error_number, const std::string& reason);
   const std::string& path() const noexcept { return path_; }
   int error_number() const noexcept { return errno_; }
+  const std::string& reason() const noexcept { return reason_; }  // what follows "PATH: "
 
  private:
   std::string path_;
   int errno_;
+  std::string reason_;
 };
 
 // "PATH: <strerror(errno)>", the text of a WriteError.
