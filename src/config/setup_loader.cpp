@@ -1,5 +1,6 @@
 // config/lindelta.yaml → ControllerConfig + the drive half of the Robot.
 // The schema is the annotated config/lindelta.yaml; every key is checked here.
+#include <fmt/format.h>
 #include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
@@ -17,6 +18,8 @@
 #include "lindelta/config/number_text.hpp"
 #include "lindelta/control/gains.hpp"
 #include "read_text.hpp"
+#include "setup_rules.hpp"
+#include "lindelta/io/file_kind.hpp"
 #include "urdf_model.hpp"
 #include "yaml_reader.hpp"
 
@@ -87,9 +90,20 @@ std::string cycle_rate_problem(double rate) {
 }
 
 
+// Why a file the setup names cannot be read: "no such file 'x.urdf'", "'/tmp' is a directory, ...".
+std::string input_problem(const std::string& path) {
+  if (io::file_kind(path) == io::FileKind::Missing) return "no such file '" + path + "'";
+  const std::string why = io::read_problem(path);
+  return why.empty() ? why : "'" + path + "' " + why;
+}
+
 // Axis fields that go to Robot::drive[i] and ControllerConfig::axis[i].
 void read_axis(const Map& a, Drive& drive, canopen::AxisConfig& axis) {
   axis.node_id = static_cast<int>(a.integer("node_id", 1, 127));
+  if (const int master = canopen::MasterConfig{}.master_node; axis.node_id == master)
+    a.fail("node_id", "node id " + std::to_string(master) + " is the controller's own: its heartbeat (COB-ID 0x" +
+                          fmt::format("{:03X}", 0x700 + master) + "), which every drive watches, would clash with the "
+                          "drive's; give 1.." + std::to_string(master - 1));
   drive.r = a.number("pulley_radius", positive(1.0));
   axis.pulley_radius = drive.r;
   const Map in = a.map("inertia", {"rotor", "coupling", "pulley"});
@@ -138,8 +152,8 @@ void read_plant(const Map& s, const std::string& file, sim::PlantConfig& sim) {
   if (p.is_relative()) p = fs::path(file).parent_path() / p;
   const std::string path = p.lexically_normal().string();
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec))
-    s.fail("plant", "no such file '" + path + "' (the path is relative to the folder of " + file + ")");
+  if (const std::string why = input_problem(path); !why.empty())
+    s.fail("plant", why + " (the path is relative to the folder of " + file + ")");
   if (fs::equivalent(path, file, ec)) s.fail("plant", "names this file itself; it must be another setup");
   const std::string text = config_detail::read_text(path, kMaxYamlBytes);
   YAML::Node root;
@@ -200,12 +214,8 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
   fs::path urdf_path(urdf);
   if (urdf_path.is_relative()) urdf_path = fs::path(file).parent_path() / urdf_path;
   cfg.urdf_path = urdf_path.lexically_normal().string();
-  {
-    std::error_code ec;
-    if (!fs::is_regular_file(cfg.urdf_path, ec))
-      r.fail("urdf", "no such file '" + cfg.urdf_path + "' (the path is relative to the folder of " +
-                         file + ")");
-  }
+  if (const std::string why = input_problem(cfg.urdf_path); !why.empty())
+    r.fail("urdf", why + " (the path is relative to the folder of " + file + ")");
   const double payload = r.number("payload", non_negative(1e3));
   const Map sing = r.map("singularity", {"min_transmission", "min_det_jx"});
   SingularityLimits singular;
@@ -345,6 +355,7 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
       ch.d_max = p[1];
     }
   }
+  if (!is_plant) config_detail::check_setup_rules(top, cfg, robot);
   return setup;
 }
 

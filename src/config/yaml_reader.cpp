@@ -94,6 +94,21 @@ Map::Map(const std::string& file, const YAML::Node& node, std::string path,
   }
 }
 
+Map::Map(const std::string& file, const YAML::Node& node, std::string path)
+    : file_(file), path_(std::move(path)), mark_(node.Mark()) {
+  if (!node.IsMap()) return;
+  for (const auto& kv : node) {
+    const YAML::Node k = kv.first;
+    if (k.IsScalar()) items_.push_back(Item{k.Scalar(), k, kv.second});
+  }
+}
+
+Map Map::again(const char* key) const { return Map(file_, item(key).value, where(key)); }
+
+Map Map::again(const char* key, std::size_t i) const {
+  return Map(file_, item(key).value[i], where(key) + "[" + std::to_string(i) + "]");
+}
+
 const Map::Item* Map::find(const char* key) const {
   for (const Item& i : items_)
     if (i.key == key) return &i;

@@ -32,6 +32,7 @@ class Map {
       std::initializer_list<const char*> allowed);
 
   bool has(const char* key) const;
+  const std::string& file_name() const noexcept { return file_; }
   int line(const char* key) const;  // 1-based line of the key, the map's own if absent
   std::string where(const char* key) const;  // "axes[1].pulley_radius"
   [[noreturn]] void fail(const char* key, const std::string& what) const;
@@ -52,6 +53,10 @@ class Map {
   // A list of lo..hi mappings.
   std::vector<Map> maps(const char* key, std::size_t lo, std::size_t hi,
                         std::initializer_list<const char*> allowed) const;
+  // A mapping, or the i-th mapping of a list, read before (its keys already
+  // checked), for the rules that relate keys of several sections by line.
+  Map again(const char* key) const;
+  Map again(const char* key, std::size_t i) const;
 
  private:
   struct Item {
@@ -60,6 +65,7 @@ class Map {
   };
   const Item& item(const char* key) const;  // required
   const Item* find(const char* key) const;
+  Map(const std::string& file, const YAML::Node& node, std::string path);  // no key check
   double to_number(const YAML::Node& v, const std::string& where, const Range& r) const;
 
   std::string file_;

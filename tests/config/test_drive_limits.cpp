@@ -73,7 +73,7 @@ TEST(DriveLimits, CycleRateMustBeAnInterpolationPeriod) {
     expect_refused(y, line_of(y, "controller:", "cycle_rate"), "controller.cycle_rate",
                    {"0x60C2", "cannot express", "nearest rates"});
   }
-  for (const char* rate : {"1000", "500", "250", "2000", "1250", "100"}) {
+  for (const char* rate : {"1000", "500", "250", "800", "400", "100"}) {  // (above 1156 Hz the bus cannot carry it)
     const std::string y = with("controller:", "cycle_rate: 1000", std::string("cycle_rate: ") + rate);
     EXPECT_NO_THROW(parse_setup(y, kYaml)) << rate;  // CSP: the gains are not used
   }

@@ -130,8 +130,9 @@ TEST_F(SignalRun, SigquitWhileMovingStopsAtStandstillWithThePowerOff) {
 }
 
 TEST_F(SignalRun, ASecondSignalWhileStoppingDoesNotCutTheStopShort) {
-  // 1000 cycles at rest before standstill counts: the stop lasts more than 1 s.
-  edit_config({{"  standstill_cycles: 20 ", "  standstill_cycles: 1000 "}});
+  // 1000 cycles at rest before standstill counts: the stop lasts more than 1 s (and
+  // may, from the velocity limit, last 1.05 s: the config must give it that long).
+  edit_config({{"  standstill_cycles: 20 ", "  standstill_cycles: 1000 "}, {"  standstill_timeout: 1.0 ", "  standstill_timeout: 2.0 "}});
   CtrlProcess p(args({}));
   ASSERT_TRUE(p.wait_for("phase: moving")) << p.output();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
