@@ -53,7 +53,7 @@ def main(argv):
     axes[-1].set_xlabel("time [s] (shaded: the trajectory; before and after: approach and stop)")
     report = out / "report.txt"
     try:
-        title = report.read_text().splitlines()[0] if report.exists() else str(out)
+        title = report.read_text().splitlines()[0] if report.is_file() else str(out)  # never a FIFO
     except (OSError, UnicodeDecodeError, IndexError):
         title = str(out)
     fig.suptitle(title)

@@ -1,6 +1,6 @@
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
-add_executable(lindelta_ctrl main.cpp options.cpp plan_command.cpp run_command.cpp plot_command.cpp identify_command.cpp
+add_executable(lindelta_ctrl main.cpp options.cpp stop_signals.cpp output_check.cpp plan_command.cpp run_command.cpp plot_command.cpp identify_command.cpp
   job_options.cpp check_rt_command.cpp)
 target_link_libraries(lindelta_ctrl PRIVATE lindelta::lindelta CLI11::CLI11 fmt::fmt lindelta_warnings)
 # The plot script: tools/ of the source tree for the binary in this build tree,

@@ -8,6 +8,7 @@
 #include "lindelta/rt/rt_check.hpp"
 #include "lindelta/run/exit_status.hpp"
 #include "options.hpp"
+#include "stop_signals.hpp"
 
 namespace lindelta_ctrl {
 
@@ -23,11 +24,13 @@ void add_check_rt_command(CLI::App& app, Globals&, Action& action) {
   sub->callback([&action, o] {
     action = [o] {
       lindelta::rt::RtCheckResult r;
+      o->cancel = &stop_request().flag;
       try {
         r = lindelta::rt::check_rt(*o);
       } catch (const lindelta::rt::CyclictestMissing& e) {
         throw lindelta::run::StatusError(lindelta::run::ExitStatus::Missing, e.what());
       }
+      stop_point("check-rt", "cyclictest was ended too");
       fmt::print("{}", lindelta::rt::format_rt_check(r));
       return lindelta::run::code(lindelta::run::ExitStatus::Ok);
     };

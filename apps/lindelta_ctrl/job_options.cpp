@@ -18,6 +18,8 @@ constexpr NumberRange kLift{0, 0.5, true, false, "m"};
 constexpr NumberRange kBlend{0, 0.5, false, false, "m"};
 constexpr NumberRange kJerk{0, 1e7, true, false, "m/s³"};
 constexpr NumberRange kCoordinate{-10, 10, false, false, "m"};
+// "1e5" is 100000, a count like any other; "abc" and "1.5" are not counts, "1e6" is one too many.
+constexpr NumberRange kCycles{1, 100000, false, false, "", true};
 
 Vec3 point(const std::string& flag, const std::string& text) {
   std::vector<std::string> parts;
@@ -47,8 +49,9 @@ void add_job_options(CLI::App* sub, JobArgs& a) {
       sub->add_option("--place", a.place, "place point X,Y,Z [m]"),
       add_number(sub, "--lift", a.lift, "rise and descend this far above pick and place [m]", kLift)->capture_default_str(),
       add_number(sub, "--blend", a.blend, "corner radius above pick and place [m] (default: lift / 2)", kBlend),
-      sub->add_option("--cycles", a.cycles, "pick-and-place cycles (pick → place → pick)")->capture_default_str()
-          ->check(CLI::Range(1, 100000))};
+      sub->add_option("--cycles", a.cycles, "pick-and-place cycles (pick → place → pick) (" + kCycles.describe() + ")")
+          ->transform(number_in(kCycles))  // the checked text, "100000" for "1e5", is what becomes the int
+          ->capture_default_str()};
   a.for_a_job = {
       sub->add_option("--profile", a.profile, "time-optimal | jerk-limited (default: the moves file's, else time-optimal)")
           ->check(CLI::IsMember({"time-optimal", "jerk-limited"})),

@@ -10,11 +10,13 @@
 #include "lindelta/io/write_error.hpp"
 #include "lindelta/run/exit_status.hpp"
 #include "options.hpp"
+#include "stop_signals.hpp"
 
 using lindelta::run::code;
 using lindelta::run::ExitStatus;
 
 int main(int argc, char** argv) {
+  lindelta_ctrl::install_stop_handlers();  // first: a signal in the first milliseconds is a controlled stop too
   CLI::App app{"lindelta_ctrl: computed-torque controller for the linear delta robot"};
   app.require_subcommand(0, 1);  // an unknown word is then named ("not expected: foo")
   app.footer(lindelta::run::exit_status_table());
@@ -30,7 +32,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    fmt::print(stderr, "lindelta_ctrl: {} (see lindelta_ctrl --help)\n", lindelta_ctrl::one_line(e.what()));
+    fmt::print(stderr, "lindelta_ctrl: {} (see lindelta_ctrl --help)\n", lindelta_ctrl::one_line(lindelta_ctrl::parse_problem(app, e)));
     return code(ExitStatus::Usage);
   }
   try {

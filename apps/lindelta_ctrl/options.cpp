@@ -1,6 +1,7 @@
 #include "options.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "lindelta/run/exit_status.hpp"
 
@@ -16,6 +17,16 @@ CLI::Validator number_in(const lindelta::NumberRange& r) {
         return {};
       },
       r.integer ? "INT" : "NUMBER");
+}
+
+std::string parse_problem(const CLI::App& app, const CLI::ParseError& e) {
+  if (dynamic_cast<const CLI::RequiredError*>(&e)) {
+    const std::vector<std::string> extra = app.remaining(true);
+    if (!extra.empty())
+      return fmt::format("The following argument{} not expected: {}", extra.size() > 1 ? "s were" : " was",
+                         fmt::join(extra, " "));
+  }
+  return e.what();
 }
 
 void reject_empty_values(const CLI::App& app) {

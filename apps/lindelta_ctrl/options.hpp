@@ -27,6 +27,11 @@ CLI::Validator number_in(const lindelta::NumberRange& r);
 // Checks `app` and the subcommand given.
 void reject_empty_values(const CLI::App& app);
 
+// What was wrong with the command line, the first thing first: CLI11 checks
+// required options before it reports a word it does not know, so `plan --bogus`
+// would say "--out is required"; the unknown word is named instead.
+std::string parse_problem(const CLI::App& app, const CLI::ParseError& e);
+
 // --flag NUMBER checked against `r`; the help names the range.
 template <typename T>
 CLI::Option* add_number(CLI::App* sub, const std::string& flag, T& var, const std::string& help,

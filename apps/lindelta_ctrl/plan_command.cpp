@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <filesystem>
 #include <cstdio>
 #include <optional>
 
@@ -13,6 +14,8 @@
 #include "lindelta/trajectory/payload.hpp"
 #include "lindelta/trajectory/plan.hpp"
 #include "options.hpp"
+#include "output_check.hpp"
+#include "stop_signals.hpp"
 
 namespace lindelta_ctrl {
 namespace {
@@ -26,12 +29,34 @@ struct PlanArgs {
   JobArgs job;
 };
 
+// Check first: --out, --scaling and its plot may be written and are distinct
+// from each other and from what the plan reads.
+void check_plan_files(const PlanArgs& a, const Setup& setup) {
+  std::vector<io::NamedFile> out{{"--out", a.out}};
+  if (!a.scaling.empty()) {
+    out.push_back({"--scaling", a.scaling});
+    out.push_back({"--scaling's plot", std::filesystem::path(a.scaling).replace_extension(".png").string()});
+  }
+  std::vector<io::NamedFile> in = config_inputs(setup);
+  if (!a.job.moves.empty()) in.push_back({"--moves", a.job.moves});
+  check_outputs(out, in);
+  stop_point("plan");
+}
+
+// The plan's rows into --out, or the status of why not (no file is left then).
+PlanWritten write_checked(const Robot& robot, const Trajectory& path, double rate, double duration, const PlanArgs& a) {
+  PlanWritten w = write_plan(robot, path, rate, duration, a.out, &stop_request().flag);
+  if (w.cancelled) stop_point("plan");
+  return w;
+}
+
 // --moves / --pick-place: plan the job (from its start), write the samples,
 // say how long it takes, how near each limit it goes and which one governs.
 int plan_job(const Globals& g, const PlanArgs& a) {
   if (!a.trajectory.empty()) throw run::StatusError(run::ExitStatus::Usage, "--trajectory and a job (--moves, --pick-place): give one");
   if (a.duration) throw run::StatusError(run::ExitStatus::Usage, "--duration is for --trajectory; a job lasts as long as its moves");
   Setup setup = load_setup(g.config_path);
+  check_plan_files(a, setup);
   const JobSpec job = make_job(a.job, setup);
   const EffectivePayload payload = a.payload ? EffectivePayload{*a.payload, "--payload"}
                                    : job.payload ? EffectivePayload{*job.payload, "the moves file's"}
@@ -47,7 +72,7 @@ int plan_job(const Globals& g, const PlanArgs& a) {
     return run::code(run::ExitStatus::Refused);
   }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  const PlanWritten w = write_plan(setup.robot, *plan, a.rate, plan->duration(), a.out);
+  const PlanWritten w = write_checked(setup.robot, *plan, a.rate, plan->duration(), a);
   if (w.error) {  // cannot happen for a checked plan; say so if it does
     fmt::print(stderr, "lindelta_ctrl plan: {} fails at {}\n", job.name, w.error->message());
     return run::code(run::ExitStatus::Refused);
@@ -60,6 +85,7 @@ int plan_job(const Globals& g, const PlanArgs& a) {
   fmt::print("{}", format_motion_summary(summarize_motion(setup.robot, *plan, lim, a.rate), lim, job.cycles));
   fmt::print("{}", format_summary(w.summary));
   if (!a.scaling.empty()) {
+    stop_point("plan", "the plan was written, its time scaling was not");
     write_scaling_csv(a.scaling, setup.robot, *plan, lim);
     fmt::print("time scaling: {}\n", a.scaling);
     draw_scaling_plot(a.scaling);
@@ -74,9 +100,10 @@ int plan(const Globals& g, const PlanArgs& a) {
     throw run::StatusError(run::ExitStatus::Usage, "plan needs --trajectory, --moves or --pick-place");
   if (a.trajectory == "excitation") {
     Setup setup = load_setup(g.config_path);
+    check_plan_files(a, setup);
     if (a.payload) setup.robot.m_load = *a.payload;
     const auto path = excitation_trajectory(setup, a.duration);
-    const PlanWritten w = write_plan(setup.robot, *path, a.rate, path->duration(), a.out);
+    const PlanWritten w = write_checked(setup.robot, *path, a.rate, path->duration(), a);
     if (w.error) {
       fmt::print(stderr, "lindelta_ctrl plan: trajectory 'excitation' fails at {}\n", w.error->message());
       return run::code(run::ExitStatus::Refused);
@@ -93,11 +120,12 @@ int plan(const Globals& g, const PlanArgs& a) {
                                        quote_input(a.trajectory)));
   SpiralPath path = *path_opt;
   Setup setup = load_setup(g.config_path);
+  check_plan_files(a, setup);
   const EffectivePayload payload = effective_payload(a.payload, path, setup.robot.m_load);
   setup.robot.m_load = payload.kg;
   const double duration = a.duration ? *a.duration : path.duration();
   path.T = duration;
-  const PlanWritten w = write_plan(setup.robot, path, a.rate, duration, a.out);
+  const PlanWritten w = write_checked(setup.robot, path, a.rate, duration, a);
   if (w.error) {
     fmt::print(stderr, "lindelta_ctrl plan: trajectory '{}' fails at {}\n", a.trajectory, w.error->message());
     return run::code(run::ExitStatus::Refused);

@@ -9,8 +9,10 @@
 
 #include "command.hpp"
 #include "lindelta/config/number_text.hpp"
+#include "lindelta/io/file_kind.hpp"
 #include "lindelta/io/spawn.hpp"
 #include "lindelta/run/exit_status.hpp"
+#include "stop_signals.hpp"
 
 namespace lindelta_ctrl {
 
@@ -45,7 +47,8 @@ int draw_scaling_plot(const std::string& csv) {
     return lindelta::run::code(ExitStatus::Missing);
   }
   std::fflush(stdout);  // our lines before the script's
-  const lindelta::io::ProgramResult r = lindelta::io::run_program({python, script.string(), csv});
+  const lindelta::io::ProgramResult r = lindelta::io::run_program({python, script.string(), csv}, &stop_request().flag);
+  stop_point("plan", "the plan and its time scaling were written, the plot was not");
   if (!r.started || r.exit_code != 0) {
     fmt::print(stderr, "lindelta_ctrl plan: {} {} failed: no plot drawn\n", python, script.string());
     return lindelta::run::code(ExitStatus::Missing);
@@ -53,8 +56,20 @@ int draw_scaling_plot(const std::string& csv) {
   return lindelta::run::code(ExitStatus::Ok);
 }
 
+// What the script reads and writes must be files: a FIFO as report.txt would block it forever.
+void check_plot_files(const std::string& dir) {
+  const fs::path d(dir);
+  for (const char* name : {"run.csv", "report.txt"})
+    if (lindelta::io::file_kind((d / name).string()) != lindelta::io::FileKind::Missing)
+      if (const std::string why = lindelta::io::read_problem((d / name).string()); !why.empty())
+        throw StatusError(ExitStatus::Usage, fmt::format("plot: {}: {}", (d / name).string(), why));
+  if (const std::string why = lindelta::io::write_problem((d / "torque.png").string()); !why.empty())
+    throw StatusError(ExitStatus::Usage, fmt::format("plot: {}: {}", (d / "torque.png").string(), why));
+}
+
 int draw_torque_plot(const std::string& dir) {
   const fs::path csv = fs::path(dir) / "run.csv";
+  check_plot_files(dir);
   if (!fs::is_regular_file(csv))
     throw StatusError(ExitStatus::Missing,
                       fmt::format("plot: {} has no run.csv: give a run's output folder (run --out)", lindelta::quote_input(dir)));
@@ -65,7 +80,8 @@ int draw_torque_plot(const std::string& dir) {
   // Debian's interpreter has python3-matplotlib; a python3 earlier on PATH may not.
   const char* env = std::getenv("LINDELTA_PYTHON");
   const std::string python = env && *env ? env : fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const lindelta::io::ProgramResult r = lindelta::io::run_program({python, script.string(), dir});
+  const lindelta::io::ProgramResult r = lindelta::io::run_program({python, script.string(), dir}, &stop_request().flag);
+  stop_point("plot", "the plot script was ended");
   if (!r.started)
     throw StatusError(ExitStatus::Missing, fmt::format("plot: cannot run {}: {} (install python3 and "
                                                        "python3-matplotlib)", python, std::strerror(r.error_number)));

@@ -16,28 +16,13 @@
 #include "lindelta/run/sim_fault.hpp"
 #include "lindelta/trajectory/paper_trajectory.hpp"
 #include "options.hpp"
+#include "output_check.hpp"
+#include "stop_signals.hpp"
 
 namespace lindelta_ctrl {
 namespace {
 
 using namespace lindelta;
-
-// SIGINT (Ctrl-C), SIGTERM (kill, systemd), SIGHUP (the terminal or the SSH
-// session went away) and SIGQUIT (Ctrl-\) all ask for the same controlled
-// stop; the handler only touches lock-free atomics. Without SA_RESTART a
-// blocking receive returns early, so the run notices at once.
-run::StopRequest g_stop;
-extern "C" void on_signal(int s) { g_stop.request(s); }
-
-void install_signal_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = 0;
-  for (int s : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) sigaction(s, &sa, nullptr);
-  // A closed pipe or terminal makes a write fail instead of killing the process mid-stop.
-  std::signal(SIGPIPE, SIG_IGN);
-}
 
 // Progress output must never end the run: after SIGHUP the terminal is gone.
 void print_line(const std::string& s) {
@@ -66,7 +51,6 @@ int run_cmd(const Globals& g, RunArgs a) {
     throw run::StatusError(run::ExitStatus::Usage,
                            fmt::format("--trajectory: unknown trajectory {} (known: spiral, load-x, load-y, excitation)",
                                        quote_input(a.opt.trajectory)));
-  install_signal_handlers();
   run::RunOptions& opt = a.opt;
   std::string why;
   opt.record = *run::parse_record_choice(a.record, why);  // checked when parsed
@@ -104,7 +88,9 @@ int run_cmd(const Globals& g, RunArgs a) {
     opt.path = excitation_trajectory(model, opt.duration >= 0 ? std::optional<double>(opt.duration) : std::nullopt);
     opt.duration = -1;  // whole periods: the designed length
   }
-  run::prepare_output_dir(opt.out_dir, a.force);
+  check_run_files(opt.out_dir, opt.bus_log, setup, a.job.moves);
+  const io::DirLock out_lock = run::prepare_output_dir(opt.out_dir, a.force);  // one run per folder, for the run's life
+  if (!out_lock.warning().empty()) print_line("warning: --out " + out_lock.warning());
   if (injector) {
     const int axis = injector->fault().axis;
     const auto k = static_cast<std::size_t>(axis);
@@ -119,7 +105,7 @@ int run_cmd(const Globals& g, RunArgs a) {
       }
     };
   }
-  opt.stop = &g_stop;
+  opt.stop = &stop_request();
   opt.info = print_line;
   opt.on_phase = [](const std::string& p) { print_line("phase: " + p); };
   run::RunResult r;
@@ -137,12 +123,11 @@ int run_cmd(const Globals& g, RunArgs a) {
     throw run::StatusError(run::ExitStatus::Bus, e.what());
   }
   print_line(run::format_report(r.report));
-  print_line(fmt::format("record: {}/run.csv ({} rows), {}/report.txt, {}/report.json", opt.out_dir,
-                         r.report.rows_written, opt.out_dir, opt.out_dir));
+  print_line(record_line(opt.out_dir, r.report.rows_written));
   if (injector && injector->injected_cycle() == 0)  // e.g. @approach of a job, which starts where the robot stands
     print_line(fmt::format("warning: --sim-fault {} was never injected: the run had no such phase, or not for that long",
                            a.sim_fault));
-  if (!a.no_plot && r.report.rows_written > 0 && r.status != run::ExitStatus::WriteError && !g_stop.requested())
+  if (!a.no_plot && r.report.rows_written > 0 && r.status != run::ExitStatus::WriteError && !stop_request().requested())
     draw_torque_plot(opt.out_dir);
   if (!r.completed) {
     try {

@@ -14,6 +14,7 @@
 #include <cstring>
 
 #include "lindelta/identify/error.hpp"
+#include "lindelta/io/file_kind.hpp"
 #include "lindelta/trajectory/paper_trajectory.hpp"
 
 namespace lindelta::identify {
@@ -34,6 +35,8 @@ std::vector<std::string_view> split(std::string_view line) {
 }
 
 std::string read_file(const std::string& path) {
+  if (const std::string why = io::read_problem(path); !why.empty())  // a FIFO would block the read forever
+    throw IdentifyError(fmt::format("{}: cannot read the run log: {}", path, why));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IdentifyError(fmt::format("{}: cannot read the run log ({})", path, std::strerror(errno)));
   std::stringstream ss;
@@ -43,8 +46,30 @@ std::string read_file(const std::string& path) {
 
 // The payload the run carried, from report.json: its "payload_kg" if it has
 // one, else the payload of the trajectory it names (the paper's load tests).
+// report.json's "payload_kg": a number in [0, 1000] kg (robot.payload's range),
+// else an error at its line (not yaml-cpp's "bad conversion", nor a nan fitted as a mass).
+double payload_of(const YAML::Node& v, const std::string& file) {
+  const int line = v.Mark().is_null() ? 0 : v.Mark().line + 1;
+  const std::string at = line > 0 ? fmt::format("{}:{}", file, line) : file;
+  if (!v.IsScalar())
+    throw IdentifyError(fmt::format("{}: payload_kg: must be a number of kg (got {})", at, v.IsNull() ? "nothing" : "a list or mapping"));
+  const std::string& s = v.Scalar();
+  double x = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
+  const bool number = ec == std::errc() && end == s.data() + s.size();
+  if (!number || !std::isfinite(x) || x < 0 || x > 1000)
+    throw IdentifyError(fmt::format("{}: payload_kg: must be a finite number in [0, 1000] kg (got '{}'){}", at,
+                                    s.size() > 40 ? s.substr(0, 40) + "…" : s,
+                                    number || s.empty() ? "" : ": not a number"));
+  return x;
+}
+
 void read_report(const fs::path& dir, RunLog& log) {
-  std::ifstream in(dir / "report.json");
+  const std::string file = (dir / "report.json").string();
+  if (io::file_kind(file) == io::FileKind::Missing) return;
+  if (const std::string why = io::read_problem(file); !why.empty())
+    throw IdentifyError(fmt::format("{}: cannot read: {}", file, why));
+  std::ifstream in(file);
   if (!in) return;
   std::stringstream ss;
   ss << in.rdbuf();
@@ -54,13 +79,13 @@ void read_report(const fs::path& dir, RunLog& log) {
   try {
     report = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw IdentifyError(fmt::format("{}: malformed JSON: {}", (dir / "report.json").string(), e.msg));
+    throw IdentifyError(fmt::format("{}: malformed JSON: {}", file, e.msg));
   }
   if (report.IsMap() && report["trajectory"] && report["trajectory"].IsScalar())
-    log.trajectory = report["trajectory"].as<std::string>();
+    log.trajectory = report["trajectory"].Scalar();
   if (const auto p = paper_trajectory(log.trajectory)) log.trajectory_payload = p->payload();
-  if (report.IsMap() && report["payload_kg"] && report["payload_kg"].IsScalar())
-    log.payload = report["payload_kg"].as<double>();
+  if (report.IsMap() && report["payload_kg"])
+    log.payload = payload_of(report["payload_kg"], file);
   else
     log.payload = log.trajectory_payload;
 }

@@ -50,37 +50,33 @@ std::string rebased(const std::string& rel, const fs::path& from_dir, const fs::
   return r.empty() ? p.string() : r.string();
 }
 
-}  // namespace
 
-WrittenSetup write_setup(const std::string& model_yaml, const Robot& robot, const std::string& out_yaml,
-                         const std::string& header) {
-  const Setup model = load_setup(model_yaml);
-  WrittenSetup w;
-  w.yaml = out_yaml;
-  w.urdf = fs::path(out_yaml).replace_extension(".urdf").string();
-  const fs::path model_dir = fs::path(model_yaml).parent_path(), out_dir = fs::path(out_yaml).parent_path();
-  if (!out_dir.empty()) fs::create_directories(out_dir);
-
-  // The URDF: masses of the platform, the sliders (rail_i's child) and link_i.
+// The model's URDF with the robot's masses, as text.
+std::string identified_urdf(const std::string& urdf_path, const Robot& robot) {
   TiXmlDocument doc;
-  if (!doc.LoadFile(model.config.urdf_path.c_str()))
-    throw IdentifyError(fmt::format("{}: cannot read the URDF ({})", model.config.urdf_path, doc.ErrorDesc()));
+  if (!doc.LoadFile(urdf_path.c_str()))
+    throw IdentifyError(fmt::format("{}: cannot read the URDF ({})", urdf_path, doc.ErrorDesc()));
   TiXmlElement* root = doc.RootElement();
-  set_mass(root, "platform", robot.m_p, model.config.urdf_path);
+  set_mass(root, "platform", robot.m_p, urdf_path);
   for (int i = 0; i < 3; ++i) {
     const std::string n = std::to_string(i + 1);
     TiXmlElement* rail = child_named(root, "joint", "rail_" + n);
     TiXmlElement* child = rail ? rail->FirstChildElement("child") : nullptr;
     const char* slider = child ? child->Attribute("link") : nullptr;
-    if (!slider) throw IdentifyError(fmt::format("{}: joint rail_{} names no child link", model.config.urdf_path, n));
-    set_mass(root, slider, robot.chain[i].m_s, model.config.urdf_path);
-    set_mass(root, "link_" + n, robot.chain[i].m_l, model.config.urdf_path);
+    if (!slider) throw IdentifyError(fmt::format("{}: joint rail_{} names no child link", urdf_path, n));
+    set_mass(root, slider, robot.chain[i].m_s, urdf_path);
+    set_mass(root, "link_" + n, robot.chain[i].m_l, urdf_path);
   }
-  if (!doc.SaveFile(w.urdf.c_str())) throw IdentifyError(fmt::format("{}: cannot write the URDF", w.urdf));
+  TiXmlPrinter printer;
+  doc.Accept(&printer);
+  return printer.CStr();
+}
 
-  // The YAML.
+// The model's YAML with the robot's payload, rotor inertias and friction, naming `urdf_name`.
+std::string identified_yaml(const std::string& model_yaml, const Robot& robot, const std::string& urdf_name,
+                            const fs::path& model_dir, const fs::path& out_dir, const std::string& header) {
   YAML::Node y = YAML::LoadFile(model_yaml);
-  y["robot"]["urdf"] = fs::path(w.urdf).filename().string();
+  y["robot"]["urdf"] = urdf_name;
   y["robot"]["payload"] = g(robot.m_load);
   for (std::size_t i = 0; i < 3; ++i) {
     YAML::Node ax = y["axes"][i];
@@ -98,16 +94,37 @@ WrittenSetup write_setup(const std::string& model_yaml, const Robot& robot, cons
     y["sim"]["plant"] = rebased(y["sim"]["plant"].as<std::string>(), model_dir, out_dir);
   YAML::Emitter e;
   e << y;
-  {
-    std::ofstream out(out_yaml);
-    std::istringstream lines(header);
-    for (std::string line; std::getline(lines, line);) out << "# " << line << "\n";
-    out << e.c_str() << "\n";
-    if (!out) throw IdentifyError(fmt::format("{}: cannot write", out_yaml));
-  }
+  std::string text;
+  std::istringstream lines(header);
+  for (std::string line; std::getline(lines, line);) text += "# " + line + "\n";
+  return text + e.c_str() + "\n";
+}
 
-  // Read back: the written setup must be the robot asked for.
-  const Setup back = load_setup(out_yaml);
+}  // namespace
+
+WrittenSetup write_setup(const std::string& model_yaml, const Robot& robot, const std::string& out_yaml,
+                         const std::string& header) {
+  io::StagedFiles files;
+  WrittenSetup w = stage_setup(model_yaml, robot, out_yaml, files, header);
+  files.commit();
+  return w;
+}
+
+WrittenSetup stage_setup(const std::string& model_yaml, const Robot& robot, const std::string& out_yaml,
+                         io::StagedFiles& files, const std::string& header) {
+  const Setup model = load_setup(model_yaml);
+  WrittenSetup w;
+  w.yaml = out_yaml;
+  w.urdf = fs::path(out_yaml).replace_extension(".urdf").string();
+  const fs::path model_dir = fs::path(model_yaml).parent_path(), out_dir = fs::path(out_yaml).parent_path();
+  if (!out_dir.empty()) files.make_folder(out_dir.string());
+  files.write(w.urdf, identified_urdf(model.config.urdf_path, robot));
+  const std::string urdf_name = fs::path(w.urdf).filename().string();
+  files.write(w.yaml, identified_yaml(model_yaml, robot, urdf_name, model_dir, out_dir, header));
+
+  // Read back (from the staged files): the written setup must be the robot asked for.
+  const Setup back = parse_setup(identified_yaml(model_yaml, robot, urdf_name + ".tmp", model_dir, out_dir, header), out_yaml);
+  w.robot = back.robot;
   DynParams want = dyn_params(robot), got = dyn_params(back.robot), was = dyn_params(model.robot);
   for (int j = 0; j < kNumDynParams; ++j)
     if (std::abs(got[j] - want[j]) > 1e-8 * std::max(std::abs(want[j]), 1e-9))

@@ -25,6 +25,17 @@ void check_writable(const std::string& path) {
 
 StagedFiles::~StagedFiles() { discard(); }
 
+void StagedFiles::make_folder(const std::string& dir) {
+  std::vector<std::string> missing;
+  std::error_code ec;
+  for (fs::path p = fs::absolute(dir); !p.empty() && !fs::exists(p, ec) && p != p.root_path(); p = p.parent_path())
+    missing.push_back(p.string());
+  for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
+    if (!fs::create_directory(*it, ec) && ec) throw WriteError(dir, ec.value());
+    folders_.push_back(*it);
+  }
+}
+
 std::string StagedFiles::add(const std::string& path) {
   paths_.push_back(path);
   return path + ".tmp";
@@ -52,11 +63,14 @@ void StagedFiles::commit() {
     }
   }
   paths_.clear();
+  folders_.clear();
 }
 
 void StagedFiles::discard() noexcept {
   for (const std::string& p : paths_) std::remove((p + ".tmp").c_str());
   paths_.clear();
+  for (auto it = folders_.rbegin(); it != folders_.rend(); ++it) ::rmdir(it->c_str());  // only if empty
+  folders_.clear();
 }
 
 }  // namespace lindelta::io

@@ -38,6 +38,12 @@ bool parse_uints(std::string_view s, std::vector<std::uint64_t>& out) {
 
 bool starts_with(std::string_view s, std::string_view p) { return s.substr(0, p.size()) == p; }
 
+// After SIGTERM it gets one second to end, then SIGKILL (finish's timeout path).
+template <typename TimePoint>
+void deadline_after_cancel(TimePoint& deadline) {
+  deadline = std::min<TimePoint>(deadline, std::chrono::steady_clock::now() + std::chrono::seconds(1));
+}
+
 }  // namespace
 
 std::optional<LatencySummary> parse_cyclictest_histogram(std::string_view text, std::string& why) {
@@ -139,18 +145,23 @@ std::string Cyclictest::command() const {
   return s;
 }
 
-std::optional<LatencySummary> Cyclictest::finish(double timeout_s, std::string& error) {
+std::optional<LatencySummary> Cyclictest::finish(double timeout_s, std::string& error, const std::atomic<bool>* cancel) {
   std::string text;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  bool timed_out = false;
+  auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  bool timed_out = false, cancelled = false;
   for (;;) {
+    if (cancel && cancel->load() && !cancelled) {  // the operator's stop: no cyclictest left running
+      cancelled = true;
+      kill(pid_, SIGTERM);
+      deadline_after_cancel(deadline);
+    }
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) {
       timed_out = true;
       break;
     }
     pollfd p{out_, POLLIN, 0};
-    const int r = poll(&p, 1, static_cast<int>(left.count()));
+    const int r = poll(&p, 1, static_cast<int>(std::min<long long>(left.count(), 50)));
     if (r < 0 && errno == EINTR) continue;
     if (r <= 0) continue;
     char buf[8192];
@@ -174,6 +185,10 @@ std::optional<LatencySummary> Cyclictest::finish(double timeout_s, std::string& 
     const std::string line = text.substr(a, b - a);
     a = b + 1;
     if (!line.empty() && line[0] != '#' && !(line[0] >= '0' && line[0] <= '9')) said = line;
+  }
+  if (cancelled) {
+    error = "cyclictest ended by the operator's stop";
+    return std::nullopt;
   }
   if (timed_out) {
     error = "cyclictest did not end in time (killed)";

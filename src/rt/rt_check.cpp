@@ -25,6 +25,7 @@ struct OwnLoop {
   RealtimeReport rt;
   std::unique_ptr<LatencyHistogram> hist = std::make_unique<LatencyHistogram>();
   std::uint64_t overruns = 0;
+  const std::atomic<bool>* cancel = nullptr;
 
   void operator()() {
     rt = make_thread_realtime(priority);
@@ -33,7 +34,7 @@ struct OwnLoop {
     if (stage.load() != 2) return;
     PeriodicClock clock(period_ns);
     clock.start(monotonic_ns() + period_ns);
-    for (std::uint64_t k = 0; k < n; ++k) hist->add(clock.wait());
+    for (std::uint64_t k = 0; k < n && !(cancel && cancel->load(std::memory_order_relaxed)); ++k) hist->add(clock.wait());
     overruns = clock.overruns();
   }
 };
@@ -58,6 +59,7 @@ RtCheckResult check_rt(const RtCheckOptions& o) {
   loop.period_ns = interval_us * 1000;
   loop.n = r.wakeups;
   loop.priority = o.priority;
+  loop.cancel = o.cancel;
   std::thread t(std::ref(loop));
   while (loop.stage.load() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   // cyclictest gets what this process got: the same priority, locked memory.
@@ -77,11 +79,12 @@ RtCheckResult check_rt(const RtCheckOptions& o) {
   }
   loop.stage = 2;
   std::string error;
-  const auto theirs = ct->finish(o.duration_s * 2 + 10, error);
-  t.join();
-  if (!theirs) throw std::runtime_error(error + " (" + ct->command() + ")");
   r.cyclictest_command = ct->command();
-  r.cyclictest = *theirs;
+  const auto theirs = ct->finish(o.duration_s * 2 + 10, error, o.cancel);
+  t.join();
+  r.cancelled = o.cancel && o.cancel->load();
+  if (theirs) r.cyclictest = *theirs;
+  else r.cyclictest_error = error;
   r.lindelta = summarize(*loop.hist);
   r.overruns = loop.overruns;
   r.fifo = loop.rt.fifo;
@@ -100,10 +103,13 @@ std::string format_rt_check(const RtCheckResult& r) {
   s += "  lindelta:   rt::PeriodicClock (clock_nanosleep TIMER_ABSTIME, CLOCK_MONOTONIC), the run's loop clock\n";
   for (const std::string& w : r.warnings) s += "  warning: " + w + "\n";
   s += "\nwake-up latency [us]      p50       p99     p99.9       max   wake-ups\n";
-  s += row("cyclictest", r.cyclictest, r.cyclictest.beyond ? fmt::format("  ({} beyond the histogram)", r.cyclictest.beyond) : "");
+  if (r.cyclictest_error.empty())
+    s += row("cyclictest", r.cyclictest, r.cyclictest.beyond ? fmt::format("  ({} beyond the histogram)", r.cyclictest.beyond) : "");
+  else
+    s += fmt::format("  {:<15} did not run: {}\n", "cyclictest", r.cyclictest_error);
   s += row("lindelta loop", r.lindelta, r.overruns ? fmt::format("  ({} periods overrun)", r.overruns) : "");
   const double period_us = 1e6 / o.rate_hz;
-  const double worst = std::max(r.cyclictest.max_us, r.lindelta.max_us);
+  const double worst = std::max(r.cyclictest_error.empty() ? r.cyclictest.max_us : 0.0, r.lindelta.max_us);
   s += fmt::format("  worst {:.0f} us = {:.0f} % of the {:.0f} us period: {}\n", worst, 100 * worst / period_us, period_us,
                    worst < 0.2 * period_us ? "fit for this rate"
                    : worst < period_us    ? "cycles come late; fix what is marked below before running hardware"

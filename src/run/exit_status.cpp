@@ -13,7 +13,7 @@ const char* describe(ExitStatus s) noexcept {
     case ExitStatus::Bus: return "the CAN interface or the drives' bring-up (SDO abort, no heartbeat, no TPDO)";
     case ExitStatus::Refused: return "refused before moving: a drive in fault, outside travel, the motion fails a check";
     case ExitStatus::FaultStop: return "stopped during the motion by a fault (drive fault, EMCY, heartbeat, following error)";
-    case ExitStatus::OperatorStop: return "stopped during the motion by the operator (SIGINT, SIGTERM)";
+    case ExitStatus::OperatorStop: return "stopped by the operator (SIGINT, SIGTERM, SIGHUP, SIGQUIT), during the motion or before";
     case ExitStatus::WriteError: return "a file could not be written (disk full, I/O error); the message names it";
     case ExitStatus::Missing: return "something needed is missing (run.csv for plot, python3-matplotlib, cyclictest)";
   }

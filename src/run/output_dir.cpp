@@ -30,15 +30,20 @@ std::string list(const std::vector<std::string>& names) {
 
 }  // namespace
 
-void prepare_output_dir(const std::string& dir, bool force) {
+io::DirLock prepare_output_dir(const std::string& dir, bool force) {
   if (dir.empty()) throw StatusError(ExitStatus::Usage, "--out: empty: expected a folder");
   std::error_code ec;
   const fs::file_status st = fs::status(dir, ec);
   if (fs::exists(st) && !fs::is_directory(st))
     throw StatusError(ExitStatus::Usage, fmt::format("--out {}: exists and is not a folder", quote_input(dir)));
-  if (!fs::exists(st)) {
-    if (!fs::create_directories(dir, ec) && ec) throw io::WriteError(dir, ec.value());
-    return;
+  if (!fs::exists(st) && !fs::create_directories(dir, ec) && ec) throw io::WriteError(dir, ec.value());
+  io::DirLock lock;
+  try {
+    lock = io::DirLock(dir);
+  } catch (const io::DirInUse& e) {  // before anything in it is looked at or removed
+    throw StatusError(ExitStatus::Usage, fmt::format("--out {}: another run is writing into it ({}): wait for it to end, "
+                                                     "or choose another folder", quote_input(dir),
+                                                     e.holder() ? fmt::format("pid {}", *e.holder()) : "pid unknown"));
   }
   std::vector<std::string> mine, other;
   for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
@@ -52,7 +57,7 @@ void prepare_output_dir(const std::string& dir, bool force) {
     throw StatusError(ExitStatus::Usage,
                       fmt::format("--out {}: holds files lindelta did not write ({}): choose an empty or new folder",
                                   quote_input(dir), list(other)));
-  if (mine.empty()) return;
+  if (mine.empty()) return lock;
   if (!force)
     throw StatusError(ExitStatus::Usage,
                       fmt::format("--out {}: holds an earlier run's files ({}): add --force to replace them, or "
@@ -60,6 +65,7 @@ void prepare_output_dir(const std::string& dir, bool force) {
                                   quote_input(dir), list(mine)));
   for (const std::string& name : mine)
     if (!fs::remove(fs::path(dir) / name, ec) && ec) throw io::WriteError((fs::path(dir) / name).string(), ec.value());
+  return lock;
 }
 
 }  // namespace lindelta::run

@@ -92,14 +92,21 @@ void write_rows(const PlanFile& pf, Fill fill) {
   try {
     w.emplace(pf.file);
   } catch (const io::WriteError& e) {
-    throw io::WriteError(pf.target, e.error_number());
+    throw io::WriteError(pf.target, e.error_number(), e.reason());
   }
   std::string row;
   row.reserve(1024);
   row = plan_csv_header;
   row += '\n';
   w->append(row);
-  const bool keep = fill(*w, row);
+  bool keep = false;
+  try {
+    keep = fill(*w, row);
+  } catch (...) {  // e.g. a sample count refused, or out of memory: no header-only FILE.tmp left
+    w->close();
+    pf.discard();
+    throw;
+  }
   const bool ok = w->close();
   if (!ok) {
     pf.discard();
@@ -115,18 +122,22 @@ void write_rows(const PlanFile& pf, Fill fill) {
 }  // namespace
 
 PlanWritten write_plan(const Robot& robot, const Trajectory& path, double rate, double duration,
-                       const std::string& file) {
+                       const std::string& file, const std::atomic<bool>* cancel) {
   PlanWritten res;
   PlanSummarizer sum;
   const PlanFile pf(file);
   write_rows(pf, [&](io::LineWriter& w, std::string& row) {
     res.error = plan_path(robot, path, rate, duration, [&](const TorqueSample& s) {
+      if (cancel && cancel->load(std::memory_order_relaxed)) {
+        res.cancelled = true;
+        return false;
+      }
       row.clear();
       append_plan_row(row, s);
       sum.add(s);
       return w.append(row);  // stop at the first write error
     });
-    return !res.error;
+    return !res.error && !res.cancelled;
   });
   res.samples = sum.samples();
   res.summary = sum.result();

@@ -23,7 +23,7 @@ struct Dir {
 
 ExitStatus status_of(const std::string& dir, bool force) {
   try {
-    prepare_output_dir(dir, force);
+    (void)prepare_output_dir(dir, force);
     return ExitStatus::Ok;
   } catch (const StatusError& e) {
     return e.status();
@@ -32,7 +32,7 @@ ExitStatus status_of(const std::string& dir, bool force) {
 
 TEST(OutputDir, ANewFolderIsCreated) {
   Dir d;
-  prepare_output_dir((d.p / "a" / "b").string(), false);
+  (void)prepare_output_dir((d.p / "a" / "b").string(), false);
   EXPECT_TRUE(fs::is_directory(d.p / "a" / "b"));
 }
 
@@ -52,7 +52,7 @@ TEST(OutputDir, OtherFilesAreNeverRemovedEvenWithForce) {
   d.put("report.txt");
   d.put("notes.md");
   try {
-    prepare_output_dir(d.p.string(), true);
+    (void)prepare_output_dir(d.p.string(), true);
     FAIL();
   } catch (const StatusError& e) {
     EXPECT_EQ(e.status(), ExitStatus::Usage);

@@ -23,6 +23,9 @@ class StagedFiles {
   StagedFiles(const StagedFiles&) = delete;
   StagedFiles& operator=(const StagedFiles&) = delete;
 
+  // Creates `dir` and its missing parents; those it created are removed
+  // again (if still empty) when nothing is committed. Throws WriteError.
+  void make_folder(const std::string& dir);
   // Registers `path` and returns the temporary name to write it under (PATH.tmp).
   std::string add(const std::string& path);
   // add(path) and writes `text` into it whole; throws WriteError naming `path`.
@@ -33,7 +36,7 @@ class StagedFiles {
   void discard() noexcept;
 
  private:
-  std::vector<std::string> paths_;
+  std::vector<std::string> paths_, folders_;
 };
 
 }  // namespace lindelta::io

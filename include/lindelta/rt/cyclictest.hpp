@@ -5,6 +5,7 @@
 #pragma once
 #include <sys/types.h>
 
+#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -43,9 +44,12 @@ class Cyclictest {
   ~Cyclictest();
   Cyclictest(const Cyclictest&) = delete;
   Cyclictest& operator=(const Cyclictest&) = delete;
-  // Waits at most `timeout_s` for it to end (then kills it).
-  std::optional<LatencySummary> finish(double timeout_s, std::string& error);
+  // Waits at most `timeout_s` for it to end (then kills it). Once `cancel`
+  // is set (a signal handler's flag) it is ended at once: SIGTERM, SIGKILL a
+  // second later; nullopt with `error` saying so.
+  std::optional<LatencySummary> finish(double timeout_s, std::string& error, const std::atomic<bool>* cancel = nullptr);
   std::string command() const;
+  pid_t pid() const noexcept { return pid_; }
 
  private:
   std::vector<std::string> args_;

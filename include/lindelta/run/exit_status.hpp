@@ -16,7 +16,7 @@ enum class ExitStatus : int {
   Bus = 4,           // the CAN interface or the drives' bring-up (SDO abort, no heartbeat, no TPDO)
   Refused = 5,       // nothing moved: a drive in fault, outside travel, the motion fails a check
   FaultStop = 6,     // stopped during the motion by a fault (drive fault, EMCY, heartbeat, following error)
-  OperatorStop = 7,  // stopped during the motion by the operator (SIGINT, SIGTERM)
+  OperatorStop = 7,  // stopped by the operator (SIGINT, SIGTERM, SIGHUP, SIGQUIT)
   WriteError = 8,    // a file could not be written (disk full, I/O error): the message names it
   Missing = 9,       // something the command needs is missing (run.csv for plot, python3, cyclictest)
 };

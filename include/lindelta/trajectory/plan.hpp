@@ -3,6 +3,7 @@
 // stream to the file as they are computed: memory does not grow with
 // duration × rate.
 #pragma once
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -62,12 +63,15 @@ struct PlanWritten {
   std::uint64_t samples = 0;
   PlanSummary summary;
   std::optional<PlanError> error;  // the sample that failed; then no file is left
+  bool cancelled = false;          // `cancel` was set before the end; then no file is left
 };
 // Samples the path straight into `file` (a regular file is written as FILE.tmp
 // and renamed when whole; a device such as /dev/full is written directly).
-// Throws io::WriteError naming the file (disk full, I/O error).
+// Throws io::WriteError naming the file (disk full, I/O error, a FIFO). Once
+// `cancel` is set (a signal handler's flag, checked every sample) it stops.
+// A failed sample, a cancel or any exception leaves no FILE.tmp behind.
 PlanWritten write_plan(const Robot& robot, const Trajectory& path, double rate, double duration,
-                       const std::string& file);
+                       const std::string& file, const std::atomic<bool>* cancel = nullptr);
 // Writes already collected samples the same way.
 void write_plan_csv(const std::string& file, const std::vector<TorqueSample>& samples);
 
