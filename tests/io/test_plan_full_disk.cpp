@@ -51,7 +51,25 @@ TEST(PlanToDisk, StreamsTheSameRowsAsTheCollectedPlan) {
 
 TEST(PlanToDisk, RefusesAnAbsurdSampleCountBeforeWriting) {
   const SpiralPath path = *paper_trajectory("load-x");
-  EXPECT_THROW(write_plan(shipped_robot(), path, 1e300, 1e10, ::testing::TempDir() + "/never.csv"), std::invalid_argument);
+  const std::string out = ::testing::TempDir() + "/never.csv";
+  EXPECT_THROW(write_plan(shipped_robot(), path, 1e300, 1e10, out), std::invalid_argument);
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(out + ".tmp")) << "a header-only temporary file was left";
+}
+
+TEST(PlanToDisk, ACancelStopsTheRowsAndLeavesNoFile) {
+  const SpiralPath path = *paper_trajectory("load-x");
+  const std::string out = ::testing::TempDir() + "/cancelled.csv";
+  std::atomic<bool> cancel{true};
+  const PlanWritten w = write_plan(shipped_robot(), path, 1000, path.duration(), out, &cancel);
+  EXPECT_TRUE(w.cancelled);
+  EXPECT_EQ(w.samples, 0u);
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(out + ".tmp"));
+  cancel = false;
+  EXPECT_FALSE(write_plan(shipped_robot(), path, 1000, path.duration(), out, &cancel).cancelled);
+  EXPECT_TRUE(std::filesystem::exists(out));
+  std::filesystem::remove(out);
 }
 
 }  // namespace
