@@ -1,15 +1,17 @@
 #include "read_text.hpp"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <cmath>
 #include <charconv>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iterator>
 #include <system_error>
 
 #include "lindelta/config/error.hpp"
+#include "lindelta/io/file_kind.hpp"
 
 namespace lindelta::config_detail {
 
@@ -20,17 +22,28 @@ std::string read_text(const std::string& path, std::size_t max_bytes) {
   if (ec || !fs::exists(st))
     throw ConfigError(path, 0, "", "cannot open the file: " +
                                        (ec ? ec.message() : std::string("no such file")));
-  if (!fs::is_regular_file(st)) throw ConfigError(path, 0, "", "not a regular file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path, 0, "", std::string("cannot open the file: ") + std::strerror(errno));
+  // io's one check for every file read: a FIFO or a device is never waited on.
+  std::string why;
+  const int fd = io::open_for_reading(path, why);
+  if (fd < 0) throw ConfigError(path, 0, "", why.rfind("is ", 0) == 0 ? why : "cannot open the file: " + why);
   std::string text;
   char buf[65536];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    text.append(buf, static_cast<std::size_t>(in.gcount()));
-    if (text.size() > max_bytes)
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int e = errno;
+      ::close(fd);
+      throw ConfigError(path, 0, "", std::string("read error: ") + std::strerror(e));
+    }
+    if (n == 0) break;
+    text.append(buf, static_cast<std::size_t>(n));
+    if (text.size() > max_bytes) {
+      ::close(fd);
       throw ConfigError(path, 0, "", "file larger than " + std::to_string(max_bytes) + " bytes");
+    }
   }
-  if (in.bad()) throw ConfigError(path, 0, "", "read error");
+  ::close(fd);
   return text;
 }
 

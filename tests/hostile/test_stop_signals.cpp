@@ -73,7 +73,10 @@ TEST(StopSignals, SigtermTheMomentTheHandlerIsInPlaceIsAControlledStop) {
   for (int trial = 0; trial < 3; ++trial) {
     const std::string out = d / ("out" + std::to_string(trial));
     Cli p(run_args(out));
-    while (!catches(p.pid(), SIGTERM)) std::this_thread::sleep_for(std::chrono::microseconds(50));
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (!catches(p.pid(), SIGTERM) && std::chrono::steady_clock::now() < give_up)
+      std::this_thread::sleep_for(std::chrono::microseconds(50));
+    ASSERT_TRUE(catches(p.pid(), SIGTERM)) << "no SIGTERM handler seen in 20 s";
     p.signal(SIGTERM);
     const CliResult r = p.wait();
     EXPECT_EQ(r.status, 7) << "trial " << trial << ": " << r.err;
