@@ -127,7 +127,7 @@ std::shared_ptr<const FourierTrajectory> excitation_trajectory(const Setup& setu
   identify::ExcitationOptions o;
   if (duration) o.duration = *duration;
   Vec3 tau_max;
-  for (int i = 0; i < 3; ++i) tau_max[i] = std::min(setup.config.axis[i].max_torque, setup.config.limits.max_torque);
+  for (int i = 0; i < 3; ++i) tau_max[i] = std::min(setup.config.axis[i].max_torque, setup.config.limits.max_torque[i]);
   try {
     const identify::Excitation ex = identify::design_excitation(setup.robot, setup.config.limits, tau_max,
                                                                 setup.config.cycle_rate, o);

@@ -90,7 +90,7 @@ JobSpec make_job(const JobArgs& a, const Setup& setup) {
     job.start = pp.pick;
     job.cycles = a.cycles;
     job.name = fmt::format("pick-place × {}", a.cycles);
-    job.options.limits = scaling_limits(cfg.limits, torque_limit(cfg));
+    job.options.limits = motion_limits(cfg);
     job.options.check_rate = cfg.cycle_rate;
   } else {
     const MovesFile f = load_moves(a.moves, cfg);

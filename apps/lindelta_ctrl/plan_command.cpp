@@ -56,7 +56,7 @@ int plan_job(const Globals& g, const PlanArgs& a) {
              "robot '{}'\n", job.name, to_string(job.options.profile), plan->moves().size(), start.x(), start.y(),
              start.z(), ms, payload.kg, payload.source, setup.robot.name);
   fmt::print("{} samples at {} Hz -> {}\n", w.samples, a.rate, a.out);
-  const ScalingLimits& lim = job.options.limits;
+  const MotionLimits& lim = job.options.limits;
   fmt::print("{}", format_motion_summary(summarize_motion(setup.robot, *plan, lim, a.rate), lim, job.cycles));
   fmt::print("{}", format_summary(w.summary));
   if (!a.scaling.empty()) {

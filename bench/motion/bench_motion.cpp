@@ -72,7 +72,7 @@ void BM_PickPlaceCycle_JerkLimited(benchmark::State& state) { plan_cycle(state, 
 void BM_PickPlaceCycle_TimeOptimalScalingOnly(benchmark::State& state) {
   const Robot robot = loaded();
   const auto paths = halves();
-  const ScalingLimits lim;
+  const MotionLimits lim;
   double T = 0;
   for (auto _ : state) {
     T = 0;
@@ -85,7 +85,7 @@ void BM_PickPlaceCycle_TimeOptimalScalingOnly(benchmark::State& state) {
 void BM_PickPlaceCycle_Toppra(benchmark::State& state) {
   const Robot robot = loaded();
   const auto paths = halves();
-  const ScalingLimits lim;
+  const MotionLimits lim;
   std::vector<std::vector<double>> grids;
   for (const auto& p : paths) grids.push_back(default_grid(*p));
   double T = 0;
@@ -113,7 +113,7 @@ void BM_PickPlaceCycle_Kinematic(benchmark::State& state) {
   double T = 0, v_best = 0, a_best = 0;
   int points = 0;
   for (auto _ : state) {
-    const WorkspaceEnvelope env(robot, ScalingLimits{}, lo, hi, 0.01);
+    const WorkspaceEnvelope env(robot, MotionLimits{}, lo, hi, 0.01);
     points = env.points();
     double best = 1e9;
     for (int k = 1; k <= 50; ++k) {

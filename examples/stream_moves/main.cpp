@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
     // where the previous move ends, while the loop runs.
     MovePlanOptions opt;
     opt.profile = jerk_limited ? Profile::JerkLimited : Profile::TimeOptimal;
-    opt.limits = scaling_limits(setup.config.limits, torque_limit(setup.config));
+    opt.limits = motion_limits(setup.config);
     std::atomic<bool> done{false};
     std::string error;
     std::vector<double> plan_ms;

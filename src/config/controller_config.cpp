@@ -6,8 +6,14 @@ namespace lindelta {
 
 Vec3 torque_limit(const ControllerConfig& c) noexcept {
   Vec3 t;
-  for (int i = 0; i < 3; ++i) t[i] = std::min(c.axis[i].max_torque, c.limits.max_torque);
+  for (int i = 0; i < 3; ++i) t[i] = std::min(c.axis[i].max_torque, c.limits.max_torque[i]);
   return t;
+}
+
+MotionLimits motion_limits(const ControllerConfig& c) noexcept {
+  MotionLimits l = c.limits;
+  l.max_torque = torque_limit(c);
+  return l;
 }
 
 canopen::MasterConfig master_config(const ControllerConfig& c) {

@@ -95,10 +95,10 @@ MovesFile load_moves(const std::string& path, const ControllerConfig& cfg) {
 MovePlanOptions plan_options(const MovesFile& f, const ControllerConfig& cfg) {
   MovePlanOptions o;
   o.profile = f.profile;
-  o.limits.torque = torque_limit(cfg);
-  if (f.torque) o.limits.torque = o.limits.torque.cwiseMin(*f.torque);
-  o.limits.slider_velocity = f.velocity.value_or(cfg.limits.max_velocity);
-  o.limits.slider_acceleration = f.acceleration.value_or(cfg.limits.max_acceleration);
+  o.limits.max_torque = torque_limit(cfg);
+  if (f.torque) o.limits.max_torque = o.limits.max_torque.cwiseMin(*f.torque);
+  o.limits.max_velocity = f.velocity.value_or(cfg.limits.max_velocity);
+  o.limits.max_acceleration = f.acceleration.value_or(cfg.limits.max_acceleration);
   if (f.jerk) o.jerk = *f.jerk;
   o.check_rate = cfg.cycle_rate;
   return o;

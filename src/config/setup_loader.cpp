@@ -236,7 +236,7 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
   const Map l = top.map("limits", {"position", "velocity", "acceleration", "torque", "approach_speed"});
   cfg.limits.max_velocity = l.number("velocity", positive(100));
   cfg.limits.max_acceleration = l.number("acceleration", positive(1e4));
-  cfg.limits.max_torque = l.number("torque", positive(1e4));
+  cfg.limits.max_torque = Vec3::Constant(l.number("torque", positive(1e4)));
   cfg.limits.approach_speed = l.number("approach_speed", positive(100));
 
   const std::vector<Map> axes =
@@ -248,9 +248,9 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
       if (cfg.axis[j].node_id == cfg.axis[i].node_id)
         axes[i].fail("node_id", "node id " + std::to_string(cfg.axis[i].node_id) +
                                     " is already used by axes[" + std::to_string(j) + "]");
-    if (cfg.limits.max_torque > cfg.axis[i].max_torque)
+    if (cfg.limits.max_torque[i] > cfg.axis[i].max_torque)
       l.fail("torque", "exceeds axes[" + std::to_string(i) + "].max_torque " +
-                           num(cfg.axis[i].max_torque) + " (got " + num(cfg.limits.max_torque) + ")");
+                           num(cfg.axis[i].max_torque) + " (got " + num(cfg.limits.max_torque[i]) + ")");
   }
 
   const Map b = top.map("bus", {"interface", "bitrate", "sdo_timeout", "boot_timeout",

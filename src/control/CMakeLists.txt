@@ -1,5 +1,5 @@
 find_package(fmt REQUIRED)
 lindelta_add_layer(control
-  SOURCES control_law.cpp velocity_estimator.cpp motion_check.cpp gains.cpp limits.cpp following_error.cpp
+  SOURCES control_law.cpp velocity_estimator.cpp motion_check.cpp gains.cpp following_error.cpp
   DEPS lindelta::model lindelta::trajectory
   PRIVATE_DEPS fmt::fmt)

@@ -124,8 +124,10 @@ Excitation design_excitation(const Robot& model, const MotionLimits& limits, con
   pb.cost(x, &ex.condition);
   // The search samples a period coarsely: check every cycle of the whole run,
   // shrinking the motion about its centre until it passes.
+  MotionLimits checked = limits;
+  checked.max_torque = tau_max;
   for (int shrink = 0;; ++shrink) {
-    const auto v = check_motion(model, ex.trajectory, rate, limits, tau_max);
+    const auto v = check_motion(model, ex.trajectory, rate, checked);
     if (!v) break;
     if (shrink == 40)
       throw IdentifyError(fmt::format("excitation: no trajectory within the limits was found ({}); try a longer period",

@@ -47,7 +47,7 @@ CycleController::CycleController(const Robot& model, const ControllerConfig& cfg
       period_(1.0 / cfg.cycle_rate),
       estimator_(VelocityEstimator::for_cycle_rate(cfg.cycle_rate)),
       following_(cfg.following_error, 1.0 / cfg.cycle_rate) {
-  for (int i = 0; i < 3; ++i) tau_max_[i] = std::min(cfg.axis[i].max_torque, cfg.limits.max_torque);
+  for (int i = 0; i < 3; ++i) tau_max_[i] = std::min(cfg.axis[i].max_torque, cfg.limits.max_torque[i]);
 }
 
 Vec3 CycleController::measured_position() const noexcept {

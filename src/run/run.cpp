@@ -226,11 +226,12 @@ bool Runner::read_start(Vec3& P0) {
 // keeps cycling (heartbeat, PDOs, health), so a fault or a signal ends it.
 bool Runner::plan(const Vec3& P0) {
   enter("planning");
-  const Vec3 tau_max = ctl_->torque_limit();
-  detail::BackgroundPlan job([&, tau_max](const PlanCancel& cancel) {
+  MotionLimits limits = cfg_.limits;
+  limits.max_torque = ctl_->torque_limit();
+  detail::BackgroundPlan job([&, limits](const PlanCancel& cancel) {
     // The user's job is planned from where the robot stands.
     const std::shared_ptr<const Trajectory> path = opt_.job ? opt_.job->plan(robot_, P0) : path_;
-    return plan_motion(robot_, P0, path, opt_.job ? -1.0 : duration_, cfg_.cycle_rate, cfg_.limits, tau_max, cancel);
+    return plan_motion(robot_, P0, path, opt_.job ? -1.0 : duration_, cfg_.cycle_rate, limits, cancel);
   });
   while (!job.done() && !lc_->finished()) {
     if (opt_.pace) {

@@ -28,7 +28,7 @@ double spectral_radius(const double qa[3], const double qab[3]) {
 
 }  // namespace
 
-WorkspaceEnvelope::WorkspaceEnvelope(const Robot& robot, const ScalingLimits& lim, const Vec3& lo, const Vec3& hi,
+WorkspaceEnvelope::WorkspaceEnvelope(const Robot& robot, const MotionLimits& lim, const Vec3& lo, const Vec3& hi,
                                      double step) {
   v_max_ = std::numeric_limits<double>::infinity();
   Data data;
@@ -63,10 +63,10 @@ WorkspaceEnvelope::WorkspaceEnvelope(const Robot& robot, const ScalingLimits& li
           const double qa_u[3] = {u[0][i], u[1][i], u[2][i]}, qab_u[3] = {u[3][i], u[4][i], u[5][i]};
           const double rho_h = spectral_radius(qa_h, qab_h), rho_u = spectral_radius(qa_u, qab_u);
           const double nJ = J.row(i).norm(), nMJ = MJ.row(i).norm();
-          v_max_ = std::min(v_max_, lim.slider_velocity / nJ);
-          bounds_.push_back({static_cast<float>(nJ), static_cast<float>(rho_u), static_cast<float>(lim.slider_acceleration), id});
+          v_max_ = std::min(v_max_, lim.max_velocity / nJ);
+          bounds_.push_back({static_cast<float>(nJ), static_cast<float>(rho_u), static_cast<float>(lim.max_acceleration), id});
           bounds_.push_back({static_cast<float>(nMJ), static_cast<float>(rho_h),
-                             static_cast<float>(lim.torque[i] - std::abs(G[i])), id});
+                             static_cast<float>(lim.max_torque[i] - std::abs(G[i])), id});
         }
       }
   if (points_ == 0) v_max_ = 0;

@@ -73,6 +73,18 @@ int Motion::part_at(double t) const noexcept {
   return path->part_at(t - t_path());
 }
 
+Repetition Motion::repetition() const noexcept {
+  Repetition r = path ? path->repetition() : Repetition{};
+  if (r.count < 1 || r.first + r.count * r.period > path_duration + 1e-9) return {};  // cut short: no longer whole
+  r.first += t_path();
+  return r;
+}
+
+long Motion::repetition_at(double t) const noexcept {
+  if (!path || t < t_path() || t > t_stop()) return -1;
+  return path->repetition_at(t - t_path());
+}
+
 std::string Motion::part(double t) const {
   if (t < t_entry()) return "approach";
   if (t < t_path()) return "entry";

@@ -11,7 +11,7 @@
 
 namespace lindelta {
 
-MotionSummary summarize_motion(const Robot& robot, const Trajectory& motion, const ScalingLimits& lim, double rate) {
+MotionSummary summarize_motion(const Robot& robot, const Trajectory& motion, const MotionLimits& lim, double rate) {
   if (!(rate > 0)) throw std::invalid_argument("summarize_motion: rate must be > 0");
   MotionSummary s;
   s.duration = motion.duration();
@@ -28,9 +28,9 @@ MotionSummary summarize_motion(const Robot& robot, const Trajectory& motion, con
       s.peak_tau[i] = std::max(s.peak_tau[i], std::abs(smp.tau[i]));
       s.peak_speed = std::max(s.peak_speed, std::abs(smp.d_dot[i]));
       s.peak_acceleration = std::max(s.peak_acceleration, std::abs(smp.d_ddot[i]));
-      rt = std::max(rt, std::abs(smp.tau[i]) / lim.torque[i]);
-      rv = std::max(rv, std::abs(smp.d_dot[i]) / lim.slider_velocity);
-      ra = std::max(ra, std::abs(smp.d_ddot[i]) / lim.slider_acceleration);
+      rt = std::max(rt, std::abs(smp.tau[i]) / lim.max_torque[i]);
+      rv = std::max(rv, std::abs(smp.d_dot[i]) / lim.max_velocity);
+      ra = std::max(ra, std::abs(smp.d_ddot[i]) / lim.max_acceleration);
     }
     const double top = std::max({rt, rv, ra});
     if (top < 0.99) ++none;
@@ -46,25 +46,25 @@ MotionSummary summarize_motion(const Robot& robot, const Trajectory& motion, con
   return s;
 }
 
-std::string format_motion_summary(const MotionSummary& s, const ScalingLimits& lim, int cycles) {
+std::string format_motion_summary(const MotionSummary& s, const MotionLimits& lim, int cycles) {
   std::string text = fmt::format("duration {:.4f} s", s.duration);
   if (cycles > 0)
     text += fmt::format(" = {} cycle{} of {:.4f} s: {:.1f} cycles/min", cycles, cycles > 1 ? "s" : "",
                         s.duration / cycles, 60.0 * cycles / s.duration);
   text += "\nmotor  peak|tau| [N·m]  limit [N·m]   use\n";
   for (int i = 0; i < 3; ++i)
-    text += fmt::format("{:>5}  {:>14.4f}  {:>11.4g}  {:>5.1f}%\n", i + 1, s.peak_tau[i], lim.torque[i],
-                        100 * s.peak_tau[i] / lim.torque[i]);
+    text += fmt::format("{:>5}  {:>14.4f}  {:>11.4g}  {:>5.1f}%\n", i + 1, s.peak_tau[i], lim.max_torque[i],
+                        100 * s.peak_tau[i] / lim.max_torque[i]);
   text += fmt::format("slider speed peak {:.4f} m/s of {:.4g} ({:.1f}%), acceleration peak {:.3f} m/s² of {:.4g} ({:.1f}%)\n",
-                      s.peak_speed, lim.slider_velocity, 100 * s.peak_speed / lim.slider_velocity,
-                      s.peak_acceleration, lim.slider_acceleration, 100 * s.peak_acceleration / lim.slider_acceleration);
+                      s.peak_speed, lim.max_velocity, 100 * s.peak_speed / lim.max_velocity,
+                      s.peak_acceleration, lim.max_acceleration, 100 * s.peak_acceleration / lim.max_acceleration);
   text += fmt::format("governing limit (within 1 % of it), share of the time: torque {:.1f}%, slider speed {:.1f}%, "
                       "slider acceleration {:.1f}%, none {:.1f}%\n",
                       100 * s.share_torque, 100 * s.share_speed, 100 * s.share_acceleration, 100 * s.share_none);
   return text;
 }
 
-void write_scaling_csv(const std::string& file, const Robot& robot, const MovePlan& plan, const ScalingLimits& lim) {
+void write_scaling_csv(const std::string& file, const Robot& robot, const MovePlan& plan, const MotionLimits& lim) {
   std::string out = "segment,s,t,sd,sd_max,sd_speed_limit\n";
   int seg_no = 0;
   for (const MovePlan::Segment& seg : plan.segments()) {

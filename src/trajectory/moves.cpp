@@ -5,8 +5,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "lindelta/trajectory/torque_sample.hpp"
-
 namespace lindelta {
 
 const char* to_string(Profile p) noexcept { return p == Profile::TimeOptimal ? "time-optimal" : "jerk-limited"; }
@@ -30,18 +28,27 @@ double time_at(const SpeedProfile& p, double s) {
   return hi;
 }
 
-ScalingLimits inside(const ScalingLimits& l, double margin) {
-  ScalingLimits s = l;
-  s.torque *= 1 - margin;
-  s.slider_velocity *= 1 - margin;
-  s.slider_acceleration *= 1 - margin;
-  return s;
+// "move 2 (line 5, to [0.1, 0, -0.9]): at (0.1000, 0.0000, -0.9000) m"
+std::string at_point(const std::vector<Move>& moves, int k, const Vec3& p) {
+  return fmt::format("{}: at ({:.4f}, {:.4f}, {:.4f}) m", describe(moves, k), p.x(), p.y(), p.z());
+}
+
+// Whether the path turns back at b (from a through b to c): no blend can pass that.
+bool reverses(const Vec3& a, const Vec3& b, const Vec3& c) {
+  return (b - a).normalized().dot((c - b).normalized()) < -1 + 1e-6;
 }
 
 struct Pending {
   std::vector<Vec3> points;
   std::vector<double> blend;
   std::vector<int> move;  // the move each leg belongs to (legs = points − 1)
+};
+
+// A run planned: its path, time scaling and the jerk-limited profile's choices.
+struct Scaled {
+  std::shared_ptr<const TimeScaledPath> motion;
+  SpeedProfile prof;
+  std::vector<PathLimits> jerk_limits;
 };
 
 // A rest-to-rest run already planned (pick-and-place repeats the same two):
@@ -52,14 +59,264 @@ struct PlannedRun {
   std::vector<Vec3> points;
   std::vector<double> blend;
   std::shared_ptr<const BlendedPath> path;
-  std::shared_ptr<const TimeScaledPath> motion;
-  SpeedProfile prof;
-  std::vector<PathLimits> jerk_limits;
+  Scaled scaled;
   double margin = 0;
 };
 constexpr std::size_t kPlannedRunsKept = 16;
 
+// The sample of a run nearest to a limit (the ratio), and beyond it what it is.
+struct Worst {
+  double ratio = 0;
+  int move = 0;
+  Vec3 point = Vec3::Zero();
+  LimitKind kind = LimitKind::None;
+  std::string what;
+};
+
+void check_options(const Vec3& start, const MovePlanOptions& opt) {
+  try {
+    validate(opt.limits);
+  } catch (const std::invalid_argument& e) {
+    throw MoveError(0, start, e.what());
+  }
+  if (!(opt.margin >= 0 && opt.margin < 0.5)) throw MoveError(0, start, "margin must be in [0, 0.5)");
+  if (opt.profile == Profile::JerkLimited && !(opt.jerk > 0 && std::isfinite(opt.jerk)))
+    throw MoveError(0, start, "jerk must be finite and > 0");
+  if (!(opt.check_rate > 0 && std::isfinite(opt.check_rate))) throw MoveError(0, start, "check rate must be > 0");
+  if (!start.allFinite()) throw MoveError(0, start, "start pose is not finite");
+}
+
+void check_move(const std::vector<Move>& moves, int k) {
+  const Move& m = moves[static_cast<std::size_t>(k)];
+  if (!m.to.allFinite()) throw MoveError(k + 1, m.to, fmt::format("{}: target is not finite", describe(moves, k)));
+  if (!(m.blend >= 0) || !std::isfinite(m.blend))
+    throw MoveError(k + 1, m.to, fmt::format("{}: blend must be >= 0", describe(moves, k)));
+  if (!(m.dwell >= 0) || !std::isfinite(m.dwell))
+    throw MoveError(k + 1, m.to, fmt::format("{}: dwell must be >= 0", describe(moves, k)));
+}
+
 }  // namespace
+
+// Adds the moves one by one; each rest-to-rest run of them is planned as one
+// blended path when it closes.
+class MovePlanner {
+ public:
+  MovePlanner(const Robot& robot, const Vec3& start, const std::vector<Move>& moves, const MovePlanOptions& opt,
+              std::optional<double> payload);
+  MovePlan plan();
+
+ private:
+  void check_reachable() const;
+  void add(int k);
+  void close_run();
+  std::shared_ptr<const BlendedPath> make_path() const;
+  Scaled scale(const std::shared_ptr<const BlendedPath>& path, double margin) const;
+  Worst check(const Scaled& sc, const BlendedPath& path) const;
+  void set_spans(const BlendedPath& path, const Scaled& sc);
+  int move_of(const BlendedPath& path, double s) const { return run_.move[static_cast<std::size_t>(path.leg(s))]; }
+
+  Robot robot_;
+  const std::vector<Move>& moves_;
+  const MovePlanOptions& opt_;
+  MovePlan plan_;
+  double t_ = 0;
+  Vec3 at_;
+  Pending run_;
+  std::vector<PlannedRun> planned_;
+};
+
+MovePlanner::MovePlanner(const Robot& robot, const Vec3& start, const std::vector<Move>& moves,
+                         const MovePlanOptions& opt, std::optional<double> payload)
+    : robot_(robot), moves_(moves), opt_(opt), at_(start) {
+  check_options(start, opt);
+  if (payload) robot_.m_load = *payload;
+  plan_.moves_ = moves;
+  plan_.start_ = start;
+  plan_.payload_ = robot_.m_load;
+  plan_.profile_ = opt.profile;
+  plan_.spans_.resize(moves.size());
+  run_.points.push_back(start);
+  run_.blend.push_back(0);
+}
+
+// The start and every point the robot stops at, before any path is planned:
+// a point out of reach is named as the user wrote it.
+void MovePlanner::check_reachable() const {
+  SampleChecker chk(robot_, opt_.limits, opt_.check_rate);
+  TrajectoryPoint rest;
+  for (std::size_t k = 0; k < moves_.size(); ++k) {
+    const Move& m = moves_[k];
+    const bool stops = !(m.blend > 0) || m.dwell > 0 || k + 1 == moves_.size();
+    check_move(moves_, static_cast<int>(k));
+    rest.p = m.to;
+    if (stops && chk.check(rest, false).kind == LimitKind::Model)
+      throw MoveError(static_cast<int>(k) + 1, m.to, at_point(moves_, static_cast<int>(k), m.to) + ": " + chk.describe());
+  }
+  rest.p = plan_.start_;
+  if (chk.check(rest, false).kind == LimitKind::Model)
+    throw MoveError(0, rest.p, fmt::format("the start ({:.4f}, {:.4f}, {:.4f}) m: {}", rest.p.x(), rest.p.y(),
+                                           rest.p.z(), chk.describe()));
+}
+
+MovePlan MovePlanner::plan() {
+  check_reachable();
+  for (std::size_t k = 0; k < moves_.size(); ++k) add(static_cast<int>(k));
+  close_run();
+  plan_.duration_ = t_;
+  return std::move(plan_);
+}
+
+void MovePlanner::add(int k) {
+  const Move& m = moves_[static_cast<std::size_t>(k)];
+  MoveSpan& sp = plan_.spans_[static_cast<std::size_t>(k)];
+  if ((m.to - at_).norm() < 1e-9) {
+    // No motion: the pending run stops here, then this move is its dwell.
+    close_run();
+    sp.begin = sp.arrive = t_;
+    t_ += m.dwell;
+    sp.end = t_;
+    return;
+  }
+  // A blended corner where the path turns back (stacking: up, then down
+  // again) is a stop: no blend can pass it.
+  const std::size_t n = run_.points.size();
+  if (n >= 2 && reverses(run_.points[n - 2], run_.points[n - 1], m.to)) close_run();
+  run_.points.push_back(m.to);
+  run_.blend.push_back(m.blend);
+  run_.move.push_back(k);
+  at_ = m.to;
+  if (!(m.blend > 0) || m.dwell > 0 || static_cast<std::size_t>(k) + 1 == moves_.size()) {
+    close_run();
+    t_ += m.dwell;
+    sp.end = t_;
+  }
+}
+
+std::shared_ptr<const BlendedPath> MovePlanner::make_path() const {
+  try {
+    return std::make_shared<const BlendedPath>(run_.points, run_.blend);
+  } catch (const std::invalid_argument& e) {
+    const int k = run_.move.front();
+    throw MoveError(k + 1, run_.points.back(), fmt::format("{}: {}", describe(moves_, k), e.what()));
+  }
+}
+
+// Plans and checks the pending run of moves as one rest-to-rest path starting
+// at t_. It is planned inside the limits by `margin`; if a sample of the exact
+// model still exceeds one (between grid points, where the path bends
+// fastest), it is planned again that much further inside.
+void MovePlanner::close_run() {
+  if (run_.points.size() < 2) return;
+  run_.blend.back() = 0;
+  const PlannedRun* same = nullptr;
+  for (const PlannedRun& p : planned_)
+    if (p.points == run_.points && p.blend == run_.blend) same = &p;
+  const std::shared_ptr<const BlendedPath> path = same ? same->path : make_path();
+  double margin = same ? same->margin : opt_.margin;
+  Scaled sc;
+  for (int attempt = 0;; ++attempt) {
+    sc = attempt == 0 && same ? same->scaled : scale(path, margin);
+    const Worst w = check(sc, *path);
+    if (w.ratio <= 1.0) break;
+    if (attempt == 3 || !is_limit(w.kind)) throw MoveError(w.move + 1, w.point, w.what, w.kind);
+    margin = std::min(0.45, margin + (w.ratio - 1.0) + 0.002);
+  }
+  set_spans(*path, sc);
+  if (!same || same->scaled.motion != sc.motion) {
+    if (planned_.size() == kPlannedRunsKept) planned_.erase(planned_.begin());
+    planned_.push_back(PlannedRun{run_.points, run_.blend, path, sc, margin});
+  }
+  MovePlan::Segment seg;
+  seg.t0 = t_;
+  seg.first = run_.move.front();
+  seg.last = run_.move.back();
+  seg.jerk_limits = sc.jerk_limits;
+  seg.motion = sc.motion;
+  t_ += seg.motion->duration();
+  plan_.segments_.push_back(std::move(seg));
+  run_.points.assign(1, run_.points.back());
+  run_.blend.assign(1, 0.0);
+  run_.move.clear();
+}
+
+Scaled MovePlanner::scale(const std::shared_ptr<const BlendedPath>& path, double margin) const {
+  const bool jerk_limited = opt_.profile == Profile::JerkLimited;
+  const std::vector<double> grid = default_grid(*path);
+  ScalingProblem pb;
+  JerkTerms jt;
+  try {
+    pb = torque_problem(robot_, *path, inside(opt_.limits, margin), grid);
+    if (jerk_limited) jt = jerk_terms(robot_, *path, grid);
+  } catch (const PathError& e) {
+    const int k = move_of(*path, e.s);
+    throw MoveError(k + 1, e.point, fmt::format("{}: {}", describe(moves_, k), e.what()));
+  }
+  Scaled sc;
+  try {
+    sc.prof = solve_time_optimal(pb);
+    if (jerk_limited) {
+      double a_max = 0;
+      for (double a : sc.prof.a) a_max = std::max(a_max, std::abs(a));
+      JerkLimitedChoice jl = choose_jerk_limited(pb, jt, *path, opt_.jerk * (1 - margin), 1.2 * a_max, 1.0);
+      sc.prof = std::move(jl.profile);
+      sc.jerk_limits = std::move(jl.limits);
+    }
+  } catch (const InfeasibleError& e) {
+    const int k = move_of(*path, e.s);
+    const PathPoint pp = path->eval(e.s);
+    throw MoveError(k + 1, pp.p, at_point(moves_, k, pp.p) + ": " + e.what(),
+                    e.row >= 3 && e.row < 6 ? LimitKind::Acceleration : LimitKind::Torque);
+  }
+  sc.motion = std::make_shared<const TimeScaledPath>(path, sc.prof, robot_.m_load, "moves");
+  return sc;
+}
+
+// Every sample the run will take (t = q / check_rate of the whole plan)
+// against the exact model and the limits themselves (the jerk too for a
+// jerk-limited profile: the difference from the sample before, at rest
+// before the run starts).
+Worst MovePlanner::check(const Scaled& sc, const BlendedPath& path) const {
+  const double rate = opt_.check_rate;
+  SampleChecker chk(robot_, opt_.limits, rate, opt_.profile == Profile::JerkLimited ? opt_.jerk : 0.0);
+  const TimeScaledPath& m = *sc.motion;
+  const long q0 = static_cast<long>(std::ceil(t_ * rate - 1e-9));
+  const long q1 = static_cast<long>(std::floor((t_ + m.duration()) * rate + 1e-9));
+  Worst w;
+  chk.check(m.sample(0.0), false);
+  for (long q = q0; q <= q1; ++q) {
+    const double tq = std::clamp(static_cast<double>(q) / rate - t_, 0.0, m.duration());
+    const LimitCheck& c = chk.check(m.sample(tq));
+    if (c.ratio <= w.ratio) continue;
+    // Formatted only beyond a limit: the check runs over every sample of every repetition.
+    const int k = move_of(path, sc.prof.at(tq).s);
+    const Vec3& p = chk.sample().ref.p;
+    w = {c.ratio, k, p, c.kind, c.exceeded() ? at_point(moves_, k, p) + ": " + chk.describe() : std::string()};
+    if (c.kind == LimitKind::Model) break;
+  }
+  return w;
+}
+
+// Each move's span: its legs end where the path's next leg begins.
+void MovePlanner::set_spans(const BlendedPath& path, const Scaled& sc) {
+  const std::vector<double> breaks = path.breaks();
+  for (std::size_t j = 0; j < run_.move.size(); ++j) {
+    double s_end = path.length();
+    for (double b : breaks)
+      if (path.leg(b) > static_cast<int>(j)) {
+        s_end = b;
+        break;
+      }
+    MoveSpan& sp = plan_.spans_[static_cast<std::size_t>(run_.move[j])];
+    sp.begin = j == 0 ? t_ : plan_.spans_[static_cast<std::size_t>(run_.move[j - 1])].end;
+    sp.arrive = j + 1 == run_.move.size() ? t_ + sc.motion->duration() : t_ + time_at(sc.prof, s_end);
+    sp.end = sp.arrive;
+  }
+}
+
+MovePlan plan_moves(const Robot& robot, const Vec3& start, const std::vector<Move>& moves, const MovePlanOptions& opt,
+                    std::optional<double> payload) {
+  return MovePlanner(robot, start, moves, opt, payload).plan();
+}
 
 int MovePlan::move_at(double t) const noexcept {
   if (spans_.empty()) return 0;
@@ -86,194 +343,6 @@ TrajectoryPoint MovePlan::sample(double t) const noexcept {
   }
   pt.t = t;
   return pt;
-}
-
-MovePlan plan_moves(const Robot& robot_in, const Vec3& start, const std::vector<Move>& moves,
-                    const MovePlanOptions& opt, std::optional<double> payload) {
-  const ScalingLimits& L = opt.limits;
-  if (!(L.torque.minCoeff() > 0) || !(L.slider_velocity > 0) || !(L.slider_acceleration > 0) || !L.torque.allFinite() ||
-      !std::isfinite(L.slider_velocity) || !std::isfinite(L.slider_acceleration))
-    throw MoveError(0, start, "limits must be finite and > 0");
-  if (!(opt.margin >= 0 && opt.margin < 0.5)) throw MoveError(0, start, "margin must be in [0, 0.5)");
-  if (opt.profile == Profile::JerkLimited && !(opt.jerk > 0 && std::isfinite(opt.jerk)))
-    throw MoveError(0, start, "jerk must be finite and > 0");
-  if (!start.allFinite()) throw MoveError(0, start, "start pose is not finite");
-  Robot robot = robot_in;
-  if (payload) robot.m_load = *payload;
-
-  MovePlan plan;
-  plan.moves_ = moves;
-  plan.start_ = start;
-  plan.payload_ = payload ? payload : std::optional<double>(robot.m_load);
-  plan.profile_ = opt.profile;
-  plan.spans_.resize(moves.size());
-  const auto name = [&](int k) { return describe(moves, k); };
-
-  double t = 0;
-  Vec3 at = start;
-  Pending run;
-  run.points.push_back(start);
-  run.blend.push_back(0);
-  std::vector<PlannedRun> planned;
-
-  // Plans the pending run of moves as one rest-to-rest path starting at t.
-  const auto close_run = [&]() {
-    if (run.points.size() < 2) return;
-    run.blend.back() = 0;
-    const PlannedRun* same = nullptr;
-    for (const PlannedRun& p : planned)
-      if (p.points == run.points && p.blend == run.blend) same = &p;
-    std::shared_ptr<const BlendedPath> path;
-    if (same) {
-      path = same->path;
-    } else {
-      try {
-        path = std::make_shared<const BlendedPath>(run.points, run.blend);
-      } catch (const std::invalid_argument& e) {
-        throw MoveError(run.move.front() + 1, run.points.back(), fmt::format("{}: {}", name(run.move.front()), e.what()));
-      }
-    }
-    const auto move_of = [&](double s) { return run.move[static_cast<std::size_t>(path->leg(s))]; };
-    MovePlan::Segment seg;
-    seg.t0 = t;
-    seg.first = run.move.front();
-    seg.last = run.move.back();
-    // Plan inside the limits by `margin`; if a sample of the exact model still
-    // exceeds one (between grid points, where the path bends fastest), plan
-    // again that much further inside.
-    double margin = same ? same->margin : opt.margin;
-    std::shared_ptr<const TimeScaledPath> motion;
-    SpeedProfile prof;
-    for (int attempt = 0;; ++attempt) {
-      if (attempt == 0 && same) {
-        motion = same->motion;
-        prof = same->prof;
-        seg.jerk_limits = same->jerk_limits;
-      } else {
-        ScalingProblem pb;
-        try {
-          pb = torque_problem(robot, *path, inside(L, margin), default_grid(*path));
-        } catch (const PathError& e) {
-          const int k = move_of(e.s);
-          throw MoveError(k + 1, e.point, fmt::format("{}: {}", name(k), e.what()));
-        }
-        try {
-          prof = solve_time_optimal(pb);
-          if (opt.profile == Profile::JerkLimited) {
-            double a_max = 0;
-            for (double a : prof.a) a_max = std::max(a_max, std::abs(a));
-            JerkLimitedChoice jl = choose_jerk_limited(pb, *path, opt.jerk, 1.2 * a_max, 1.0);
-            prof = std::move(jl.profile);
-            seg.jerk_limits = std::move(jl.limits);
-          }
-        } catch (const InfeasibleError& e) {
-          const int k = move_of(e.s);
-          const PathPoint pp = path->eval(e.s);
-          throw MoveError(k + 1, pp.p, fmt::format("{}: at ({:.4f}, {:.4f}, {:.4f}) m: {}", name(k), pp.p.x(), pp.p.y(),
-                                                   pp.p.z(), e.what()));
-        }
-        motion = std::make_shared<const TimeScaledPath>(path, prof, robot.m_load, "moves");
-      }
-      // Every sample the run will take (t = q / check_rate of the whole plan)
-      // against the exact model and the limits themselves.
-      Data data;
-      TorqueSample smp;
-      double worst = 0;
-      std::string violation;
-      int violation_move = 0;
-      Vec3 violation_point = Vec3::Zero();
-      const long q0 = static_cast<long>(std::ceil(t * opt.check_rate - 1e-9));
-      const long q1 = static_cast<long>(std::floor((t + motion->duration()) * opt.check_rate + 1e-9));
-      for (long q = q0; q <= q1; ++q) {
-        const double tq = std::clamp(q / opt.check_rate - t, 0.0, motion->duration());
-        const Status st = evaluate(robot, data, motion->sample(tq), smp);
-        const int k = move_of(prof.at(tq).s);
-        const Vec3& p = smp.ref.p;
-        // Formatted only for a message: the check runs over every sample of every repetition.
-        const auto head = [&] { return fmt::format("{}: at ({:.4f}, {:.4f}, {:.4f}) m", name(k), p.x(), p.y(), p.z()); };
-        if (st != Status::Ok)
-          throw MoveError(k + 1, p, fmt::format("{}: {}{}", head(), to_string(st),
-                                                data.chain >= 0 ? fmt::format(" (chain {})", data.chain + 1) : ""));
-        for (int i = 0; i < 3; ++i) {
-          const double r[3] = {std::abs(smp.tau[i]) / L.torque[i], std::abs(smp.d_dot[i]) / L.slider_velocity,
-                               std::abs(smp.d_ddot[i]) / L.slider_acceleration};
-          for (int c = 0; c < 3; ++c) {
-            if (r[c] <= worst) continue;
-            worst = r[c];
-            violation_move = k;
-            violation_point = p;
-            if (worst > 1.0)
-              violation = c == 0   ? fmt::format("{}: motor {} torque {:.4f} N·m > limit {} N·m", head(), i + 1,
-                                                  std::abs(smp.tau[i]), L.torque[i])
-                        : c == 1 ? fmt::format("{}: slider {} speed {:.4f} m/s > limit {} m/s", head(), i + 1,
-                                                  std::abs(smp.d_dot[i]), L.slider_velocity)
-                                 : fmt::format("{}: slider {} acceleration {:.3f} m/s² > limit {} m/s²", head(), i + 1,
-                                                  std::abs(smp.d_ddot[i]), L.slider_acceleration);
-          }
-        }
-      }
-      if (worst <= 1.0) break;
-      if (attempt == 3) throw MoveError(violation_move + 1, violation_point, violation);
-      margin = std::min(0.45, margin + (worst - 1.0) + 0.002);
-    }
-    // Each move's span: its legs end where the path's next leg begins.
-    const std::vector<double> breaks = path->breaks();
-    for (std::size_t j = 0; j < run.move.size(); ++j) {
-      double s_end = path->length();
-      for (double b : breaks)
-        if (path->leg(b) > static_cast<int>(j)) {
-          s_end = b;
-          break;
-        }
-      MoveSpan& sp = plan.spans_[static_cast<std::size_t>(run.move[j])];
-      sp.begin = j == 0 ? t : plan.spans_[static_cast<std::size_t>(run.move[j - 1])].end;
-      sp.arrive = j + 1 == run.move.size() ? t + motion->duration() : t + time_at(prof, s_end);
-      sp.end = sp.arrive;
-    }
-    if (!same || same->motion != motion) {
-      if (planned.size() == kPlannedRunsKept) planned.erase(planned.begin());
-      planned.push_back(PlannedRun{run.points, run.blend, path, motion, prof, seg.jerk_limits, margin});
-    }
-    seg.motion = std::move(motion);
-    t += seg.motion->duration();
-    plan.segments_.push_back(std::move(seg));
-    run.points.assign(1, run.points.back());
-    run.blend.assign(1, 0.0);
-    run.move.clear();
-  };
-
-  for (std::size_t k = 0; k < moves.size(); ++k) {
-    const Move& m = moves[k];
-    const int ki = static_cast<int>(k);
-    if (!m.to.allFinite()) throw MoveError(ki + 1, m.to, fmt::format("{}: target is not finite", name(ki)));
-    if (!(m.blend >= 0) || !std::isfinite(m.blend))
-      throw MoveError(ki + 1, m.to, fmt::format("{}: blend must be >= 0", name(ki)));
-    if (!(m.dwell >= 0) || !std::isfinite(m.dwell))
-      throw MoveError(ki + 1, m.to, fmt::format("{}: dwell must be >= 0", name(ki)));
-    if ((m.to - at).norm() < 1e-9) {
-      // No motion: the pending run stops here, then this move is its dwell.
-      close_run();
-      MoveSpan& sp = plan.spans_[k];
-      sp.begin = sp.arrive = t;
-      t += m.dwell;
-      sp.end = t;
-      continue;
-    }
-    run.points.push_back(m.to);
-    run.blend.push_back(m.blend);
-    run.move.push_back(ki);
-    at = m.to;
-    const bool stop = !(m.blend > 0) || m.dwell > 0 || k + 1 == moves.size();
-    if (stop) {
-      close_run();
-      MoveSpan& sp = plan.spans_[k];
-      t += m.dwell;
-      sp.end = t;
-    }
-  }
-  close_run();
-  plan.duration_ = t;
-  return plan;
 }
 
 std::vector<Move> pick_place_moves(const PickPlace& pp) {

@@ -10,37 +10,68 @@ namespace lindelta {
 
 namespace {
 
-// Arc length of a quintic over [0, T] (composite Simpson, 64 intervals).
-double arc_length(const Quintic& q) {
+// Arc length of a blend over [0, T] (composite Simpson, 64 intervals).
+double arc_length(const CornerBlend& q) {
   const int n = 64;
   const double h = q.T / n;
   double sum = 0;
   for (int k = 0; k <= n; ++k) {
     const double w = (k == 0 || k == n) ? 1 : (k % 2 ? 4 : 2);
-    sum += w * sample(q, k * h).v.norm();
+    sum += w * q.at(k * h).dp.norm();
   }
   return sum * h / 3;
 }
 
+// The corner blend from a (slope u1) to b (slope u2) over [0, T]: the degree-7
+// polynomial with P'' = P''' = 0 at both ends. In σ = τ / T,
+// P = a + T u1 σ + Σ_{k=4..7} e_k σ^k, the e_k solving the four end conditions
+// for D = b − a − T u1 and E = T (u2 − u1).
+CornerBlend septic_blend(const Vec3& a, const Vec3& b, const Vec3& u1, const Vec3& u2, double T) {
+  const Vec3 D = b - a - T * u1, E = T * (u2 - u1);
+  CornerBlend q;
+  q.T = T;
+  q.c[0] = a;
+  q.c[1] = u1;
+  q.c[4] = (35 * D - 15 * E) / std::pow(T, 4);
+  q.c[5] = (-84 * D + 39 * E) / std::pow(T, 5);
+  q.c[6] = (70 * D - 34 * E) / std::pow(T, 6);
+  q.c[7] = (-20 * D + 10 * E) / std::pow(T, 7);
+  return q;
+}
+
 // The corner blend from V − r u1 (direction u1) to V + r u2 (direction u2),
-// zero curvature at both ends, its parameter interval equal to its arc length
-// (the fixed point L = arc_length(L), reached in a few steps).
-Quintic corner_blend(const Vec3& V, const Vec3& u1, const Vec3& u2, double r) {
-  TrajectoryPoint a, b;
-  a.p = V - r * u1;
-  a.v = u1;
-  b.p = V + r * u2;
-  b.v = u2;
+// its parameter interval equal to its arc length (the fixed point
+// L = arc_length(L), reached in a few steps).
+CornerBlend corner_blend(const Vec3& V, const Vec3& u1, const Vec3& u2, double r) {
+  const Vec3 a = V - r * u1, b = V + r * u2;
   double L = 2 * r;
-  Quintic q = make_quintic(a, b, L);
+  CornerBlend q = septic_blend(a, b, u1, u2, L);
   for (int it = 0; it < 8; ++it) {
     L = arc_length(q);
-    q = make_quintic(a, b, L);
+    q = septic_blend(a, b, u1, u2, L);
   }
   return q;
 }
 
 }  // namespace
+
+PathPoint CornerBlend::at(double tau) const noexcept {
+  const double t = std::clamp(tau, 0.0, T);
+  PathPoint out;
+  // Horner for P and its first three derivatives.
+  out.p = c[7];
+  out.dp = 7 * c[7];
+  out.ddp = 42 * c[7];
+  out.dddp = 210 * c[7];
+  for (int k = 6; k >= 0; --k) {
+    const auto i = static_cast<std::size_t>(k);
+    out.p = out.p * t + c[i];
+    if (k >= 1) out.dp = out.dp * t + static_cast<double>(k) * c[i];
+    if (k >= 2) out.ddp = out.ddp * t + static_cast<double>(k * (k - 1)) * c[i];
+    if (k >= 3) out.dddp = out.dddp * t + static_cast<double>(k * (k - 1) * (k - 2)) * c[i];
+  }
+  return out;
+}
 
 BlendedPath::BlendedPath(const std::vector<Vec3>& pts, const std::vector<double>& blend) {
   const std::size_t n = pts.size();
@@ -112,17 +143,16 @@ PathPoint BlendedPath::eval(double s) const noexcept {
   s = std::clamp(s, 0.0, length_);
   const Piece& pc = pieces_[find(s)];
   const double ds = std::min(s - pc.s0, pc.len);
-  if (pc.line) {
-    out.p = pc.a + ds * pc.u;
-    out.dp = pc.u;
-    out.ddp.setZero();
-  } else {
-    const TrajectoryPoint q = sample(pc.q, ds);
-    out.p = q.p;
-    out.dp = q.v;
-    out.ddp = q.a;
-  }
+  if (!pc.line) return pc.q.at(ds);
+  out.p = pc.a + ds * pc.u;
+  out.dp = pc.u;
   return out;
+}
+
+std::pair<double, double> BlendedPath::piece(double s) const noexcept {
+  if (pieces_.empty()) return {0.0, 0.0};
+  const Piece& pc = pieces_[find(std::clamp(s, 0.0, length_))];
+  return {pc.s0, pc.s0 + pc.len};
 }
 
 std::vector<double> BlendedPath::breaks() const {

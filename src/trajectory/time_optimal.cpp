@@ -108,7 +108,7 @@ void check_grid(const std::vector<double>& grid, const BlendedPath& path) {
 }
 }  // namespace
 
-ScalingProblem torque_problem(const Robot& robot, const BlendedPath& path, const ScalingLimits& lim,
+ScalingProblem torque_problem(const Robot& robot, const BlendedPath& path, const MotionLimits& lim,
                               const std::vector<double>& grid) {
   check_grid(grid, path);
   ScalingProblem pb;
@@ -120,7 +120,7 @@ ScalingProblem torque_problem(const Robot& robot, const BlendedPath& path, const
   Vec3 tau_lim;
   for (int i = 0; i < 3; ++i) {
     const Drive& dr = robot.drive[i];
-    tau_lim[i] = lim.torque[i] - std::abs(dr.F_c) - std::abs(dr.F_v) * lim.slider_velocity / dr.r;
+    tau_lim[i] = lim.max_torque[i] - std::abs(dr.F_c) - std::abs(dr.F_v) * lim.max_velocity / dr.r;
   }
   Data data;
   for (std::size_t k = 0; k < n; ++k) {
@@ -139,9 +139,9 @@ ScalingProblem torque_problem(const Robot& robot, const BlendedPath& path, const
     double x_max = kInf;
     for (int i = 0; i < 3; ++i) {
       r[i] = {a[i], b[i], data.G[i], -tau_lim[i], tau_lim[i]};
-      r[3 + i] = {data.d_dot[i], data.d_ddot[i], 0, -lim.slider_acceleration, lim.slider_acceleration};
+      r[3 + i] = {data.d_dot[i], data.d_ddot[i], 0, -lim.max_acceleration, lim.max_acceleration};
       const double dd = std::abs(data.d_dot[i]);
-      if (dd > 0) x_max = std::min(x_max, (lim.slider_velocity / dd) * (lim.slider_velocity / dd));
+      if (dd > 0) x_max = std::min(x_max, (lim.max_velocity / dd) * (lim.max_velocity / dd));
     }
     pb.x_max[k] = x_max;
   }

@@ -25,9 +25,9 @@ TEST(MovesFile, TheShippedExampleReadsWithEveryKey) {
   EXPECT_EQ(f.moves[0].line, 11);
   EXPECT_EQ(f.moves.back().line, 28);
   const MovePlanOptions o = plan_options(f, cfg);
-  EXPECT_EQ(o.limits.slider_acceleration, 25.0);
-  EXPECT_EQ(o.limits.slider_velocity, cfg.limits.max_velocity);
-  EXPECT_EQ(o.limits.torque, torque_limit(cfg));
+  EXPECT_EQ(o.limits.max_acceleration, 25.0);
+  EXPECT_EQ(o.limits.max_velocity, cfg.limits.max_velocity);
+  EXPECT_EQ(o.limits.max_torque, torque_limit(cfg));
   // And it plans.
   Robot robot = reference_robot();
   const MovePlan plan = plan_moves(robot, *f.start, f.moves, o, f.payload);

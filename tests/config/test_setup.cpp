@@ -81,7 +81,7 @@ TEST(Setup, ShippedControllerConfig) {
   EXPECT_EQ(c.gains.kd, Vec3::Constant(100));
   EXPECT_EQ(c.limits.max_velocity, 1.0);
   EXPECT_EQ(c.limits.max_acceleration, 30.0);
-  EXPECT_EQ(c.limits.max_torque, 1.91);
+  EXPECT_EQ(c.limits.max_torque, Vec3::Constant(1.91));
   EXPECT_EQ(c.limits.approach_speed, 0.05);
   EXPECT_EQ(c.bus.interface, "vcan0");
   EXPECT_EQ(c.bus.bitrate, 1000000);

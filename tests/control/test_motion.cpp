@@ -8,6 +8,12 @@ using namespace lindelta;
 
 namespace {
 
+MotionLimits with_torque(double tau) {
+  MotionLimits l;
+  l.max_torque = Vec3::Constant(tau);
+  return l;
+}
+
 TEST(Quintic, MeetsBothBoundaryStatesAndItsDerivativesAreConsistent) {
   TrajectoryPoint a, b;
   a.p = Vec3(0.1, -0.2, -0.9);
@@ -33,11 +39,10 @@ TEST_P(PlannedMotion, StartsAndEndsAtRestAndJoinsThePathSmoothly) {
   const SpiralPath path = *paper_trajectory(GetParam());
   Robot robot = reference_robot();
   robot.m_load = *path.payload();
-  const MotionLimits limits;
-  const Vec3 tau_max = Vec3::Constant(1.91);
+  const MotionLimits limits = with_torque(1.91);
   const Vec3 home(0.02, -0.01, -0.90);
-  const Motion m = plan_motion(robot, home, path, path.duration(), 1000.0, limits, tau_max);
-  EXPECT_FALSE(check_motion(robot, m, 1000.0, limits, tau_max));
+  const Motion m = plan_motion(robot, home, path, path.duration(), 1000.0, limits);
+  EXPECT_FALSE(check_motion(robot, m, 1000.0, limits));
   const TrajectoryPoint start = sample(m, 0.0), end = sample(m, m.t_end());
   EXPECT_LT((start.p - home).norm(), 1e-14);
   EXPECT_LT(start.v.norm() + start.a.norm(), 1e-14);
@@ -55,19 +60,22 @@ TEST_P(PlannedMotion, StartsAndEndsAtRestAndJoinsThePathSmoothly) {
 
 INSTANTIATE_TEST_SUITE_P(PaperPaths, PlannedMotion, ::testing::Values("spiral", "load-x", "load-y"));
 
-TEST(PlanMotion, RefusesAPathThatLeavesTheWorkspaceNamingTimeAndChain) {
+TEST(PlanMotion, RefusesAPathThatLeavesTheWorkspaceNamingTimeAndMargin) {
   SpiralPath wide = *paper_trajectory("load-x");
   wide.rho_x = -0.4;  // sweeps out to 0.8 m: past what the links reach
   const Robot robot = reference_robot();
+  MotionLimits free = with_torque(100);  // no limit before the workspace's edge
+  free.max_velocity = 100;
+  free.max_acceleration = 1e4;
   try {
-    plan_motion(robot, Vec3(0, 0, -0.98), wide, wide.duration(), 1000.0, MotionLimits{}, Vec3::Constant(100));
+    plan_motion(robot, Vec3(0, 0, -0.98), wide, wide.duration(), 1000.0, free);
     FAIL() << "a path out of the workspace was accepted";
   } catch (const MotionError& e) {
     EXPECT_EQ(e.violation.segment, "path");
-    EXPECT_GE(e.violation.chain, 0);
+    EXPECT_EQ(e.kind(), LimitKind::Model);  // not a limit: no time scaling would help
     EXPECT_GT(e.violation.t, 1.0);  // after the approach (at least 1 s)
     const std::string msg = e.what();
-    EXPECT_NE(msg.find("chain"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("singular configuration (min e·s = "), std::string::npos) << msg;
     EXPECT_NE(msg.find("t = "), std::string::npos) << msg;
   }
 }
@@ -77,25 +85,28 @@ TEST(PlanMotion, RefusesAPathOverTheTorqueLimitNamingTheLimit) {
   Robot robot = reference_robot();
   robot.m_load = *path.payload();
   try {
-    plan_motion(robot, Vec3(0, 0, -0.98), path, path.duration(), 1000.0, MotionLimits{}, Vec3::Constant(0.8));
+    plan_motion(robot, Vec3(0, 0, -0.98), path, path.duration(), 1000.0, with_torque(0.8));
     FAIL() << "a path needing 1.3 N·m was accepted with a 0.8 N·m limit";
   } catch (const MotionError& e) {
     const std::string msg = e.what();
-    EXPECT_NE(msg.find("motor torque"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("motor 1 torque"), std::string::npos) << msg;
     EXPECT_NE(msg.find("limit 0.8"), std::string::npos) << msg;
     EXPECT_EQ(e.violation.chain, 0);  // motor 1 carries the load-x peak
+    EXPECT_EQ(e.kind(), LimitKind::Torque);
   }
 }
 
 TEST(PlanMotion, RefusesASliderSpeedOverTheLimit) {
   const SpiralPath path = *paper_trajectory("load-y");
-  MotionLimits slow;
+  MotionLimits slow = with_torque(5);
   slow.max_velocity = 0.5;  // load-y needs 0.71 m/s
   try {
-    plan_motion(reference_robot(), Vec3(0, 0, -0.98), path, path.duration(), 1000.0, slow, Vec3::Constant(5));
+    plan_motion(reference_robot(), Vec3(0, 0, -0.98), path, path.duration(), 1000.0, slow);
     FAIL();
   } catch (const MotionError& e) {
-    EXPECT_NE(std::string(e.what()).find("slider speed"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(" speed "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("> limit 0.5 m/s"), std::string::npos) << e.what();
+    EXPECT_EQ(e.kind(), LimitKind::Velocity);
   }
 }
 
@@ -143,17 +154,17 @@ TEST(PlanMotion, TakesAnyTrajectoryAndSkipsRampsItDoesNotNeed) {
   const Vec3 a(0.0, 0.0, -0.90), b(0.1, 0.05, -0.95);
   const UserLine line(a, b, 0.8);
   // Starting where the line starts, at rest: the motion is the line itself.
-  const Motion m = plan_motion(robot, a, line, -1, 1000.0, MotionLimits{}, Vec3::Constant(1.91));
+  const Motion m = plan_motion(robot, a, line, -1, 1000.0, with_torque(1.91));
   EXPECT_EQ(m.approach.T, 0.0);
   EXPECT_EQ(m.entry.T, 0.0);
   EXPECT_EQ(m.stop.T, 0.0);
   EXPECT_EQ(m.duration(), 0.8);
   EXPECT_EQ(m.name(), "user line");
   for (double t = 0; t <= 0.8; t += 0.05) EXPECT_LT((m.sample(t).p - line.sample(t).p).norm(), 1e-15);
-  EXPECT_FALSE(check_motion(robot, m, 1000.0, MotionLimits{}, Vec3::Constant(1.91)));
-  EXPECT_FALSE(check_motion(robot, line, 1000.0, MotionLimits{}, Vec3::Constant(1.91)));
+  EXPECT_FALSE(check_motion(robot, m, 1000.0, with_torque(1.91)));
+  EXPECT_FALSE(check_motion(robot, line, 1000.0, with_torque(1.91)));
   // From elsewhere: an approach to its start, still no entry ramp or stop.
-  const Motion m2 = plan_motion(robot, Vec3(-0.05, 0, -0.88), line, -1, 1000.0, MotionLimits{}, Vec3::Constant(1.91));
+  const Motion m2 = plan_motion(robot, Vec3(-0.05, 0, -0.88), line, -1, 1000.0, with_torque(1.91));
   EXPECT_GT(m2.approach.T, 0.5);
   EXPECT_EQ(m2.entry.T, 0.0);
   EXPECT_LT((m2.sample(m2.t_path() + 0.3).p - line.sample(0.3).p).norm(), 1e-15);
@@ -165,7 +176,7 @@ TEST(PlanMotion, NamesThePartOfAPathThatFails) {
   const Robot robot = reference_robot();
   const UserLine line(Vec3(0, 0, -0.9), Vec3(0.3, 0, -0.9), 0.1);  // 0.3 m in 0.1 s: far too fast
   try {
-    plan_motion(robot, Vec3(0, 0, -0.9), line, -1, 1000.0, MotionLimits{}, Vec3::Constant(1.91));
+    plan_motion(robot, Vec3(0, 0, -0.9), line, -1, 1000.0, with_torque(1.91));
     FAIL() << "a too fast path was accepted";
   } catch (const MotionError& e) {
     EXPECT_EQ(e.violation.segment, "path: first half");
@@ -174,9 +185,30 @@ TEST(PlanMotion, NamesThePartOfAPathThatFails) {
   }
 }
 
+// The approach takes longer while a limit is exceeded (the violation's kind
+// says so), and gives up at once on what time cannot cure.
+TEST(PlanMotion, AnApproachTooFastForALimitTakesLonger) {
+  const Robot robot = reference_robot();
+  const UserLine line(Vec3(0.1, 0, -0.95), Vec3(0.15, 0, -0.95), 0.8);
+  MotionLimits hasty = with_torque(1.91);
+  hasty.approach_speed = 20;  // the shortest approach, 0.5 s over 0.2 m: up to 0.75 m/s of the platform
+  hasty.max_velocity = 0.3;   // the line itself needs less than 0.15 m/s of a slider
+  const Motion m = plan_motion(robot, Vec3(-0.1, 0, -0.9), line, -1, 1000.0, hasty);
+  EXPECT_GE(m.approach.T, 0.5 * 1.5);  // retried at least once
+  EXPECT_FALSE(check_motion(robot, m, 1000.0, hasty));
+  try {
+    plan_motion(robot, Vec3(0.6, 0, -0.9), line, -1, 1000.0, hasty);
+    FAIL() << "an approach from out of reach was planned";
+  } catch (const MotionError& e) {
+    EXPECT_EQ(e.kind(), LimitKind::Model);
+    EXPECT_EQ(e.violation.t, 0.0);
+    EXPECT_EQ(e.violation.segment, "approach");
+  }
+}
+
 TEST(PlanMotion, RefusesAnUnreachableStart) {
   EXPECT_THROW(plan_motion(reference_robot(), Vec3(0, 0, -0.5), *paper_trajectory("spiral"), 2.0, 1000.0,
-                           MotionLimits{}, Vec3::Constant(5)),
+                           with_torque(5)),
                MotionError);
 }
 

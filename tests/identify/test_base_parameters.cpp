@@ -32,7 +32,7 @@ Stacked stacked(bool extra) {
   o.evaluations = 800;
   o.duration = 3.0;
   const FourierTrajectory f =
-      design_excitation(s.robot, s.config.limits, Vec3::Constant(s.config.limits.max_torque), 1000.0, o).trajectory;
+      design_excitation(s.robot, s.config.limits, s.config.limits.max_torque, 1000.0, o).trajectory;
   const int n = kNumDynParams + (extra ? 4 : 0);
   Stacked st;
   st.W.resize(0, n);

@@ -25,7 +25,7 @@ const FourierTrajectory& excitation() {
   static const FourierTrajectory f = [] {
     ExcitationOptions o;
     o.evaluations = 1500;
-    const Vec3 tau_max = Vec3::Constant(setup().config.limits.max_torque);
+    const Vec3 tau_max = setup().config.limits.max_torque;
     return design_excitation(setup().robot, setup().config.limits, tau_max, 1000.0, o).trajectory;
   }();
   return f;
@@ -178,8 +178,7 @@ TEST(Excitation, StaysWithinEveryLimitAndIsWellConditioned) {
   EXPECT_LT(start.v.norm() + start.a.norm(), 1e-12);  // rest to rest
   EXPECT_LT(end.v.norm() + end.a.norm(), 1e-9);
   EXPECT_LT((end.p - start.p).norm(), 1e-12);
-  const Vec3 tau_max = Vec3::Constant(setup().config.limits.max_torque);
-  EXPECT_FALSE(check_motion(setup().robot, f, 1000.0, setup().config.limits, tau_max).has_value());
+  EXPECT_FALSE(check_motion(setup().robot, f, 1000.0, setup().config.limits).has_value());
   // Better conditioned than the paper's load test.
   std::vector<Observation> ex, lx;
   const SpiralPath loadx = *paper_trajectory("load-x");

@@ -83,7 +83,7 @@ const RunLog& excitation_log() {
     o.evaluations = 1500;
     o.duration = 150.0;  // the link masses need it: about 0.6 % σ each at 5 mN·m noise
     const Excitation ex = design_excitation(rig().model.robot, rig().model.config.limits,
-                                            Vec3::Constant(rig().model.config.limits.max_torque), 1000.0, o);
+                                            rig().model.config.limits.max_torque, 1000.0, o);
     run::RunOptions opt = rig().options("excitation");
     opt.path = std::make_shared<const FourierTrajectory>(ex.trajectory);
     const run::RunResult r = run::run(rig().model, opt);

@@ -66,7 +66,7 @@ Vec3 near_the_entry() {
     const Setup s = test::shipped_setup();
     SpiralPath path = *paper_trajectory("load-x");
     const Motion m = plan_motion(s.robot, Vec3(0, 0, -0.85), path, path.duration(), s.config.cycle_rate,
-                                 s.config.limits, torque_limit(s.config));
+                                 motion_limits(s.config));
     return Vec3(m.entry.c[0] + Vec3(0, 0, 0.02));
   }();
   return p;

@@ -28,7 +28,7 @@ run::Job pick_place_job(const Setup& setup, Profile profile, int cycles, double 
     moves.insert(moves.end(), cyc.begin(), cyc.end());
     MovePlanOptions opt;
     opt.profile = profile;
-    opt.limits = scaling_limits(setup.config.limits, torque_limit(setup.config));
+    opt.limits = motion_limits(setup.config);
     opt.margin = margin;
     return std::make_shared<const MovePlan>(plan_moves(robot, P0, moves, opt));
   };

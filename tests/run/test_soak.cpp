@@ -56,7 +56,7 @@ TEST(Soak, MillionCyclesFlatMemoryNoAllocationInTheCycle) {
   pp.place = Vec3(-0.1, 0.05, -0.98);
   pp.cycles = 2250;  // ≈ 1,005 s of motion at 1 kHz
   MovePlanOptions mo;
-  mo.limits = scaling_limits(cfg.limits, torque_limit(cfg));
+  mo.limits = motion_limits(cfg);
   mo.check_rate = cfg.cycle_rate;
   const std::vector<Move> moves = pick_place_moves(pp);
 

@@ -59,7 +59,7 @@ void stream_moves(DriveMode mode) {
                                   {-0.1, 0.0, -0.95}, {0.05, -0.05, -0.98}, {0.0, 0.0, -0.95}};
   MovePlanOptions opt;
   opt.profile = Profile::JerkLimited;
-  opt.limits = scaling_limits(setup.config.limits, torque_limit(setup.config));
+  opt.limits = motion_limits(setup.config);
   if (mode == DriveMode::Cst) opt.margin = 0.05;  // room for the computed-torque feedback
   std::atomic<bool> planner_done{false};
   std::string planner_error;

@@ -49,8 +49,8 @@ struct SimCycleFixture {
     ctl = std::make_unique<run::CycleController>(setup.robot, setup.config, *master, logger.get(), *lifecycle);
     for (int k = 0; k < 100 && !lifecycle->settled(); ++k) tick(0);
     if (!lifecycle->settled()) throw std::runtime_error("no feedback from the simulated drives");
-    motion = plan_motion(setup.robot, start, path, path.duration(), setup.config.cycle_rate, setup.config.limits,
-                         ctl->torque_limit());
+    motion = plan_motion(setup.robot, start, path, path.duration(), setup.config.cycle_rate,
+                         motion_limits(setup.config));
     ctl->set_motion(&motion);
     lifecycle->ready(rig->hub().now());
     lifecycle->enable(rig->hub().now());

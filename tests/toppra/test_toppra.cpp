@@ -35,7 +35,7 @@ TEST(TimeOptimalVsToppra, SameDurationOnTheSameGrid) {
     Robot robot = reference_robot();
     robot.m_load = c.payload;
     const BlendedPath path(c.points, c.blend);
-    const ScalingLimits lim;
+    const MotionLimits lim;
     const std::vector<double> grid = default_grid(path);
     const SpeedProfile mine = solve_time_optimal(torque_problem(robot, path, lim, grid));
     const test::ToppraScaling peer = test::toppra_scaling(robot, path, lim, grid);

@@ -14,20 +14,20 @@ using namespace lindelta;
 
 namespace {
 
-double worst_ratio(const Robot& robot, const ScalingLimits& lim, const Vec3& P, const Vec3& v, const Vec3& a) {
+double worst_ratio(const Robot& robot, const MotionLimits& lim, const Vec3& P, const Vec3& v, const Vec3& a) {
   Data data;
   if (inverse_dynamics(robot, data, P, v, a) != Status::Ok) return -1;
   double w = 0;
   for (int i = 0; i < 3; ++i)
-    w = std::max({w, std::abs(data.tau[i]) / lim.torque[i], std::abs(data.d_dot[i]) / lim.slider_velocity,
-                  std::abs(data.d_ddot[i]) / lim.slider_acceleration});
+    w = std::max({w, std::abs(data.tau[i]) / lim.max_torque[i], std::abs(data.d_dot[i]) / lim.max_velocity,
+                  std::abs(data.d_ddot[i]) / lim.max_acceleration});
   return w;
 }
 
 TEST(WorkspaceEnvelope, AnyMotionWithinTheLimitsKeepsEveryLimitAndTheWorstPointIsTight) {
   Robot robot = reference_robot();
   robot.m_load = 0.1;
-  const ScalingLimits lim;
+  const MotionLimits lim;
   const Vec3 lo(-0.2, -0.2, -1.05), hi(0.2, 0.2, -0.9);
   const WorkspaceEnvelope env(robot, lim, lo, hi, 0.05);
   ASSERT_GT(env.points(), 50);

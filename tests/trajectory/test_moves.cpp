@@ -18,15 +18,15 @@ namespace {
 
 const Vec3 kPick(-0.1525, 0, -0.98), kPlace(0.1525, 0, -0.98);
 
-double worst_ratio_at(const Robot& robot, const Trajectory& tr, const ScalingLimits& lim, double phase, double rate) {
+double worst_ratio_at(const Robot& robot, const Trajectory& tr, const MotionLimits& lim, double phase, double rate) {
   Data data;
   TorqueSample s;
   double w = 0;
   for (double t = phase; t <= tr.duration(); t += 1 / rate) {
     EXPECT_EQ(evaluate(robot, data, tr.sample(t), s), Status::Ok);
     for (int i = 0; i < 3; ++i)
-      w = std::max({w, std::abs(s.tau[i]) / lim.torque[i], std::abs(s.d_dot[i]) / lim.slider_velocity,
-                    std::abs(s.d_ddot[i]) / lim.slider_acceleration});
+      w = std::max({w, std::abs(s.tau[i]) / lim.max_torque[i], std::abs(s.d_dot[i]) / lim.max_velocity,
+                    std::abs(s.d_ddot[i]) / lim.max_acceleration});
   }
   return w;
 }
@@ -143,9 +143,34 @@ TEST(Moves, AnUnreachableTargetIsAnErrorNamingTheMoveItsLineAndThePoint) {
   }
 }
 
+// Planned from the first target (no start given): that target out of reach is
+// move 1 with its line and point, not the move after it.
+TEST(Moves, AnUnreachableFirstTargetNamesItsMoveLineAndPoint) {
+  const std::vector<Move> moves{{Vec3(0, 0, -2), 0, 0, 2}, {Vec3(0.1, 0, -0.95), 0, 0, 3}};
+  try {
+    plan_moves(reference_robot(), moves.front().to, moves, MovePlanOptions{});
+    FAIL() << "an unreachable target was planned";
+  } catch (const MoveError& e) {
+    EXPECT_EQ(e.move, 1);
+    EXPECT_EQ(e.kind, LimitKind::Model);
+    EXPECT_EQ(std::string(e.what()).rfind("move 1 (line 2, to [0, 0, -2]): at (0.0000, 0.0000, -2.0000) m: unreachable", 0),
+              0u)
+        << e.what();
+  }
+}
+
+// A blended corner where the path turns back is a stop, not a refusal.
+TEST(Moves, ABlendedReversalStopsThere) {
+  const std::vector<Move> moves{{Vec3(0, 0, -0.95), 0.01, 0, 0}, {Vec3(0, 0, -1.0), 0, 0, 0}};
+  const MovePlan plan = plan_moves(reference_robot(), Vec3(0, 0, -0.98), moves, MovePlanOptions{});
+  ASSERT_EQ(plan.segments().size(), 2u);
+  EXPECT_LT(plan.sample(plan.spans()[0].arrive).v.norm(), 1e-9);
+  EXPECT_LT((plan.sample(plan.duration()).p - Vec3(0, 0, -1.0)).norm(), 1e-9);
+}
+
 TEST(Moves, TooLittleTorqueForGravityIsAnErrorNamingTheMove) {
   MovePlanOptions opt;
-  opt.limits.torque = Vec3::Constant(0.05);
+  opt.limits.max_torque = Vec3::Constant(0.05);
   try {
     plan_moves(reference_robot(), Vec3(0, 0, -0.9), {{Vec3(0.05, 0, -0.9), 0, 0, 0}}, opt);
     FAIL() << "planned with less torque than gravity needs";

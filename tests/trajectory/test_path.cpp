@@ -16,11 +16,13 @@ TEST(BlendedPath, DerivativesAreThoseOfThePositionByFiniteDifferences) {
       const PathPoint a = path->eval(s - h), b = path->eval(s + h), c = path->eval(s);
       EXPECT_LT(((b.p - a.p) / (2 * h) - c.dp).norm(), 1e-7) << "s = " << s;
       EXPECT_LT(((b.dp - a.dp) / (2 * h) - c.ddp).norm(), 1e-4 * std::max(1.0, c.ddp.norm())) << "s = " << s;
+      if (path->piece(s - h) != path->piece(s + h)) continue;  // P''' jumps where pieces meet
+      EXPECT_LT(((b.ddp - a.ddp) / (2 * h) - c.dddp).norm(), 1e-4 * std::max(1.0, c.dddp.norm())) << "s = " << s;
     }
   }
 }
 
-TEST(BlendedPath, PositionSlopeAndCurvatureAreContinuousWherePiecesMeet) {
+TEST(BlendedPath, PositionSlopeCurvatureAndItsRateAreContinuousWherePiecesMeet) {
   for (const auto& path : {test::standard_half(), test::diagonal_3d()}) {
     const std::vector<double> b = path->breaks();
     ASSERT_GT(b.size(), 3u);
@@ -30,6 +32,9 @@ TEST(BlendedPath, PositionSlopeAndCurvatureAreContinuousWherePiecesMeet) {
       EXPECT_LT((l.dp - r.dp).norm(), 1e-7);
       EXPECT_LT((l.ddp - r.ddp).norm(), 1e-4);
       EXPECT_LT(r.ddp.norm(), 1e-6) << "a blend meets its line with zero curvature";
+      // ... and zero P''' on both sides: passed at constant speed, the jerk rises from zero.
+      EXPECT_LT(l.dddp.norm(), 0.05);  // of ~2e4 m⁻² inside a 12.5 mm blend
+      EXPECT_LT(r.dddp.norm(), 0.05);
     }
   }
 }

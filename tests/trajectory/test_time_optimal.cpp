@@ -27,7 +27,7 @@ TEST(TorqueProblem, TorqueAlongThePathIsLinearInPathAccelerationAndSpeedSquared)
   const Robot robot = loaded(0.1);
   const auto path = test::diagonal_3d();
   const std::vector<double> grid = default_grid(*path);
-  const ScalingProblem pb = torque_problem(robot, *path, ScalingLimits{}, grid);
+  const ScalingProblem pb = torque_problem(robot, *path, MotionLimits{}, grid);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-40, 40), v(0, 3);
   Data data;
@@ -49,16 +49,16 @@ struct Worst {
 };
 
 // The exact model at t = phase + k·1 ms over the whole trajectory.
-Worst worst_at_samples(const Robot& robot, const Trajectory& tr, const ScalingLimits& lim, double phase) {
+Worst worst_at_samples(const Robot& robot, const Trajectory& tr, const MotionLimits& lim, double phase) {
   Worst w;
   Data data;
   TorqueSample s;
   for (double t = phase; t <= tr.duration(); t += 1e-3) {
     EXPECT_EQ(evaluate(robot, data, tr.sample(t), s), Status::Ok) << "t = " << t;
     for (int i = 0; i < 3; ++i) {
-      w.torque = std::max(w.torque, std::abs(s.tau[i]) / lim.torque[i]);
-      w.speed = std::max(w.speed, std::abs(s.d_dot[i]) / lim.slider_velocity);
-      w.accel = std::max(w.accel, std::abs(s.d_ddot[i]) / lim.slider_acceleration);
+      w.torque = std::max(w.torque, std::abs(s.tau[i]) / lim.max_torque[i]);
+      w.speed = std::max(w.speed, std::abs(s.d_dot[i]) / lim.max_velocity);
+      w.accel = std::max(w.accel, std::abs(s.d_ddot[i]) / lim.max_acceleration);
     }
   }
   return w;
@@ -68,8 +68,8 @@ TEST(TimeOptimal, NoLimitExceededAtAnySampleAndOneIsAlwaysActive) {
   for (const auto& path : {test::standard_half(), test::diagonal_3d()}) {
     for (double payload : {0.0, 0.5}) {
       const Robot robot = loaded(payload);
-      ScalingLimits lim;
-      lim.torque = Vec3(1.91, 1.7, 1.8);
+      MotionLimits lim;
+      lim.max_torque = Vec3(1.91, 1.7, 1.8);
       const ScalingProblem pb = torque_problem(robot, *path, lim, default_grid(*path));
       const TimeScaledPath tr(path, solve_time_optimal(pb), payload);
       for (double phase : {0.0, 0.25e-3, 0.5e-3, 0.75e-3}) {
@@ -89,8 +89,8 @@ TEST(TimeOptimal, NoLimitExceededAtAnySampleAndOneIsAlwaysActive) {
         ASSERT_EQ(evaluate(robot, data, tr.sample(t), s), Status::Ok);
         double r = 0;
         for (int i = 0; i < 3; ++i)
-          r = std::max({r, std::abs(s.tau[i]) / lim.torque[i], std::abs(s.d_dot[i]) / lim.slider_velocity,
-                        std::abs(s.d_ddot[i]) / lim.slider_acceleration});
+          r = std::max({r, std::abs(s.tau[i]) / lim.max_torque[i], std::abs(s.d_dot[i]) / lim.max_velocity,
+                        std::abs(s.d_ddot[i]) / lim.max_acceleration});
         idle += r < 0.9;
       }
       EXPECT_LT(idle, n / 25) << "below every limit for " << idle << " of " << n << " samples";
@@ -101,7 +101,7 @@ TEST(TimeOptimal, NoLimitExceededAtAnySampleAndOneIsAlwaysActive) {
 TEST(TimeOptimal, EveryTimeScaledDerivativeIsThatOfThePosition) {
   const Robot robot = loaded(0.1);
   const auto path = test::standard_half();
-  const SpeedProfile prof = solve_time_optimal(torque_problem(robot, *path, ScalingLimits{}, default_grid(*path)));
+  const SpeedProfile prof = solve_time_optimal(torque_problem(robot, *path, MotionLimits{}, default_grid(*path)));
   const TimeScaledPath tr(path, prof, 0.1);
   const double h = 1e-7;
   int checked = 0;
@@ -128,17 +128,17 @@ TEST(TimeOptimal, EveryTimeScaledDerivativeIsThatOfThePosition) {
 TEST(TimeOptimal, MoreTorqueIsFasterAndTooLittleIsRefusedNamingWhere) {
   const Robot robot = loaded(0.1);
   const auto path = test::standard_half();
-  ScalingLimits lo, hi;
-  lo.torque = Vec3::Constant(1.0);
-  hi.torque = Vec3::Constant(3.0);
-  hi.slider_acceleration = lo.slider_acceleration = 1e3;
-  hi.slider_velocity = lo.slider_velocity = 10;
+  MotionLimits lo, hi;
+  lo.max_torque = Vec3::Constant(1.0);
+  hi.max_torque = Vec3::Constant(3.0);
+  hi.max_acceleration = lo.max_acceleration = 1e3;
+  hi.max_velocity = lo.max_velocity = 10;
   const double T_lo = solve_time_optimal(torque_problem(robot, *path, lo, default_grid(*path))).duration();
   const double T_hi = solve_time_optimal(torque_problem(robot, *path, hi, default_grid(*path))).duration();
   EXPECT_LT(T_hi, 0.7 * T_lo);
   // Gravity alone needs about 0.3 N·m at rest here: 0.1 N·m cannot hold the platform.
-  ScalingLimits weak;
-  weak.torque = Vec3::Constant(0.1);
+  MotionLimits weak;
+  weak.max_torque = Vec3::Constant(0.1);
   try {
     solve_time_optimal(torque_problem(robot, *path, weak, default_grid(*path)));
     FAIL() << "a path was scaled with less torque than gravity needs";
@@ -151,7 +151,7 @@ TEST(TorqueProblem, AnUnreachablePointIsAnErrorNamingIt) {
   const auto path = std::make_shared<BlendedPath>(std::vector<Vec3>{{0, 0, -0.95}, {0.6, 0, -0.95}},
                                                   std::vector<double>{0, 0});
   try {
-    torque_problem(reference_robot(), *path, ScalingLimits{}, default_grid(*path));
+    torque_problem(reference_robot(), *path, MotionLimits{}, default_grid(*path));
     FAIL() << "a path out of reach was accepted";
   } catch (const PathError& e) {
     EXPECT_GT(e.s, 0.1);

@@ -9,7 +9,7 @@
 #include "lindelta/config/lifecycle_config.hpp"
 #include "lindelta/control/following_error.hpp"
 #include "lindelta/control/gains.hpp"
-#include "lindelta/control/limits.hpp"
+#include "lindelta/trajectory/limits.hpp"
 #include "lindelta/model/types.hpp"
 #include "lindelta/sim/plant_config.hpp"
 
@@ -35,8 +35,10 @@ struct ControllerConfig {
 };
 
 // The torque any commanded motion may ask of motor i: min(axis max_torque,
-// limits.max_torque) (what the cycle clamps to, and what plans keep).
+// limits.max_torque[i]) (what the cycle clamps to, and what plans keep).
 Vec3 torque_limit(const ControllerConfig& c) noexcept;
+// The config's limits with that torque: what every plan and check keeps.
+MotionLimits motion_limits(const ControllerConfig& c) noexcept;
 
 // The master's part: mode, rate, bus, the three axes, quick stop, EMCY policy, fault reset.
 canopen::MasterConfig master_config(const ControllerConfig& c);

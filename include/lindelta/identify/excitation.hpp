@@ -6,7 +6,7 @@
 // acceleration, motor torque. The result is checked at the cycle rate with
 // check_motion before it is returned. Set-up code: allocates, throws.
 #pragma once
-#include "lindelta/control/limits.hpp"
+#include "lindelta/trajectory/limits.hpp"
 #include "lindelta/model/robot.hpp"
 #include "lindelta/trajectory/fourier_trajectory.hpp"
 

@@ -21,7 +21,7 @@ class WorkspaceEnvelope {
  public:
   // Over the grid lo..hi with spacing `step` [m]: every point the robot
   // reaches within travel and singularity margins.
-  WorkspaceEnvelope(const Robot& robot, const ScalingLimits& limits, const Vec3& lo, const Vec3& hi, double step);
+  WorkspaceEnvelope(const Robot& robot, const MotionLimits& limits, const Vec3& lo, const Vec3& hi, double step);
   int points() const noexcept { return points_; }
   double max_velocity() const noexcept { return v_max_; }  // beyond it no acceleration is left
   double max_acceleration(double v) const noexcept;       // a_max(v), 0 if none

@@ -46,6 +46,9 @@ struct Motion final : Trajectory {
   int parts() const noexcept override { return path ? path->parts() : 0; }
   int part_at(double t) const noexcept override;
   std::string part_name(int index) const override { return path ? path->part_name(index) : std::string(); }
+  // The path's repetition, at motion times.
+  Repetition repetition() const noexcept override;
+  long repetition_at(double t) const noexcept override;
 };
 
 // The same as m.sample(t).

@@ -25,16 +25,16 @@ struct MotionSummary {
 
 // Samples every 1/rate s with the exact model. Throws std::runtime_error
 // naming the time if a sample cannot be evaluated.
-MotionSummary summarize_motion(const Robot& robot, const Trajectory& motion, const ScalingLimits& limits,
+MotionSummary summarize_motion(const Robot& robot, const Trajectory& motion, const MotionLimits& limits,
                                double rate);
 // Several lines; `cycles` > 0 adds the cycle time and cycles per minute.
-std::string format_motion_summary(const MotionSummary& s, const ScalingLimits& limits, int cycles = 0);
+std::string format_motion_summary(const MotionSummary& s, const MotionLimits& limits, int cycles = 0);
 
 // One row per grid point of every rest-to-rest segment of the plan:
 // segment, s (along the segment), t, the planned ṡ, the largest ṡ the limits
 // allow there (the maximum velocity curve) and the slider-speed bound alone.
 // Throws io::WriteError naming the file.
 void write_scaling_csv(const std::string& file, const Robot& robot, const MovePlan& plan,
-                       const ScalingLimits& limits);
+                       const MotionLimits& limits);
 
 }  // namespace lindelta

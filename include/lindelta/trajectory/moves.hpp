@@ -15,6 +15,7 @@
 
 #include "lindelta/model/robot.hpp"
 #include "lindelta/trajectory/jerk_limited.hpp"
+#include "lindelta/trajectory/limit_check.hpp"
 #include "lindelta/trajectory/time_optimal.hpp"
 #include "lindelta/trajectory/time_scaled_path.hpp"
 
@@ -32,7 +33,7 @@ struct Move {
 
 struct MovePlanOptions {
   Profile profile = Profile::TimeOptimal;
-  ScalingLimits limits;    // torque per motor, slider speed and acceleration
+  MotionLimits limits;    // torque per motor, slider speed and acceleration
   double jerk = 2000;      // [m/s³] along the path, jerk-limited profile
   // Plan this fraction inside every limit: the grid keeps the limits at its
   // points, between them the exact model may differ by ~0.1 %; every sample
@@ -45,10 +46,11 @@ struct MovePlanOptions {
 // the point, e.g. "move 3 (line 12, to [0.3, 0, -0.9]): at (0.28, 0, -0.9) m: unreachable".
 class MoveError : public std::runtime_error {
  public:
-  MoveError(int move, const Vec3& point, const std::string& what)
-      : std::runtime_error(what), move(move), point(point) {}
+  MoveError(int move, const Vec3& point, const std::string& what, LimitKind kind = LimitKind::Model)
+      : std::runtime_error(what), move(move), point(point), kind(kind) {}
   int move;   // 1-based, 0 for the list as a whole
   Vec3 point;
+  LimitKind kind;  // Model: the moves themselves (out of reach, bad input); else the limit no scaling keeps
 };
 
 // When move k is under way: it starts at `begin`, is at its target (at rest,
@@ -84,8 +86,7 @@ class MovePlan final : public Trajectory {
   const Vec3& start() const noexcept { return start_; }
 
  private:
-  friend MovePlan plan_moves(const Robot&, const Vec3&, const std::vector<Move>&, const MovePlanOptions&,
-                             std::optional<double>);
+  friend class MovePlanner;  // plan_moves' builder (moves.cpp)
   std::vector<Move> moves_;
   std::vector<MoveSpan> spans_;
   std::vector<Segment> segments_;

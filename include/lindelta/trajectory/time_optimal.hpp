@@ -16,17 +16,11 @@
 #include <vector>
 
 #include "lindelta/model/robot.hpp"
+#include "lindelta/trajectory/limits.hpp"
 #include "lindelta/trajectory/path.hpp"
 #include "lindelta/trajectory/speed_profile.hpp"
 
 namespace lindelta {
-
-// What a time scaling must respect.
-struct ScalingLimits {
-  Vec3 torque = Vec3::Constant(1.91);  // per motor [N·m]
-  double slider_velocity = 1.0;        // per slider [m/s]
-  double slider_acceleration = 30.0;   // per slider [m/s²]
-};
 
 // lo ≤ α s̈ + β ṡ² + γ ≤ hi at one grid point.
 struct ScalingRow {
@@ -74,7 +68,7 @@ std::vector<double> uniform_grid(double length, int n);
 // slider acceleration rows (3 + i) and the slider-speed bound on ṡ².
 // Friction is covered conservatively: each torque limit is lowered by the
 // largest friction torque the slider-speed limit allows. Throws PathError.
-ScalingProblem torque_problem(const Robot& robot, const BlendedPath& path, const ScalingLimits& limits,
+ScalingProblem torque_problem(const Robot& robot, const BlendedPath& path, const MotionLimits& limits,
                               const std::vector<double>& grid);
 
 // Constant Cartesian limits instead (what a planner without a dynamic model

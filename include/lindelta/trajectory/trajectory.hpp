@@ -15,6 +15,15 @@
 
 namespace lindelta {
 
+// A trajectory that repeats itself (a job of N identical cycles): for t in
+// [first, first + period) and 0 < k < count, sampling at t + k·period gives
+// what sampling at t gives. A checker that samples every 1/rate may then check
+// one period for all of them when period·rate is whole. count 0: no repetition.
+struct Repetition {
+  double first = 0, period = 0;
+  long count = 0;
+};
+
 class Trajectory {
  public:
   virtual ~Trajectory() = default;
@@ -33,6 +42,11 @@ class Trajectory {
   virtual int parts() const noexcept { return 0; }
   virtual int part_at(double /*t*/) const noexcept { return -1; }
   virtual std::string part_name(int /*index*/) const { return {}; }
+  // Parts and their names are per period of a repeating trajectory: part_at
+  // is then the same in every repetition, and repetition_at(t) (0-based, -1
+  // outside them) tells which one t is in.
+  virtual Repetition repetition() const noexcept { return {}; }
+  virtual long repetition_at(double /*t*/) const noexcept { return -1; }
 };
 
 }  // namespace lindelta

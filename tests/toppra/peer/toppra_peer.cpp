@@ -58,15 +58,15 @@ class DeltaTorque final : public toppra::constraint::JointTorque {
 
 }  // namespace
 
-ToppraScaling toppra_scaling(const Robot& robot, const BlendedPath& path, const ScalingLimits& lim,
+ToppraScaling toppra_scaling(const Robot& robot, const BlendedPath& path, const MotionLimits& lim,
                              const std::vector<double>& grid) {
   ToppraScaling out;
   try {
     auto gp = std::make_shared<SliderPath>(robot, path);
-    const toppra::Vector v = toppra::Vector::Constant(3, lim.slider_velocity);
-    const toppra::Vector a = toppra::Vector::Constant(3, lim.slider_acceleration);
+    const toppra::Vector v = toppra::Vector::Constant(3, lim.max_velocity);
+    const toppra::Vector a = toppra::Vector::Constant(3, lim.max_acceleration);
     toppra::LinearConstraintPtrs constraints{
-        std::make_shared<DeltaTorque>(robot, lim.torque),
+        std::make_shared<DeltaTorque>(robot, lim.max_torque),
         std::make_shared<toppra::constraint::LinearJointVelocity>(-v, v),
         std::make_shared<toppra::constraint::LinearJointAcceleration>(-a, a)};
     toppra::algorithm::TOPPRA algo(constraints, gp);

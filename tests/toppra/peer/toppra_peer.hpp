@@ -21,7 +21,7 @@ struct ToppraScaling {
 };
 
 // Rest to rest on the given grid (from 0 to the path's length).
-ToppraScaling toppra_scaling(const Robot& robot, const BlendedPath& path, const ScalingLimits& limits,
+ToppraScaling toppra_scaling(const Robot& robot, const BlendedPath& path, const MotionLimits& limits,
                              const std::vector<double>& grid);
 
 }  // namespace lindelta::test
