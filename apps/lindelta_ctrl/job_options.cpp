@@ -86,7 +86,7 @@ JobSpec make_job(const JobArgs& a, const Setup& setup) {
     pp.lift = a.lift;
     pp.blend = a.blend.value_or(-1);
     pp.cycles = a.cycles;
-    job.moves = pick_place_moves(pp);
+    job.pick_place = pp;
     job.start = pp.pick;
     job.cycles = a.cycles;
     job.name = fmt::format("pick-place × {}", a.cycles);
@@ -106,11 +106,12 @@ JobSpec make_job(const JobArgs& a, const Setup& setup) {
   return job;
 }
 
-std::vector<Move> moves_from(const JobSpec& job, const Vec3& from) {
+std::shared_ptr<const Trajectory> plan_job(const JobSpec& job, const Robot& robot, const Vec3& from) {
+  if (job.pick_place) return std::make_shared<const RepeatedCycle>(plan_pick_place(robot, from, *job.pick_place, job.options));
   std::vector<Move> moves;
   if (job.start && (*job.start - from).norm() > 1e-9) moves.push_back({*job.start, 0, 0, 0});
   moves.insert(moves.end(), job.moves.begin(), job.moves.end());
-  return moves;
+  return std::make_shared<const MovePlan>(plan_moves(robot, from, moves, job.options));
 }
 
 }  // namespace lindelta_ctrl

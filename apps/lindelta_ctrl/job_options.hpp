@@ -6,12 +6,14 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "lindelta/config/load.hpp"
 #include "lindelta/trajectory/moves.hpp"
+#include "lindelta/trajectory/repeated_cycle.hpp"
 
 namespace lindelta_ctrl {
 
@@ -35,7 +37,8 @@ void add_job_options(CLI::App* sub, JobArgs& a);
 // and payload to plan them with. Throws StatusError (usage) or ConfigError.
 struct JobSpec {
   std::string name;                // "moves FILE", "pick-place × N"
-  std::vector<lindelta::Move> moves;
+  std::vector<lindelta::Move> moves;  // a moves file's
+  std::optional<lindelta::PickPlace> pick_place;  // or pick-and-place cycles: one planned, repeated
   std::optional<lindelta::Vec3> start;  // where the job begins
   lindelta::MovePlanOptions options;
   std::optional<double> payload;   // the file's
@@ -45,7 +48,10 @@ bool wants_job(const JobArgs& a);
 // Throws StatusError (usage) naming a flag given where it does not apply.
 void check_job_flags(const JobArgs& a);
 JobSpec make_job(const JobArgs& a, const lindelta::Setup& setup);
-// The moves from `from`: to the job's start first if it is elsewhere.
-std::vector<lindelta::Move> moves_from(const JobSpec& job, const lindelta::Vec3& from);
+// The job planned from rest at `from` with the robot as given (its payload):
+// a MovePlan of the moves (to the job's start first if it is elsewhere), or a
+// RepeatedCycle of the pick-and-place cycles. Throws MoveError.
+std::shared_ptr<const lindelta::Trajectory> plan_job(const JobSpec& job, const lindelta::Robot& robot,
+                                                     const lindelta::Vec3& from);
 
 }  // namespace lindelta_ctrl

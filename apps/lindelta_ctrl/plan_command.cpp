@@ -38,10 +38,10 @@ int plan_job(const Globals& g, const PlanArgs& a) {
                                                  : EffectivePayload{setup.robot.m_load, "robot.payload"};
   setup.robot.m_load = payload.kg;
   const Vec3 start = job.start ? *job.start : job.moves.front().to;
-  std::optional<MovePlan> plan;
+  std::shared_ptr<const Trajectory> plan;
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    plan = plan_moves(setup.robot, start, moves_from(job, start), job.options);
+    plan = plan_job(job, setup.robot, start);
   } catch (const MoveError& e) {
     fmt::print(stderr, "lindelta_ctrl plan: {}: {}\n", job.name, e.what());
     return run::code(run::ExitStatus::Refused);
@@ -52,16 +52,21 @@ int plan_job(const Globals& g, const PlanArgs& a) {
     fmt::print(stderr, "lindelta_ctrl plan: {} fails at {}\n", job.name, w.error->message());
     return run::code(run::ExitStatus::Refused);
   }
-  fmt::print("plan: {} ({}, {} moves from ({:.4g}, {:.4g}, {:.4g}) m), planned in {:.2f} ms; payload {} kg ({}); "
-             "robot '{}'\n", job.name, to_string(job.options.profile), plan->moves().size(), start.x(), start.y(),
-             start.z(), ms, payload.kg, payload.source, setup.robot.name);
+  // A moves file's plan, or the pick-and-place cycle planned once and repeated.
+  const auto* cycle = dynamic_cast<const RepeatedCycle*>(plan.get());
+  const MovePlan& moves = cycle ? cycle->cycle() : dynamic_cast<const MovePlan&>(*plan);
+  const std::string what = cycle ? fmt::format("a cycle of {} moves × {}", moves.moves().size(), cycle->count())
+                                 : fmt::format("{} moves", moves.moves().size());
+  fmt::print("plan: {} ({}, {} from ({:.4g}, {:.4g}, {:.4g}) m), planned in {:.2f} ms; payload {} kg ({}); "
+             "robot '{}'\n", job.name, to_string(job.options.profile), what, start.x(), start.y(), start.z(), ms,
+             payload.kg, payload.source, setup.robot.name);
   fmt::print("{} samples at {} Hz -> {}\n", w.samples, a.rate, a.out);
   const MotionLimits& lim = job.options.limits;
   fmt::print("{}", format_motion_summary(summarize_motion(setup.robot, *plan, lim, a.rate), lim, job.cycles));
   fmt::print("{}", format_summary(w.summary));
   if (!a.scaling.empty()) {
-    write_scaling_csv(a.scaling, setup.robot, *plan, lim);
-    fmt::print("time scaling: {}\n", a.scaling);
+    write_scaling_csv(a.scaling, setup.robot, moves, lim);
+    fmt::print("time scaling{}: {}\n", cycle ? " of the cycle" : "", a.scaling);
     draw_scaling_plot(a.scaling);
   }
   return run::code(run::ExitStatus::Ok);

@@ -95,7 +95,7 @@ int run_cmd(const Globals& g, RunArgs a) {
     job.name = spec.name;
     job.payload = spec.payload;
     job.plan = [spec](const Robot& robot, const Vec3& P0) {
-      return std::make_shared<const MovePlan>(plan_moves(robot, P0, moves_from(spec, P0), spec.options));
+      return plan_job(spec, robot, P0);
     };
     opt.job = std::move(job);
   } else if (opt.trajectory == "excitation") {

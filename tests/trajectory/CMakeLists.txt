@@ -1,6 +1,7 @@
 lindelta_add_test(test_trajectory
   SOURCES test_path.cpp test_time_optimal.cpp test_jerk_limited.cpp test_moves.cpp test_kinematic_limits.cpp
-  LIBS lindelta::trajectory)
+          test_repeated_cycle.cpp
+  LIBS lindelta::trajectory lindelta::control)
 
 # lindelta_ctrl plan with the user's jobs: what it prints, and its errors.
 if(TARGET lindelta_ctrl)
@@ -20,4 +21,14 @@ if(TARGET lindelta_ctrl)
            --out ${CMAKE_CURRENT_BINARY_DIR}/cli-unreachable.csv)
   set_tests_properties(cli_plan_moves_unreachable PROPERTIES
     PASS_REGULAR_EXPRESSION "move 2 \\(line 5, to \\[0\\.9, 0, -0\\.95\\]\\): at \\(")
+endif()
+
+# Jobs that were refused and must plan (issue 18): stacking on one spot (a
+# vertical pick-and-place), and a jerk limit far below the default. Exit 0
+# required (no PASS_REGULAR_EXPRESSION: ctest checks the status).
+if(TARGET lindelta_ctrl)
+  add_test(NAME cli_plan_stacking COMMAND ${_ctrl} plan --pick-place --pick=0,0,-0.98 --place=0,0,-1.0
+           --cycles 3 --out ${CMAKE_CURRENT_BINARY_DIR}/cli-stack.csv)
+  add_test(NAME cli_plan_low_jerk COMMAND ${_ctrl} plan --pick-place --pick=-0.1525,0,-0.98 --place=0.1525,0,-0.98
+           --profile jerk-limited --jerk 20 --out ${CMAKE_CURRENT_BINARY_DIR}/cli-low-jerk.csv)
 endif()
