@@ -6,13 +6,18 @@
 //    check at every 1 kHz sample; the bare time-optimal scaling; TOPP-RA's
 //    scaling of the same two paths on the same grids;
 //  - counters: the cycle's duration and cycles per minute (time-optimal,
-//    jerk-limited, TOPP-RA, and the kinematic planner below).
+//    jerk-limited, TOPP-RA, and the kinematic planner below);
+//  - a job of N cycles as `lindelta_ctrl run --pick-place --cycles N` plans it
+//    before moving (the cycle planned once and repeated, then the motion
+//    check): the time must not grow with N.
 #include <benchmark/benchmark.h>
 
 #include <memory>
 
+#include "lindelta/control/motion_check.hpp"
 #include "lindelta/trajectory/kinematic_limits.hpp"
 #include "lindelta/trajectory/moves.hpp"
+#include "lindelta/trajectory/repeated_cycle.hpp"
 #include "toppra_peer.hpp"
 
 namespace {
@@ -67,6 +72,27 @@ void plan_cycle(benchmark::State& state, Profile profile) {
 
 void BM_PickPlaceCycle_TimeOptimal(benchmark::State& state) { plan_cycle(state, Profile::TimeOptimal); }
 void BM_PickPlaceCycle_JerkLimited(benchmark::State& state) { plan_cycle(state, Profile::JerkLimited); }
+
+// A job of range(0) cycles from elsewhere (to the pick point first), planned
+// and checked as a run does before it moves.
+void BM_PickPlaceJob(benchmark::State& state) {
+  const Robot robot = loaded();
+  PickPlace pp;
+  pp.pick = kPick;
+  pp.place = kPlace;
+  pp.lift = kLift;
+  pp.blend = kBlend;
+  pp.cycles = static_cast<int>(state.range(0));
+  const MovePlanOptions opt;
+  double T = 0;
+  for (auto _ : state) {
+    const auto job = std::make_shared<const RepeatedCycle>(plan_pick_place(robot, Vec3(0, 0, -0.9), pp, opt));
+    const Motion m = plan_motion(robot, Vec3(0, 0, -0.9), job, -1, opt.check_rate, opt.limits);
+    T = m.duration();
+    benchmark::DoNotOptimize(&T);
+  }
+  state.counters["job_s"] = T;
+}
 
 // The scaling alone (grid, constraints from the model, both passes): what TOPP-RA does.
 void BM_PickPlaceCycle_TimeOptimalScalingOnly(benchmark::State& state) {
@@ -135,6 +161,7 @@ BENCHMARK(BM_PickPlaceCycle_TimeOptimal)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PickPlaceCycle_JerkLimited)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PickPlaceCycle_TimeOptimalScalingOnly)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PickPlaceCycle_Toppra)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PickPlaceJob)->Arg(10)->Arg(1000)->Arg(100000)->ArgName("cycles")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PickPlaceCycle_Kinematic)->Arg(1)->Arg(0)->ArgName("everywhere")->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
