@@ -2,9 +2,13 @@
 // points of the platform, corners blended within a radius, dwells — planned
 // into one Trajectory, time-optimal under the motors' torque limits or
 // jerk-limited (docs/motion.md). A move ends at rest where it has no blend,
-// has a dwell, or is the last; a run of moves between two rests is one
-// blended path, scaled as a whole. Planning is the set-up path (allocates,
-// throws MoveError); sampling the plan is noexcept and allocation-free.
+// has a dwell, or is the last, and where the path turns back (no blend can
+// pass a reversal); a run of moves between two rests is one blended path,
+// scaled as a whole. Every sample the plan will be followed at is checked
+// with the shared per-sample check (limit_check.hpp), the jerk too for a
+// jerk-limited plan. Many identical cycles: repeated_cycle.hpp. Planning is
+// the set-up path (allocates, throws MoveError); sampling the plan is
+// noexcept and allocation-free.
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -98,9 +102,10 @@ class MovePlan final : public Trajectory {
 
 // Plans `moves` from rest at `start` with the robot carrying `payload` (kg;
 // nullopt: robot.m_load). Throws MoveError naming the move and the point for
-// an unreachable point, a path leaving the workspace or crossing a
-// singularity margin, a path no scaling can keep within the limits, or a
-// sample of the plan that exceeds one.
+// an unreachable point (the start and the points it stops at are checked
+// first), a path leaving the workspace or crossing a singularity margin, a
+// path no scaling can keep within the limits, or a sample of the plan that
+// exceeds one.
 MovePlan plan_moves(const Robot& robot, const Vec3& start, const std::vector<Move>& moves,
                     const MovePlanOptions& options, std::optional<double> payload = std::nullopt);
 
@@ -116,7 +121,8 @@ struct PickPlace {
   double dwell = 0;     // [s]
   int cycles = 1;
 };
-// The moves of `cycles` cycles, starting at the pick point. Throws std::invalid_argument.
+// The moves of `cycles` cycles, starting at the pick point (6 per cycle: for
+// many cycles plan_pick_place plans one and repeats it). Throws std::invalid_argument.
 std::vector<Move> pick_place_moves(const PickPlace& pp);
 
 // "move 3 (line 12, to [0.3, 0, -0.9])".
