@@ -52,7 +52,7 @@ void add_job_options(CLI::App* sub, JobArgs& a) {
   a.for_a_job = {
       sub->add_option("--profile", a.profile, "time-optimal | jerk-limited (default: the moves file's, else time-optimal)")
           ->check(CLI::IsMember({"time-optimal", "jerk-limited"})),
-      add_number(sub, "--jerk", a.jerk, "path jerk of the jerk-limited profile [m/s³] (default 2000)", kJerk)};
+      add_number(sub, "--jerk", a.jerk, "jerk limit of the platform and each slider, jerk-limited profile [m/s³] (default 2000)", kJerk)};
 }
 
 void check_job_flags(const JobArgs& a) {
