@@ -55,7 +55,7 @@ void add_job_options(CLI::App* sub, JobArgs& a) {
   a.for_a_job = {
       sub->add_option("--profile", a.profile, "time-optimal | jerk-limited (default: the moves file's, else time-optimal)")
           ->check(CLI::IsMember({"time-optimal", "jerk-limited"})),
-      add_number(sub, "--jerk", a.jerk, "path jerk of the jerk-limited profile [m/s³] (default 2000)", kJerk)};
+      add_number(sub, "--jerk", a.jerk, "jerk limit of the platform and each slider, jerk-limited profile [m/s³] (default 2000)", kJerk)};
 }
 
 void check_job_flags(const JobArgs& a) {
@@ -89,11 +89,11 @@ JobSpec make_job(const JobArgs& a, const Setup& setup) {
     pp.lift = a.lift;
     pp.blend = a.blend.value_or(-1);
     pp.cycles = a.cycles;
-    job.moves = pick_place_moves(pp);
+    job.pick_place = pp;
     job.start = pp.pick;
     job.cycles = a.cycles;
     job.name = fmt::format("pick-place × {}", a.cycles);
-    job.options.limits = scaling_limits(cfg.limits, torque_limit(cfg));
+    job.options.limits = motion_limits(cfg);
     job.options.check_rate = cfg.cycle_rate;
   } else {
     const MovesFile f = load_moves(a.moves, cfg);
@@ -109,11 +109,12 @@ JobSpec make_job(const JobArgs& a, const Setup& setup) {
   return job;
 }
 
-std::vector<Move> moves_from(const JobSpec& job, const Vec3& from) {
+std::shared_ptr<const Trajectory> plan_job(const JobSpec& job, const Robot& robot, const Vec3& from) {
+  if (job.pick_place) return std::make_shared<const RepeatedCycle>(plan_pick_place(robot, from, *job.pick_place, job.options));
   std::vector<Move> moves;
   if (job.start && (*job.start - from).norm() > 1e-9) moves.push_back({*job.start, 0, 0, 0});
   moves.insert(moves.end(), job.moves.begin(), job.moves.end());
-  return moves;
+  return std::make_shared<const MovePlan>(plan_moves(robot, from, moves, job.options));
 }
 
 }  // namespace lindelta_ctrl

@@ -62,9 +62,9 @@ int main(int argc, char** argv) {
   } catch (const std::bad_alloc&) {
     fmt::print(stderr, "lindelta_ctrl: out of memory\n");
     return code(ExitStatus::Error);
-  } catch (const lindelta::ConfigError& e) {
+  } catch (const lindelta::Error& e) {  // any other of lindelta's: its kind gives the status
     fmt::print(stderr, "lindelta_ctrl: {}\n", lindelta_ctrl::one_line(e.what()));
-    return code(ExitStatus::Config);
+    return code(lindelta::run::status_of(e.kind()));
   } catch (const std::exception& e) {
     fmt::print(stderr, "lindelta_ctrl: {}\n", lindelta_ctrl::one_line(e.what()));
     return code(ExitStatus::Error);

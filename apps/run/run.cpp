@@ -213,12 +213,13 @@ bool Runner::read_start(Vec3& P0) {
 // keeps cycling (heartbeat, PDOs, health), so a fault or a signal ends it.
 bool Runner::plan(const Vec3& P0) {
   enter(RunStep::Planning);
-  const Vec3 tau_max = ctl_->torque_limit();
   const ControllerConfig& cfg = choice_.cfg;
-  detail::BackgroundPlan job([&, tau_max](const PlanCancel& cancel) {
+  MotionLimits limits = cfg.limits;
+  limits.max_torque = ctl_->torque_limit();
+  detail::BackgroundPlan job([&, limits](const PlanCancel& cancel) {
     // The user's job is planned from where the robot stands.
     const std::shared_ptr<const Trajectory> path = opt_.job ? opt_.job->plan(robot_, P0) : choice_.path;
-    return plan_motion(robot_, P0, path, opt_.job ? -1.0 : choice_.duration, cfg.cycle_rate, cfg.limits, tau_max, cancel);
+    return plan_motion(robot_, P0, path, opt_.job ? -1.0 : choice_.duration, cfg.cycle_rate, limits, cancel);
   });
   if (!await_plan(job)) return false;
   if (signal()) return abort(Cause::Operator, 0, kOperatorBeforeMotion);

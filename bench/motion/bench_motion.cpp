@@ -8,13 +8,18 @@
 //    same rows (end to end, and solver only beside lindelta's solver only);
 //    TOPP-RA through its own interfaces (JointTorque), as its users call it;
 //  - counters: the cycle's duration and cycles per minute (time-optimal,
-//    jerk-limited, TOPP-RA, and the kinematic planner below).
+//    jerk-limited, TOPP-RA, and the kinematic planner below);
+//  - a job of N cycles as `lindelta_ctrl run --pick-place --cycles N` plans it
+//    before moving (the cycle planned once and repeated, then the motion
+//    check): the time must not grow with N.
 #include <benchmark/benchmark.h>
 
 #include <memory>
 
+#include "lindelta/control/motion_check.hpp"
 #include "lindelta/trajectory/kinematic_limits.hpp"
 #include "lindelta/trajectory/moves.hpp"
+#include "lindelta/trajectory/repeated_cycle.hpp"
 #include "toppra_peer.hpp"
 
 namespace {
@@ -70,11 +75,32 @@ void plan_cycle(benchmark::State& state, Profile profile) {
 void BM_PickPlaceCycle_TimeOptimal(benchmark::State& state) { plan_cycle(state, Profile::TimeOptimal); }
 void BM_PickPlaceCycle_JerkLimited(benchmark::State& state) { plan_cycle(state, Profile::JerkLimited); }
 
+// A job of range(0) cycles from elsewhere (to the pick point first), planned
+// and checked as a run does before it moves.
+void BM_PickPlaceJob(benchmark::State& state) {
+  const Robot robot = loaded();
+  PickPlace pp;
+  pp.pick = kPick;
+  pp.place = kPlace;
+  pp.lift = kLift;
+  pp.blend = kBlend;
+  pp.cycles = static_cast<int>(state.range(0));
+  const MovePlanOptions opt;
+  double T = 0;
+  for (auto _ : state) {
+    const auto job = std::make_shared<const RepeatedCycle>(plan_pick_place(robot, Vec3(0, 0, -0.9), pp, opt));
+    const Motion m = plan_motion(robot, Vec3(0, 0, -0.9), job, -1, opt.check_rate, opt.limits);
+    T = m.duration();
+    benchmark::DoNotOptimize(&T);
+  }
+  state.counters["job_s"] = T;
+}
+
 // The scaling alone (grid, constraints from the model, both passes): what TOPP-RA does.
 void BM_PickPlaceCycle_TimeOptimalScalingOnly(benchmark::State& state) {
   const Robot robot = loaded();
   const auto paths = halves();
-  const ScalingLimits lim;
+  const MotionLimits lim;
   double T = 0;
   for (auto _ : state) {
     T = 0;
@@ -90,7 +116,7 @@ void BM_PickPlaceCycle_TimeOptimalScalingOnly(benchmark::State& state) {
 void BM_Solver_Lindelta(benchmark::State& state) {
   const Robot robot = loaded();
   std::vector<ScalingProblem> problems;
-  for (const auto& p : halves()) problems.push_back(torque_problem(robot, *p, ScalingLimits{}, default_grid(*p)));
+  for (const auto& p : halves()) problems.push_back(torque_problem(robot, *p, MotionLimits{}, default_grid(*p)));
   double T = 0;
   for (auto _ : state) {
     T = 0;
@@ -103,7 +129,7 @@ void BM_Solver_Lindelta(benchmark::State& state) {
 void BM_Solver_Toppra(benchmark::State& state) {
   const Robot robot = loaded();
   std::vector<ScalingProblem> problems;
-  for (const auto& p : halves()) problems.push_back(torque_problem(robot, *p, ScalingLimits{}, default_grid(*p)));
+  for (const auto& p : halves()) problems.push_back(torque_problem(robot, *p, MotionLimits{}, default_grid(*p)));
   std::vector<std::unique_ptr<test::ToppraSolver>> solvers;
   for (const ScalingProblem& pr : problems) solvers.push_back(std::make_unique<test::ToppraSolver>(pr));
   double T = 0;
@@ -128,7 +154,7 @@ void BM_EndToEnd_Toppra(benchmark::State& state) {
   for (auto _ : state) {
     T = 0;
     for (const auto& p : paths) {
-      const ScalingProblem pr = torque_problem(robot, *p, ScalingLimits{}, default_grid(*p));
+      const ScalingProblem pr = torque_problem(robot, *p, MotionLimits{}, default_grid(*p));
       test::ToppraSolver s(pr);
       const test::ToppraScaling r = s.solve();
       if (!r.ok) state.SkipWithError(r.error.c_str());
@@ -144,7 +170,7 @@ void BM_EndToEnd_Toppra(benchmark::State& state) {
 void BM_PickPlaceCycle_Toppra(benchmark::State& state) {
   const Robot robot = loaded();
   const auto paths = halves();
-  const ScalingLimits lim;
+  const MotionLimits lim;
   std::vector<std::vector<double>> grids;
   for (const auto& p : paths) grids.push_back(default_grid(*p));
   double T = 0;
@@ -172,7 +198,7 @@ void BM_PickPlaceCycle_Kinematic(benchmark::State& state) {
   double T = 0, v_best = 0, a_best = 0;
   int points = 0;
   for (auto _ : state) {
-    const WorkspaceEnvelope env(robot, ScalingLimits{}, lo, hi, 0.01);
+    const WorkspaceEnvelope env(robot, MotionLimits{}, lo, hi, 0.01);
     points = env.points();
     double best = 1e9;
     for (int k = 1; k <= 50; ++k) {
@@ -197,6 +223,7 @@ BENCHMARK(BM_PickPlaceCycle_Toppra)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Solver_Lindelta)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Solver_Toppra)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EndToEnd_Toppra)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PickPlaceJob)->Arg(10)->Arg(1000)->Arg(100000)->ArgName("cycles")->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PickPlaceCycle_Kinematic)->Arg(1)->Arg(0)->ArgName("everywhere")->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace

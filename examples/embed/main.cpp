@@ -37,7 +37,7 @@ int main(int argc, char** argv) try {
   Data fk;  // plan the move (off the cycle: allocates, throws MoveError) from where the robot stands
   if (forward_kinematics(setup.robot, fk, ctl.measured_position()) != Status::Ok) return 1;
   MovePlanOptions opt;
-  opt.limits = scaling_limits(cfg.limits, ctl.torque_limit());
+  opt.limits = motion_limits(cfg);
   const MovePlan move = plan_moves(setup.robot, fk.P, {{.to = fk.P + Vec3(0.1, 0.05, -0.05)}}, opt);
   ctl.follow(&move);
   ctl.enable();

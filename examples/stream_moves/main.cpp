@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
     // where the previous move ends, while the loop runs.
     MovePlanOptions opt;
     opt.profile = jerk_limited ? Profile::JerkLimited : Profile::TimeOptimal;
-    opt.limits = scaling_limits(cfg.limits, ctl.torque_limit());
+    opt.limits = motion_limits(cfg);
     opt.margin = std::max(opt.margin, ctl.law().torque_headroom());
     std::atomic<bool> done{false};
     std::string error;

@@ -3,6 +3,8 @@
 // reading what(). Each derived type keeps its own fields (the file and line
 // of a ConfigError, the node and object of a BringUpError, the move and
 // point of a MoveError, ...). Set-up paths only: the cycle never throws.
+// (serve::AppError and serve::BadParams are not failures of lindelta but a
+// method handler's reply to its client: the server catches them.)
 #pragma once
 #include <cstdint>
 #include <stdexcept>

@@ -15,7 +15,7 @@ std::string format(const std::string& file, int line, const std::string& where,
 }  // namespace
 
 ConfigError::ConfigError(std::string file, int line, std::string where, std::string what)
-    : std::runtime_error(format(file, line, where, what)),
+    : Error(ErrorKind::Config, format(file, line, where, what)),
       file_(std::move(file)),
       line_(line),
       where_(std::move(where)),

@@ -22,7 +22,7 @@ std::string in_use_text(const std::string& dir, std::optional<pid_t> holder) {
 }  // namespace
 
 DirInUse::DirInUse(const std::string& dir, std::optional<pid_t> holder)
-    : std::runtime_error(in_use_text(dir, holder)), dir_(dir), holder_(holder) {}
+    : Error(ErrorKind::Usage, in_use_text(dir, holder)), dir_(dir), holder_(holder) {}
 
 // /proc/locks lines: "1: FLOCK  ADVISORY  WRITE 1234 08:01:5678 0 EOF" (pid,
 // major:minor:inode); a waiter's line has "->" after the number.

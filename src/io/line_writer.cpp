@@ -21,7 +21,7 @@ WriteError::WriteError(const std::string& path, int error_number)
     : WriteError(path, error_number, std::strerror(error_number)) {}
 
 WriteError::WriteError(const std::string& path, int error_number, const std::string& reason)
-    : std::runtime_error(path + ": " + reason), path_(path), errno_(error_number), reason_(reason) {}
+    : Error(ErrorKind::Write, path + ": " + reason), path_(path), errno_(error_number), reason_(reason) {}
 
 LineWriter::LineWriter(std::string path, std::size_t buffer_bytes) : path_(std::move(path)), cap_(buffer_bytes) {
   std::string why;

@@ -46,8 +46,7 @@ struct SimCycleFixture {
     logger = std::make_unique<run::RecordLogger>(csv, 1 << 16, keep_rows);
     for (int k = 0; k < 100 && !ctl->lifecycle().settled(); ++k) tick();
     if (!ctl->lifecycle().settled()) throw std::runtime_error("no feedback from the simulated drives");
-    motion = plan_motion(setup.robot, start, path, path.duration(), setup.config.cycle_rate, setup.config.limits,
-                         ctl->torque_limit());
+    motion = plan_motion(setup.robot, start, path, path.duration(), setup.config.cycle_rate, motion_limits(setup.config));
     ctl->follow(&motion);
     if (!ctl->enable()) throw std::runtime_error("the controller does not enable");
     for (int k = 0; k < 200 && ctl->state() != controller::LifecycleState::Moving; ++k) tick();

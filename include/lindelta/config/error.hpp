@@ -3,13 +3,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "lindelta/error.hpp"
+
 namespace lindelta {
 
 // what() reads "FILE[:LINE]: WHERE: WHAT", e.g.
 //   config/lindelta.yaml:14: axes[2].pulley_radius: must be > 0 (got -0.031)
 //   config/lindelta.urdf:57: link 'slider_2': mass must be > 0 (got -0.8)
 // line() is 1-based, 0 when unknown; where() names the key or URDF element.
-class ConfigError : public std::runtime_error {
+class ConfigError : public Error {
  public:
   ConfigError(std::string file, int line, std::string where, std::string what);
 

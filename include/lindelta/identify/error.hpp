@@ -4,11 +4,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "lindelta/error.hpp"
+
 namespace lindelta::identify {
 
-class IdentifyError : public std::runtime_error {
+class IdentifyError : public Error {
  public:
-  explicit IdentifyError(const std::string& what) : std::runtime_error(what) {}
+  explicit IdentifyError(const std::string& what) : Error(ErrorKind::Input, what) {}
 };
 
 }  // namespace lindelta::identify

@@ -10,10 +10,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "lindelta/error.hpp"
+
 namespace lindelta::io {
 
 // The folder is locked by another process (`holder`, when /proc/locks names it).
-class DirInUse : public std::runtime_error {
+class DirInUse : public Error {
  public:
   DirInUse(const std::string& dir, std::optional<pid_t> holder);
   const std::string& dir() const noexcept { return dir_; }

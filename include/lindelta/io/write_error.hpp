@@ -5,9 +5,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "lindelta/error.hpp"
+
 namespace lindelta::io {
 
-class WriteError : public std::runtime_error {
+class WriteError : public Error {
  public:
   WriteError(const std::string& path, int error_number);
   // With the reason in words instead of strerror's ("is a FIFO (named pipe), not a regular file").

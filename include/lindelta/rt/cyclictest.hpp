@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "lindelta/rt/latency_summary.hpp"
+#include "lindelta/error.hpp"
 
 namespace lindelta::rt {
 
@@ -58,9 +59,9 @@ class Cyclictest {
 };
 
 // cyclictest is not on PATH (install rt-tests).
-class CyclictestMissing : public std::runtime_error {
+class CyclictestMissing : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit CyclictestMissing(const std::string& what) : Error(ErrorKind::Missing, what) {}
 };
 
 }  // namespace lindelta::rt

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "lindelta/error.hpp"
+
 namespace lindelta::serve {
 
 namespace code {
@@ -44,9 +46,9 @@ class BadParams : public std::runtime_error {
 };
 
 // A server that cannot be set up as asked (address, token file, options).
-class ConfigError : public std::runtime_error {
+class ConfigError : public lindelta::Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit ConfigError(const std::string& what) : Error(ErrorKind::Usage, what) {}
 };
 
 }  // namespace lindelta::serve

@@ -2,9 +2,13 @@
 // points of the platform, corners blended within a radius, dwells — planned
 // into one Trajectory, time-optimal under the motors' torque limits or
 // jerk-limited (docs/motion.md). A move ends at rest where it has no blend,
-// has a dwell, or is the last; a run of moves between two rests is one
-// blended path, scaled as a whole. Planning is the set-up path (allocates,
-// throws MoveError); sampling the plan is noexcept and allocation-free.
+// has a dwell, or is the last, and where the path turns back (no blend can
+// pass a reversal); a run of moves between two rests is one blended path,
+// scaled as a whole. Every sample the plan will be followed at is checked
+// with the shared per-sample check (limit_check.hpp), the jerk too for a
+// jerk-limited plan. Many identical cycles: repeated_cycle.hpp. Planning is
+// the set-up path (allocates, throws MoveError); sampling the plan is
+// noexcept and allocation-free.
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -15,8 +19,10 @@
 
 #include "lindelta/model/robot.hpp"
 #include "lindelta/trajectory/jerk_limited.hpp"
+#include "lindelta/trajectory/limit_check.hpp"
 #include "lindelta/trajectory/time_optimal.hpp"
 #include "lindelta/trajectory/time_scaled_path.hpp"
+#include "lindelta/error.hpp"
 
 namespace lindelta {
 
@@ -32,7 +38,7 @@ struct Move {
 
 struct MovePlanOptions {
   Profile profile = Profile::TimeOptimal;
-  ScalingLimits limits;    // torque per motor, slider speed and acceleration
+  MotionLimits limits;    // torque per motor, slider speed and acceleration
   double jerk = 2000;      // [m/s³] along the path, jerk-limited profile
   // Plan this fraction inside every limit: the grid keeps the limits at its
   // points, between them the exact model may differ by ~0.1 %; every sample
@@ -43,12 +49,13 @@ struct MovePlanOptions {
 
 // A move that cannot be planned: names it (1-based), where it comes from and
 // the point, e.g. "move 3 (line 12, to [0.3, 0, -0.9]): at (0.28, 0, -0.9) m: unreachable".
-class MoveError : public std::runtime_error {
+class MoveError : public Error {
  public:
-  MoveError(int move, const Vec3& point, const std::string& what)
-      : std::runtime_error(what), move(move), point(point) {}
+  MoveError(int move, const Vec3& point, const std::string& what, LimitKind kind = LimitKind::Model)
+      : Error(ErrorKind::Motion, what), move(move), point(point), kind(kind) {}
   int move;   // 1-based, 0 for the list as a whole
   Vec3 point;
+  LimitKind kind;  // Model: the moves themselves (out of reach, bad input); else the limit no scaling keeps
 };
 
 // When move k is under way: it starts at `begin`, is at its target (at rest,
@@ -84,8 +91,7 @@ class MovePlan final : public Trajectory {
   const Vec3& start() const noexcept { return start_; }
 
  private:
-  friend MovePlan plan_moves(const Robot&, const Vec3&, const std::vector<Move>&, const MovePlanOptions&,
-                             std::optional<double>);
+  friend class MovePlanner;  // plan_moves' builder (moves.cpp)
   std::vector<Move> moves_;
   std::vector<MoveSpan> spans_;
   std::vector<Segment> segments_;
@@ -97,9 +103,10 @@ class MovePlan final : public Trajectory {
 
 // Plans `moves` from rest at `start` with the robot carrying `payload` (kg;
 // nullopt: robot.m_load). Throws MoveError naming the move and the point for
-// an unreachable point, a path leaving the workspace or crossing a
-// singularity margin, a path no scaling can keep within the limits, or a
-// sample of the plan that exceeds one.
+// an unreachable point (the start and the points it stops at are checked
+// first), a path leaving the workspace or crossing a singularity margin, a
+// path no scaling can keep within the limits, or a sample of the plan that
+// exceeds one.
 MovePlan plan_moves(const Robot& robot, const Vec3& start, const std::vector<Move>& moves,
                     const MovePlanOptions& options, std::optional<double> payload = std::nullopt);
 
@@ -115,7 +122,8 @@ struct PickPlace {
   double dwell = 0;     // [s]
   int cycles = 1;
 };
-// The moves of `cycles` cycles, starting at the pick point. Throws std::invalid_argument.
+// The moves of `cycles` cycles, starting at the pick point (6 per cycle: for
+// many cycles plan_pick_place plans one and repeats it). Throws std::invalid_argument.
 std::vector<Move> pick_place_moves(const PickPlace& pp);
 
 // "move 3 (line 12, to [0.3, 0, -0.9])".

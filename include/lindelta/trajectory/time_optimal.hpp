@@ -16,17 +16,12 @@
 #include <vector>
 
 #include "lindelta/model/robot.hpp"
+#include "lindelta/trajectory/limits.hpp"
 #include "lindelta/trajectory/path.hpp"
 #include "lindelta/trajectory/speed_profile.hpp"
+#include "lindelta/error.hpp"
 
 namespace lindelta {
-
-// What a time scaling must respect.
-struct ScalingLimits {
-  Vec3 torque = Vec3::Constant(1.91);  // per motor [N·m]
-  double slider_velocity = 1.0;        // per slider [m/s]
-  double slider_acceleration = 30.0;   // per slider [m/s²]
-};
 
 // lo ≤ α s̈ + β ṡ² + γ ≤ hi at one grid point.
 struct ScalingRow {
@@ -44,10 +39,10 @@ struct ScalingProblem {
 };
 
 // A point of the path the robot cannot take (status from the model).
-class PathError : public std::runtime_error {
+class PathError : public Error {
  public:
   PathError(double s, const Vec3& p, Status st, int chain, const std::string& what)
-      : std::runtime_error(what), s(s), point(p), status(st), chain(chain) {}
+      : Error(ErrorKind::Motion, what), s(s), point(p), status(st), chain(chain) {}
   double s;
   Vec3 point;
   Status status;
@@ -56,9 +51,9 @@ class PathError : public std::runtime_error {
 
 // No time scaling exists (a limit is exceeded even at rest, e.g. gravity
 // alone needs more torque than allowed): names the path parameter and the row.
-class InfeasibleError : public std::runtime_error {
+class InfeasibleError : public Error {
  public:
-  InfeasibleError(double s, int row, const std::string& what) : std::runtime_error(what), s(s), row(row) {}
+  InfeasibleError(double s, int row, const std::string& what) : Error(ErrorKind::Motion, what), s(s), row(row) {}
   double s;
   int row;  // the row of the problem at fault, -1 if unknown
 };
@@ -74,7 +69,7 @@ std::vector<double> uniform_grid(double length, int n);
 // slider acceleration rows (3 + i) and the slider-speed bound on ṡ².
 // Friction is covered conservatively: each torque limit is lowered by the
 // largest friction torque the slider-speed limit allows. Throws PathError.
-ScalingProblem torque_problem(const Robot& robot, const BlendedPath& path, const ScalingLimits& limits,
+ScalingProblem torque_problem(const Robot& robot, const BlendedPath& path, const MotionLimits& limits,
                               const std::vector<double>& grid);
 
 // Constant Cartesian limits instead (what a planner without a dynamic model

@@ -24,7 +24,7 @@ struct ToppraScaling {
 // its users call it: the path and the torque through its own interfaces
 // (JointTorque's computeInverseDynamics per grid point, interpolation
 // discretisation). Most of its time is this adapter's model code.
-ToppraScaling toppra_scaling(const Robot& robot, const BlendedPath& path, const ScalingLimits& limits,
+ToppraScaling toppra_scaling(const Robot& robot, const BlendedPath& path, const MotionLimits& limits,
                              const std::vector<double>& grid);
 
 // TOPP-RA's solver alone on constraint data lindelta already computed: the
