@@ -1,6 +1,6 @@
 file(GLOB _apps LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(app ${_apps})
-  if(IS_DIRECTORY ${app} AND EXISTS ${app}/CMakeLists.txt AND NOT app MATCHES "/run$")
+  if(IS_DIRECTORY ${app} AND EXISTS ${app}/CMakeLists.txt AND NOT app MATCHES "/(run|cell)$")
     add_subdirectory(${app})
   endif()
 endforeach()

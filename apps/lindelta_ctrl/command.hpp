@@ -26,6 +26,7 @@ void add_run_command(CLI::App& app, Globals& g, Action& action);
 void add_plot_command(CLI::App& app, Globals& g, Action& action);
 void add_identify_command(CLI::App& app, Globals& g, Action& action);
 void add_check_rt_command(CLI::App& app, Globals& g, Action& action);
+void add_serve_command(CLI::App& app, Globals& g, Action& action);
 
 // `--trajectory excitation` of plan and run: designed for the setup's model and
 // limits (identify/excitation.hpp), its condition number printed.

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   lindelta_ctrl::add_plot_command(app, g, action);
   lindelta_ctrl::add_identify_command(app, g, action);
   lindelta_ctrl::add_check_rt_command(app, g, action);
+  lindelta_ctrl::add_serve_command(app, g, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -46,7 +47,7 @@ int main(int argc, char** argv) {
     return code(e.status());
   }
   if (!action) {
-    fmt::print(stderr, "lindelta_ctrl: a subcommand is required: plan, run, plot, identify or check-rt (see lindelta_ctrl --help)\n");
+    fmt::print(stderr, "lindelta_ctrl: a subcommand is required: plan, run, plot, identify, check-rt or serve (see lindelta_ctrl --help)\n");
     return code(ExitStatus::Usage);
   }
   try {

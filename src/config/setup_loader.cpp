@@ -185,6 +185,28 @@ void read_lifecycle(const Map& top, controller::LifecycleConfig& lc) {
   }
 }
 
+// manual: the jog's speed cap, dead-man, acceleration and jerk; every key optional.
+void read_manual(const Map& top, ManualConfig& m) {
+  const Map s = top.map("manual", {"max_speed", "deadman", "acceleration", "jerk"});
+  m.max_speed = s.number_or("max_speed", positive(2.0), m.max_speed);
+  m.deadman = s.number_or("deadman", Range{0.02, 5.0}, m.deadman);
+  m.acceleration = s.number_or("acceleration", positive(100), m.acceleration);
+  m.jerk = s.number_or("jerk", positive(1e5), m.jerk);
+}
+
+// serve: the resident controller (lindelta_ctrl serve); every key optional.
+void read_serve(const Map& top, ServeConfig& c) {
+  const Map s = top.map("serve", {"override_ramp", "stop_ramp", "queue", "max_connections",
+                                  "read_only_without_token", "record_file_mb", "record_files"});
+  c.override_ramp = s.number_or("override_ramp", Range{0.01, 10.0}, c.override_ramp);
+  c.stop_ramp = s.number_or("stop_ramp", Range{0.01, 10.0}, c.stop_ramp);
+  c.queue = static_cast<int>(s.integer_or("queue", 1, 1000, c.queue));
+  c.max_connections = static_cast<int>(s.integer_or("max_connections", 1, 1000, c.max_connections));
+  c.read_only_without_token = s.boolean_or("read_only_without_token", c.read_only_without_token);
+  c.record_file_mb = s.number_or("record_file_mb", Range{0.01, 1e6}, c.record_file_mb);
+  c.record_files = static_cast<int>(s.integer_or("record_files", 2, 1000, c.record_files));
+}
+
 Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
   Setup setup;
   Robot& robot = setup.robot;
@@ -192,7 +214,8 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
   cfg.config_path = file;
   if (root.IsNull() || !root.IsDefined())
     fail_at(file, root.Mark(), "", "empty: expected the keys robot, controller, limits, axes, bus");
-  const Map top(file, root, "", {"robot", "controller", "limits", "axes", "bus", "drives", "lifecycle", "sim"});
+  const Map top(file, root, "", {"robot", "controller", "limits", "axes", "bus", "drives", "lifecycle", "sim",
+                                 "manual", "serve"});
 
   // robot: the URDF and what URDF has no place for.
   const Map r = top.map("robot", {"urdf", "payload", "singularity"});
@@ -288,6 +311,8 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
 
   if (top.has("drives")) read_drives(top, cfg);
   if (top.has("lifecycle")) read_lifecycle(top, cfg.lifecycle);
+  if (top.has("manual")) read_manual(top, cfg.manual);
+  if (top.has("serve")) read_serve(top, cfg.serve);
 
   if (top.has("sim")) {
     const Map s = top.map("sim", {"mass_mismatch", "friction", "friction_coulomb", "friction_viscous",

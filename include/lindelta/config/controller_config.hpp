@@ -18,6 +18,25 @@ namespace lindelta {
 
 using canopen::DriveMode;
 
+// manual: the jog of `lindelta_ctrl serve` (docs/serve.md: Jog).
+struct ManualConfig {
+  double max_speed = 0.25;    // [m/s] platform speed cap (ISO 10218-1 reduced speed)
+  double deadman = 0.2;       // [s] a jog not renewed within this stops
+  double acceleration = 3.0;  // [m/s²] per axis
+  double jerk = 60.0;         // [m/s³] per axis
+};
+
+// serve: the resident controller's own settings (docs/serve.md).
+struct ServeConfig {
+  double override_ramp = 0.5;  // [s] an override ramp by a factor of 1
+  double stop_ramp = 0.25;     // [s] a stop on the path from factor 1
+  int queue = 64;              // jobs waiting at most
+  int max_connections = 16;
+  bool read_only_without_token = false;
+  double record_file_mb = 64;  // run.csv rotated past this many MiB
+  int record_files = 16;       // run.csv files kept
+};
+
 struct ControllerConfig {
   std::string config_path;  // the YAML file this came from
   std::string urdf_path;    // resolved against the YAML file's folder
@@ -35,6 +54,8 @@ struct ControllerConfig {
   canopen::EmcyPolicy emcy;             // drives: emcy_stop_register, emcy_stop_classes
   bool reset_faults = false;            // reset a fault found at bring-up (else refuse the drive)
   sim::PlantConfig sim;
+  ManualConfig manual;
+  ServeConfig serve;
 };
 
 // Planned motions keep limits.max_velocity; the measured speed may exceed it by
