@@ -88,7 +88,7 @@ async def check_jobs(c, ids):
     for i, t in zip(ids, TARGETS + [(-0.04, 0.03, -0.88)] * 5):
         d = done[i]
         assert d["outcome"] == "reached", d
-        assert dist(d["target"], t) < 1e-12, (d, t)
+        assert dist(d["target"], t) < 1e-9, (d, t)  # the target echoed at 9 significant digits
         assert d["error"] < 1e-4, f"job {i}: reached {d['at']} for {t}: {d['error'] * 1e3:.4f} mm off"
     worst = max(done[i]["error"] for i in ids)
     print(f"25 jobs reached, worst |at - target| = {worst * 1e3:.4f} mm")

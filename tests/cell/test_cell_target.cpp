@@ -19,7 +19,7 @@ using namespace lindelta::cell;
 
 constexpr double T = 1e-3;
 
-struct Fixture : ::testing::Test {
+struct CellTargetTest : ::testing::Test {
   lindelta::Setup setup = load_setup(LINDELTA_SOURCE_DIR "/config/lindelta.yaml");
   MovePlanOptions options() const {
     MovePlanOptions o;
@@ -48,7 +48,7 @@ struct Fixture : ::testing::Test {
   }
 };
 
-TEST_F(Fixture, PartsRunInOrderAndReachTheirTargets) {
+TEST_F(CellTargetTest, PartsRunInOrderAndReachTheirTargets) {
   const Vec3 a(0, 0, -0.85), b(0.05, 0, -0.85), c(0.05, 0.04, -0.9);
   CellTarget t(setup.robot, config(), a);
   ASSERT_TRUE(t.submit(part(a, b, 1)));
@@ -73,7 +73,7 @@ TEST_F(Fixture, PartsRunInOrderAndReachTheirTargets) {
 
 // Override 0.5 from the start: the same path, twice as long; the velocity is
 // the planned one at the warped time, halved.
-TEST_F(Fixture, OverrideKeepsThePathAndStretchesTime) {
+TEST_F(CellTargetTest, OverrideKeepsThePathAndStretchesTime) {
   const Vec3 a(0, 0, -0.85), b(0.08, -0.03, -0.88);
   const MovePlan plan = plan_moves(setup.robot, a, {Move{b, 0, 0, 0}}, options());
   CellTarget t(setup.robot, config(), a);
@@ -104,7 +104,7 @@ TEST_F(Fixture, OverrideKeepsThePathAndStretchesTime) {
 // pose fixed), resumes, ends at the target; the acceleration never steps (per
 // period it changes by at most the path jerk's share, 2000 m/s³ × 1 ms, and
 // the ramps' P'·s̈·T on top).
-TEST_F(Fixture, OverrideZeroHaltsOnThePathAndResumes) {
+TEST_F(CellTargetTest, OverrideZeroHaltsOnThePathAndResumes) {
   const Vec3 a(0, 0, -0.85), b(0.1, 0.05, -0.9);
   TargetConfig cfg = config();
   cfg.override_ramp = 0.06;  // the move lasts ~0.2 s: a ramp that ends well inside it
@@ -125,7 +125,9 @@ TEST_F(Fixture, OverrideZeroHaltsOnThePathAndResumes) {
     if (k == 1000) halted = p.p;
     if (k > 900 && k < 1200) {
       EXPECT_LT(p.v.norm(), 1e-12);
-      EXPECT_LT((p.p - halted).norm() * (k >= 1000), 1e-12);
+    }
+    if (k >= 1000 && k < 1200) {
+      EXPECT_LT((p.p - halted).norm(), 1e-12);
     }
     if (k > 0 && k != 1) worst_step = std::max(worst_step, (p.a - last_a).norm());
     last_a = p.a;
@@ -133,10 +135,27 @@ TEST_F(Fixture, OverrideZeroHaltsOnThePathAndResumes) {
   EXPECT_TRUE(reached);
   EXPECT_GT((halted - a).norm(), 1e-4);  // it had moved, and halted short of b
   EXPECT_GT((b - halted).norm(), 1e-4);
-  EXPECT_LT(worst_step, 3.0);  // m/s² per period
+  // The bound: d/dt (P''s² + P's') = P'''s³ + 3P''sṡ + P's̈, with P''' the
+  // plan's own per-period step at override 1, and a rest-to-rest quintic over
+  // d (|ṡ| ≤ 15/8 / d, |s̈| ≤ 10/√3 / d²). A ramp linear in s (a step in ṡ)
+  // would step the acceleration by |P'|/d ≈ 15 m/s² here.
+  MovePlanOptions o = options();
+  o.profile = Profile::JerkLimited;
+  const MovePlan plan = plan_moves(setup.robot, a, {Move{b, 0, 0, 0}}, o);
+  double plan_step = 0, vmax = 0, amax = 0;
+  for (double t = T; t <= plan.duration(); t += T) {
+    const TrajectoryPoint p0 = plan.sample(t - T), p1 = plan.sample(t);
+    plan_step = std::max(plan_step, (p1.a - p0.a).norm());
+    vmax = std::max(vmax, p1.v.norm());
+    amax = std::max(amax, p1.a.norm());
+  }
+  const double d = cfg.override_ramp;
+  const double bound = plan_step + T * (3 * amax * 1.875 / d + vmax * 5.7735 / (d * d));
+  EXPECT_LT(worst_step, 1.1 * bound) << "plan step " << plan_step << ", vmax " << vmax << ", amax " << amax;
+  EXPECT_LT(bound, 0.5 * vmax / d);  // the bound is tight enough to catch a step in ṡ
 }
 
-TEST_F(Fixture, StopHaltsOnThePathAndDropsTheQueue) {
+TEST_F(CellTargetTest, StopHaltsOnThePathAndDropsTheQueue) {
   const Vec3 a(0, 0, -0.85), b(0.1, 0, -0.85), c(0.1, 0.1, -0.85);
   TargetConfig cfg = config();
   cfg.stop_ramp = 0.05;
@@ -166,7 +185,7 @@ TEST_F(Fixture, StopHaltsOnThePathAndDropsTheQueue) {
   EXPECT_EQ(t.sample(h).v.norm(), 0.0);
 }
 
-TEST_F(Fixture, JogFollowsTheVelocityAndStopsAtTheDeadMan) {
+TEST_F(CellTargetTest, JogFollowsTheVelocityAndStopsAtTheDeadMan) {
   const Vec3 a(0, 0, -0.85);
   CellTarget t(setup.robot, config(), a);
   double h = 0;
@@ -190,7 +209,7 @@ TEST_F(Fixture, JogFollowsTheVelocityAndStopsAtTheDeadMan) {
   EXPECT_NEAR(p.y(), 0, 1e-12);
 }
 
-TEST_F(Fixture, JogStopsInsideTheWorkspace) {
+TEST_F(CellTargetTest, JogStopsInsideTheWorkspace) {
   const Vec3 a(0, 0, -0.85);
   CellTarget t(setup.robot, config(), a);
   double h = 0;

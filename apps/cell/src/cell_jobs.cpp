@@ -88,7 +88,7 @@ void Cell::Impl::refuse_plan(const JobRequest& job, const std::string& why, cons
     cell_thread->post([this, job, why, point, move, r] {
       --outstanding;
       const char* method = job.kind == JobKind::Move ? "move" : "pick_place";
-      r.fail(err::unreachable, fmt::format("{} refused in state {}: {}", method, to_string(state()), why),
+      r.fail(err::unreachable, fmt::format("{} refused in state {}: unreachable: {}", method, to_string(state()), why),
              fmt::format(R"({{"state":"{}","point":{},"reason":"{}","move":{}}})", to_string(state()), vec_json(point),
                          io::json_escape(why), move));
     });
