@@ -111,11 +111,11 @@ async def override_during_a_move(c):
     await c.result("move", {"to": list(a)})
     first = await c.result("move", {"to": list(b), "profile": "jerk-limited"})
     planned = first["duration"]
-    assert planned > 0.45, f"the override move is too short to show the ramps: {planned} s"
+    assert planned > 0.2, f"the override move is too short to show the ramps: {planned} s"
     n0 = len(c.notes.get("motion", []))
     await c.wait_note("motion", lambda m: m["job"] == first["id"], since=n0)
     assert (await c.result("override", {"factor": 0.5}))["factor"] == 0.5
-    await asyncio.sleep(0.3)
+    await asyncio.sleep(0.1)  # serve.override_ramp 0.2: 1 -> 0.5 takes 0.1 s
     await c.result("override", {"factor": 0})
     await asyncio.sleep(0.6)
     halt_from = len(c.notes["motion"])
@@ -191,7 +191,9 @@ async def jogging(c, srv):
 
 
 async def must_show():
-    with server() as srv:
+    # A shorter override ramp than the default 0.5 s, so that 1 -> 0.5 -> 0
+    # fits inside one move of the workspace's middle (~0.25 s at override 1).
+    with server(extra="serve: {override_ramp: 0.2}\n") as srv:
         c = await enabled_client(srv)
         assert c.notes["state"][-1]["state"] == "standby"
         ids, _ = await queue_jobs(c)
@@ -259,7 +261,9 @@ async def hostile():
         assert dist(list(st0["platform"].values()), list(st1["platform"].values())) < 1e-5, "a refused job moved the robot"
         assert not c.notes.get("done"), c.notes.get("done")
         print(f"  nothing moved: platform {st1['platform']}; singular/unreachable reason: {sing['data']['reason'][:80]}")
-        # Wrong state: a move while stopping.
+        # Wrong state: a move while stopping (at override 0.2, so the move is
+        # still under way when the stop comes and the stop ramp is short).
+        await c.result("override", {"factor": 0.2})
         r = await c.result("move", {"to": [0.06, 0.0, -0.9], "profile": "jerk-limited"})
         await c.wait_note("motion", lambda m: m["job"] == r["id"])
         stop = c.send("stop")

@@ -79,7 +79,7 @@ TEST_F(CellTargetTest, OverrideKeepsThePathAndStretchesTime) {
   CellTarget t(setup.robot, config(), a);
   t.set_override(0.5);
   t.advance(0);
-  t.advance(0.1);  // the ramp to 0.5 is over (0.5 s × 0.5 = 0.25 s from 0)
+  t.advance(0.1);  // set while nothing moves: in force at once
   for (double h = 0.2; h < 0.3; h += T) t.advance(h);
   ASSERT_NEAR(t.override_now(), 0.5, 1e-12);
   ASSERT_TRUE(t.submit(part(a, b, 1)));
@@ -153,6 +153,61 @@ TEST_F(CellTargetTest, OverrideZeroHaltsOnThePathAndResumes) {
   const double bound = plan_step + T * (3 * amax * 1.875 / d + vmax * 5.7735 / (d * d));
   EXPECT_LT(worst_step, 1.1 * bound) << "plan step " << plan_step << ", vmax " << vmax << ", amax " << amax;
   EXPECT_LT(bound, 0.5 * vmax / d);  // the bound is tight enough to catch a step in ṡ
+}
+
+// A measured platform that lags its reference: the job is done, and the next
+// one starts, only once the platform is within in_position of the end (or
+// settle_timeout after the reference got there).
+TEST_F(CellTargetTest, AJobEndsInPosition) {
+  const Vec3 a(0, 0, -0.85), b(0.05, 0, -0.85), c(0.05, 0.04, -0.85);
+  TargetConfig cfg = config();
+  cfg.in_position = 5e-5;
+  cfg.settle_timeout = 0.2;
+  CellTarget t(setup.robot, cfg, a);
+  ASSERT_TRUE(t.submit(part(a, b, 1)));
+  ASSERT_TRUE(t.submit(part(b, c, 2)));
+  Vec3 measured = a;
+  double h = 0, ref_at_b = -1, done1 = -1, start2 = -1, done2 = -1;
+  for (int k = 0; k < 5000 && done2 < 0; ++k, h += T) {
+    t.set_clock(h, static_cast<std::int64_t>(h * 1e9));
+    t.set_measured(measured, true);
+    t.advance(h);
+    for (int e = 0; e < t.events(); ++e) {
+      const CellEvent& ev = t.event(e);
+      if (ev.kind == EventKind::Done && ev.job == 1) done1 = h;
+      if (ev.kind == EventKind::Started && ev.job == 2) start2 = h;
+      if (ev.kind == EventKind::Done && ev.job == 2) done2 = h;
+    }
+    t.clear_events();
+    const Vec3 ref = t.sample(h).p;
+    if (ref_at_b < 0 && (ref - b).norm() < 1e-12) ref_at_b = h;
+    measured += (ref - measured) * (T / 0.02);  // a first-order lag of 20 ms
+    if (k > 0 && done2 < 0) {
+      ASSERT_TRUE(start2 < 0 || done1 >= 0) << "job 2 started before job 1 was done";
+    }
+  }
+  ASSERT_GT(ref_at_b, 0);
+  ASSERT_GT(done2, 0);
+  // A 20 ms lag: in position some lags after the reference, before the timeout.
+  EXPECT_GT(done1 - ref_at_b, 0.02);
+  EXPECT_LT(done1 - ref_at_b, cfg.settle_timeout);
+  EXPECT_LE(start2, done1 + 2 * T);
+  EXPECT_GE(start2, done1);
+  // A platform that never arrives: done at the timeout.
+  CellTarget stuck(setup.robot, cfg, a);
+  ASSERT_TRUE(stuck.submit(part(a, b, 3)));
+  double end = -1, reached_ref = -1;
+  for (int k = 0; k < 5000 && end < 0; ++k, h += T) {
+    stuck.set_clock(h, static_cast<std::int64_t>(h * 1e9));
+    stuck.set_measured(a, true);
+    stuck.advance(h);
+    for (int e = 0; e < stuck.events(); ++e)
+      if (stuck.event(e).kind == EventKind::Done) end = h;
+    stuck.clear_events();
+    if (reached_ref < 0 && (stuck.sample(h).p - b).norm() < 1e-12) reached_ref = h;
+  }
+  ASSERT_GT(end, 0);
+  EXPECT_NEAR(end - reached_ref, cfg.settle_timeout, 3 * T);
 }
 
 TEST_F(CellTargetTest, StopHaltsOnThePathAndDropsTheQueue) {

@@ -108,7 +108,7 @@ void CellTarget::clear(Outcome outcome, const Vec3& pose, std::uint64_t epoch) n
   drop_queue(outcome == Outcome::Stopped ? Outcome::Cancelled : outcome);
   retire(cur_);
   retire(prev_);
-  running_ = jogging_ = stopping_ = false;
+  running_ = jogging_ = stopping_ = settling_ = false;
   cur_done_ = true;
   jog_until_ns_ = 0;
   last_h_ = kNever;
@@ -118,7 +118,9 @@ void CellTarget::clear(Outcome outcome, const Vec3& pose, std::uint64_t epoch) n
 
 void CellTarget::finish_stop(double horizon) noexcept {
   const Vec3 p = sample(horizon).p;
-  if (running_) emit(EventKind::Done, cur_, Outcome::Stopped, cur_t_start_);
+  // Settling at its end when the stop came: that job was reached.
+  if (running_) emit(EventKind::Done, cur_, settling_ && cur_.last ? Outcome::Reached : Outcome::Stopped, cur_t_start_);
+  settling_ = false;
   drop_queue(Outcome::Cancelled);
   retire(cur_);
   retire(prev_);
@@ -129,6 +131,19 @@ void CellTarget::finish_stop(double horizon) noexcept {
   rest_at(p);
 }
 
+// The reference stands at the part's end; the part is over once the
+// platform measured is there too (or the settling took too long: the job's
+// `done` then shows how far off it was).
+bool CellTarget::settled(const Part& p) noexcept {
+  if (!have_measured_) return true;
+  if (!settling_) settling_ = true, settle_start_ = now_s_;
+  const Vec3 end = p.motion->sample(p.motion->duration()).p;
+  const bool there = measured_ok_ && (measured_ - end).norm() <= cfg_.in_position;
+  if (!there && now_s_ - settle_start_ < cfg_.settle_timeout) return false;
+  settling_ = false;
+  return true;
+}
+
 // Moves on to the part due at `horizon`; the first part of a job is its
 // start, the end of its last part is the job reached.
 void CellTarget::advance_jobs(double horizon) noexcept {
@@ -137,6 +152,7 @@ void CellTarget::advance_jobs(double horizon) noexcept {
     const double sigma_h = warp_.sigma(horizon);
     if (cur_.motion && sigma_h < cur_end) break;
     if (cur_.motion && !cur_done_) {
+      if (!settled(cur_)) break;
       cur_done_ = true;
       if (cur_.last) {
         emit(EventKind::Done, cur_, Outcome::Reached, cur_t_start_);
@@ -182,8 +198,12 @@ void CellTarget::advance(double horizon) noexcept {
     last_h_ = horizon;
     return;
   }
-  // A new factor starts from the last instant sampled; not more often than every min_ramp / 4.
-  if (factor_pending_ && !stopping_ && horizon - warp_.ramp_start() >= cfg_.min_ramp / 4) {
+  // While nothing moves a new factor applies at once (no motion, no jerk);
+  // else it ramps from the last instant sampled, not more often than every min_ramp / 4.
+  if (factor_pending_ && idle()) {
+    warp_.reset(last_h_, factor_);
+    factor_pending_ = false;
+  } else if (factor_pending_ && !stopping_ && horizon - warp_.ramp_start() >= cfg_.min_ramp / 4) {
     warp_.ramp_to(last_h_, factor_, ramp_time(warp_.s(last_h_), factor_, cfg_.override_ramp));
     factor_pending_ = false;
   }

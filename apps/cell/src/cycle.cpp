@@ -121,6 +121,9 @@ void Cycle::one(std::int64_t latency_ns) noexcept {
   requests();
   const can::Nanos now = rig_ ? rig_->now() : bus_.now();
   ctl_.read(now);
+  bool ok = false;
+  const Vec3 here = measured_pose(ok);
+  target_.set_measured(here, ok);
   ctl_.update(now);
   ctl_.write(now);
   after_update();

@@ -35,6 +35,10 @@ struct TargetConfig {
   double jog_jerk = 60.0;         // [m/s³]
   double slider_velocity = 1.0;   // [m/s] limits.velocity
   std::size_t capacity = 128;     // parts waiting in the ring
+  // In position: a part's end counts once the measured platform is within
+  // `in_position` of it (the next part waits for that), or `settle_timeout` after.
+  double in_position = 5e-5;      // [m]
+  double settle_timeout = 0.5;    // [s]
 };
 
 class CellTarget final : public controller::Target {
@@ -51,6 +55,9 @@ class CellTarget final : public controller::Target {
   // --- the cycle thread (noexcept, allocation-free) ---
   void set_clock(double monotonic_s, std::int64_t monotonic_ns) noexcept { now_s_ = monotonic_s, now_ns_ = monotonic_ns; }
   void set_override(double factor) noexcept;
+  // The measured platform of this cycle (before advance): a part ends in position.
+  // Never called (in-process tests): every part ends when its reference does.
+  void set_measured(const Vec3& p, bool ok) noexcept { measured_ = p, measured_ok_ = ok, have_measured_ = true; }
   void stop(std::uint64_t epoch) noexcept;  // to rest on the path, queue dropped
   void jog(const Vec3& velocity, std::int64_t until_ns) noexcept;  // false if not idle: see jogging()
   void end_jog() noexcept { jog_until_ns_ = 0; }
@@ -85,6 +92,7 @@ class CellTarget final : public controller::Target {
   void finish_stop(double horizon) noexcept;
   void rest_at(const Vec3& p) noexcept;
   double ramp_time(double from, double to, double per_unit) const noexcept;
+  bool settled(const Part& p) noexcept;  // the part's end reached by the measured platform
 
   TargetConfig cfg_;
   rt::SpscRing<Part> in_;
@@ -99,6 +107,9 @@ class CellTarget final : public controller::Target {
   std::uint64_t epoch_ = 0, rest_seq_ = 0;
   Vec3 rest_;
   double payload_ = 0;
+  Vec3 measured_ = Vec3::Zero();
+  bool measured_ok_ = false, have_measured_ = false, settling_ = false;
+  double settle_start_ = 0;
   double last_h_ = -std::numeric_limits<double>::infinity();  // the last horizon; none yet
   double now_s_ = 0;
   std::int64_t now_ns_ = 0, jog_until_ns_ = 0;
