@@ -48,6 +48,7 @@ class CellServer:
         self.proc.stdin.flush()
         line = self.readline(5)
         assert line.startswith("marked "), line
+        return int(line.split()[1])
 
     def wait(self, timeout=20):
         try:

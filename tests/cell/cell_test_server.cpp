@@ -7,6 +7,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <string>
@@ -23,7 +24,15 @@ std::atomic<int> g_signal{0}, g_count{0};
 // "fault AXIS CODE" on stdin: that simulated drive faults with that EMCY code (in the next cycle).
 std::atomic<int> g_fault_axis{-1};
 std::atomic<unsigned> g_fault_code{0};
+// "allocate" on stdin: the cycle thread allocates once (the allocation test's
+// check that its counter sees that thread).
+std::atomic<bool> g_allocate{false};
 void sim_hook(lindelta::sim::Rig& rig) noexcept {
+  if (g_allocate.exchange(false)) {
+    void* p = std::malloc(64);
+    asm volatile("" : : "r"(p) : "memory");
+    std::free(p);
+  }
   const int axis = g_fault_axis.exchange(-1);
   if (axis >= 0) rig.drive(axis).inject_fault(static_cast<std::uint16_t>(g_fault_code.load()));
 }
@@ -73,6 +82,8 @@ int main(int argc, char** argv) {
             g_fault_code = code;
             g_fault_axis = static_cast<int>(axis);
           }
+        } else if (line == "allocate") {
+          g_allocate = true;
         } else if (line == "mark") {
           mark = cell.probed();
           marked = true;

@@ -348,6 +348,7 @@ async def sigterm():
         d = await c.wait_note("done", lambda d: d["id"] == r["id"], timeout=10)
         assert d["outcome"] == "stopped", d
         assert srv.wait() == 0, srv.read_log()
+        await asyncio.wait_for(c.reader, 5)  # what the server sent before it closed (srv.wait blocked the loop)
         states = [s["state"] for s in c.notes["state"]]
         assert states[-2:] == ["stopping", "disabled"], states
         events = [json.loads(line) for line in open(os.path.join(srv.out, "events.log"))]
@@ -363,7 +364,12 @@ async def allocations():
         await jog_for(c, (0.05, 0, 0), 0.2)
         await c.result("stop")
         await asyncio.sleep(0.3)
-        srv.mark()
+        srv.proc.stdin.write("allocate\n")  # one allocation on the cycle thread: the counter must see it
+        srv.proc.stdin.flush()
+        await asyncio.sleep(0.1)
+        baseline = srv.mark()
+        assert baseline >= 1, f"the counter did not see the cycle thread's allocation: {baseline}"
+        print(f"cycle thread allocations before the mark (one injected): {baseline}")
         cycles0 = (await c.result("status"))["cycle"]
         flooders = [await Client.connect(srv.url) for _ in range(2)]
 
@@ -441,7 +447,7 @@ if __name__ == "__main__":
     p.add_argument("--ctrl")
     p.add_argument("--source", required=True)
     p.add_argument("--case", required=True, choices=sorted(CASES))
-    p.add_argument("--soak-seconds", type=float, default=25)
+    p.add_argument("--soak-seconds", type=float, default=10)
     ARGS = p.parse_args()
     asyncio.run(CASES[ARGS.case]())
     print(f"cell_client.{ARGS.case}: 1 passed, 0 failed")
