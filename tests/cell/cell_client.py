@@ -29,14 +29,15 @@ class CellServer:
         self.out = os.path.join(self.dir, "out")
         self.log_file = tempfile.TemporaryFile(mode="w+")
         sub = ["serve"] if os.path.basename(binary) == "lindelta_ctrl" else []  # the program itself, or the test server
-        self.proc = subprocess.Popen([binary, *sub, "--config", self.config, "--out", self.out, "--listen", listen, *args],
+        at = ["--listen", listen] if listen else []  # None: the program's default address
+        self.proc = subprocess.Popen([binary, *sub, "--config", self.config, "--out", self.out, *at, *args],
                                      stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self.log_file, text=True)
         line = self.readline(20)
         if not line.startswith("listening "):
             self.proc.kill()
             raise RuntimeError(f"cell_test_server did not start: {line!r} {self.read_log()[-2000:]!r}")
         self.port = int(line.split()[1])
-        self.host = listen.rsplit(":", 1)[0]
+        self.host = (listen or "127.0.0.1:7470").rsplit(":", 1)[0]
         self.url = f"ws://{self.host}:{self.port}/rpc"
 
     def readline(self, timeout):

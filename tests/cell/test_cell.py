@@ -23,7 +23,9 @@ import json
 import math
 import os
 import signal
+import subprocess
 import sys
+import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -438,7 +440,40 @@ async def soak():
         assert late - early < 2048, f"memory grew {late - early} kB from the 2nd to the last quarter"
 
 
-CASES = {"must_show": must_show, "hostile": hostile, "contention": contention, "faults": faults, "signal": sigterm,
+async def program():
+    """lindelta_ctrl serve itself, paced, on its default address."""
+    with CellServer(ARGS.ctrl, ARGS.source, "--bus", "sim", "--no-realtime", listen=None) as srv:
+        assert srv.port == 7470, srv.port
+        c = await enabled_client(srv, ("state", "done"))
+        t0 = time.monotonic()
+        m = await c.result("move", {"to": [0.04, 0.02, -0.9]})
+        p = await c.result("pick_place", {"pick": [0.03, -0.02, -0.9], "place": [-0.03, 0.02, -0.88], "payload": 0.2})
+        done = await wait_done(c, [m["id"], p["id"]])
+        took = time.monotonic() - t0
+        assert all(d["outcome"] == "reached" and d["error"] < 1e-4 for d in done.values()), done
+        planned = m["duration"] + p["duration"]
+        assert took > planned, f"not paced in real time: {took:.3f} s for {planned:.3f} s planned"
+        st = await c.result("status")
+        cycles = st["cycle"]
+        await asyncio.sleep(0.5)
+        rate = ((await c.result("status"))["cycle"] - cycles) / 0.5
+        assert 800 < rate < 1100, f"{rate} cycles/s at a 1 kHz cycle"
+        r = await c.result("disable")
+        assert r["state"] == "disabled", r
+        srv.signal(signal.SIGTERM)
+        assert srv.wait() == 0, srv.read_log()
+        print(f"lindelta_ctrl serve on 127.0.0.1:7470: 2 jobs reached in {took:.3f} s wall ({planned:.3f} s planned), "
+              f"{rate:.0f} cycles/s, SIGTERM -> exit 0")
+    # Beyond loopback without a token: refused at start, one line, exit status 2.
+    d = tempfile.mkdtemp(prefix="cell-test-")
+    r = subprocess.run([ARGS.ctrl, "serve", "--config", os.path.join(ARGS.source, "config", "lindelta.yaml"),
+                        "--out", os.path.join(d, "out"), "--listen", "0.0.0.0:0"], capture_output=True, text=True,
+                       timeout=20)
+    assert r.returncode == 2 and "token" in r.stderr and len(r.stderr.strip().splitlines()) == 1, (r.returncode, r.stderr)
+    print(f"--listen 0.0.0.0:0 without --token-file -> exit {r.returncode}: {r.stderr.strip()}")
+
+
+CASES = {"program": program, "must_show": must_show, "hostile": hostile, "contention": contention, "faults": faults, "signal": sigterm,
          "allocations": allocations, "soak": soak}
 
 if __name__ == "__main__":
