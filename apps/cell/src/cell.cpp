@@ -167,11 +167,16 @@ int Cell::run(const std::atomic<int>* signal, const std::atomic<int>* signals) {
 
 // --- the cell thread ---
 
+// Snapshots first, then events: the cycle pushes a cycle's events before
+// its snapshot, so every event up to the last snapshot taken is published
+// before a waiter judges that snapshot (a reply never overtakes its `state`).
 void Cell::Impl::tick() {
+  Snapshot s;
+  while (cycle->next_snapshot(s)) snapshots.push_back(s);
   CellEvent e;
   while (cycle->next_event(e)) on_event(e);
-  Snapshot s;
-  while (cycle->next_snapshot(s)) on_snapshot(s);
+  for (const Snapshot& t : snapshots) on_snapshot(t);
+  snapshots.clear();
   target->collect();
   if (record->failed()) cycle->logger_failed();
   judge_waiters();

@@ -113,6 +113,7 @@ struct Cell::Impl {
   // The cell thread's view.
   Snapshot snap;
   bool have_snap = false;
+  std::vector<Snapshot> snapshots;  // taken in this tick
   std::uint64_t next_job = 1, epoch = 0;
   int outstanding = 0;           // jobs accepted and not done (planning, queued, running)
   bool stopping = false;         // a stop or disable sent, not yet seen through
