@@ -207,6 +207,9 @@ async def must_show():
         assert srv.wait() == 0
         states = [s["state"] for s in c.notes["state"]]
         assert states[-1] == "disabled" and "stopping" in states, states
+        modes = {s["mode"] for s in c.notes["state"] if s["state"] == "moving"}
+        assert modes == {"auto", "jog"}, modes
+        assert all(s["mode"] is None for s in c.notes["state"] if s["state"] != "moving"), c.notes["state"]
         assert os.path.getsize(os.path.join(srv.out, "run.csv")) > 10000
         events = [json.loads(line) for line in open(os.path.join(srv.out, "events.log"))]
         assert sum(1 for e in events if e["event"] == "done") >= 27, len(events)

@@ -13,6 +13,7 @@ const char* mode_of(const Snapshot& s) {
   if (s.jogging) return "\"jog\"";
   return s.job ? "\"auto\"" : "null";
 }
+constexpr const char* kModes[] = {"null", "\"auto\"", "\"jog\""};  // CellEvent::mode
 }  // namespace
 
 void Cell::Impl::log_event(const std::string& json) { record->event(json); }
@@ -22,7 +23,7 @@ void Cell::Impl::on_event(const CellEvent& e) {
   switch (e.kind) {
     case EventKind::State:
       j = fmt::format(R"({{"state":"{}","previous":"{}","mode":{},"cause":"{}","t":{}}})", to_string(e.state),
-                      to_string(e.previous), mode_of(snap), io::json_escape(e.cause), num(e.t));
+                      to_string(e.previous), kModes[e.mode < 3 ? e.mode : 0], io::json_escape(e.cause), num(e.t));
       if (e.state == GroupState::Standby || e.state == GroupState::Disabled || e.state == GroupState::ErrorStop)
         stopping = false;
       server->publish("state", j);

@@ -35,6 +35,7 @@ void Cycle::change_state(GroupState next) noexcept {
   e.previous = state_;
   e.state = next;
   e.cause = cause_;
+  e.mode = next != GroupState::Moving ? 0 : target_.jogging() ? 2 : 1;
   state_ = next;
   push_event(e);
 }

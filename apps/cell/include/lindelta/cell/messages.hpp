@@ -47,6 +47,7 @@ struct CellEvent {
   EventKind kind = EventKind::State;
   GroupState state = GroupState::Disabled, previous = GroupState::Disabled;
   const char* cause = "";       // static text
+  std::uint8_t mode = 0;        // State: 0 nothing moves, 1 a job (auto), 2 a jog
   std::uint64_t job = 0;
   JobKind job_kind = JobKind::Move;
   Outcome outcome = Outcome::Reached;
