@@ -167,15 +167,26 @@ int Cell::run(const std::atomic<int>* signal, const std::atomic<int>* signals) {
 
 // --- the cell thread ---
 
-// Snapshots first, then events: the cycle pushes a cycle's events before
-// its snapshot, so every event up to the last snapshot taken is published
-// before a waiter judges that snapshot (a reply never overtakes its `state`).
+// Events and snapshots in the order of their cycles: a cycle pushes its
+// events before its snapshot, so after the snapshots are taken every event up
+// to the last of them is there too. An event is handled just before the
+// snapshot of its cycle (a `done` never meets the rest pose of the cycle
+// before: the next job is planned from where this one ended), and a waiter
+// judges a snapshot only after that cycle's `state` went out (a reply never
+// overtakes its notification). Events of a later cycle wait for its snapshot.
 void Cell::Impl::tick() {
   Snapshot s;
   while (cycle->next_snapshot(s)) snapshots.push_back(s);
   CellEvent e;
-  while (cycle->next_event(e)) on_event(e);
-  for (const Snapshot& t : snapshots) on_snapshot(t);
+  while (cycle->next_event(e)) events.push_back(e);
+  std::size_t k = 0;
+  for (const Snapshot& t : snapshots) {
+    for (; k < events.size() && events[k].cycle <= t.cycle; ++k) on_event(events[k]);
+    on_snapshot(t);
+  }
+  if (!cycle->running())  // the cycle has ended: nothing more will come
+    for (; k < events.size(); ++k) on_event(events[k]);
+  events.erase(events.begin(), events.begin() + static_cast<std::ptrdiff_t>(k));
   snapshots.clear();
   target->collect();
   if (record->failed()) cycle->logger_failed();

@@ -114,6 +114,7 @@ struct Cell::Impl {
   Snapshot snap;
   bool have_snap = false;
   std::vector<Snapshot> snapshots;  // taken in this tick
+  std::vector<CellEvent> events;    // taken, waiting for the snapshot of their cycle
   std::uint64_t next_job = 1, epoch = 0;
   int outstanding = 0;           // jobs accepted and not done (planning, queued, running)
   bool stopping = false;         // a stop or disable sent, not yet seen through

@@ -25,6 +25,7 @@ GroupState Cycle::derive() const noexcept {
 
 void Cycle::push_event(CellEvent& e) noexcept {
   e.t = now_s_;
+  e.cycle = ctl_.cycles();  // the same count as this cycle's snapshot
   static_cast<void>(events_.try_push(e));  // a full ring counts the loss (events_dropped)
 }
 

@@ -45,6 +45,7 @@ enum class EventKind : std::uint8_t { State, Started, Done, Fault, Grasp };
 
 struct CellEvent {
   EventKind kind = EventKind::State;
+  std::uint64_t cycle = 0;      // the cycle it happened in: the snapshot of that cycle comes after it
   GroupState state = GroupState::Disabled, previous = GroupState::Disabled;
   const char* cause = "";       // static text
   std::uint8_t mode = 0;        // State: 0 nothing moves, 1 a job (auto), 2 a jog
