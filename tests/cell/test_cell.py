@@ -60,12 +60,17 @@ async def enabled_client(srv, topics=("state", "motion", "done", "fault"), rate=
     return c
 
 
+PERIOD = 1e-3  # config/lindelta.yaml: 1 kHz
+
+
 def speed(samples):
-    """Platform speeds between successive motion samples: (t, m/s)."""
+    """Platform speeds between successive motion samples: (t, m/s), over the
+    cycles between them (the simulated robot moves one period a cycle; the
+    wall-clock t of a late cycle and the one that catches up are closer)."""
     out = []
     for a, b in zip(samples, samples[1:]):
-        if a["platform"] and b["platform"] and b["t"] > a["t"]:
-            out.append((b["t"], dist(a["platform"], b["platform"]) / (b["t"] - a["t"])))
+        if a["platform"] and b["platform"] and b["cycle"] > a["cycle"]:
+            out.append((b["t"], dist(a["platform"], b["platform"]) / ((b["cycle"] - a["cycle"]) * PERIOD)))
     return out
 
 
@@ -163,8 +168,13 @@ async def rest_after(c, t0, since, timeout=2.0):
 
 async def jogging(c, srv):
     before = (await c.result("status"))["platform"]
+    n0 = len(c.notes["motion"])
     r = await jog_for(c, (0.3, 0, 0), 0.5)
     assert r["capped"] and abs(math.hypot(*r["velocity"]) - 0.25) < 1e-9, r
+    # The measured platform speed (250 Hz samples) keeps to the cap, and reaches it.
+    fastest = max(v for _, v in speed(c.notes["motion"][n0:]))
+    assert 0.24 < fastest < 0.25 * 1.05, f"jog at 0.3 m/s asked, capped at 0.25: measured {fastest:.4f} m/s"
+    print(f"jog 0.3 m/s asked: capped to 0.25, fastest measured {fastest:.4f} m/s")
     st = await c.result("status")
     assert st["state"] == "moving" and st["mode"] == "jog", st
     assert st["platform"]["x"] - before["x"] > 0.05, (before, st["platform"])
