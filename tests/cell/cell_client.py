@@ -82,7 +82,8 @@ class CellServer:
             self.proc.kill()
             self.proc.wait()
         if kind is not None:
-            print("server log (last 40 lines):\n  " + "\n  ".join(self.read_log().splitlines()[-40:]))
+            n = int(os.environ.get("CELL_LOG_LINES", "40"))
+            print(f"server log (last {n} lines):\n  " + "\n  ".join(self.read_log().splitlines()[-n:]))
         shutil.rmtree(self.dir, ignore_errors=True)
 
 

@@ -273,7 +273,7 @@ async def hostile():
         await asyncio.sleep(0.2)
         st1 = await c.result("status")
         assert st1["state"] == "standby" and st1["queue"] == 0, st1
-        assert dist(list(st0["platform"].values()), list(st1["platform"].values())) < 1e-5, "a refused job moved the robot"
+        assert dist(list(st0["platform"].values()), list(st1["platform"].values())) < 1e-5, f"a refused job moved the robot: {st0['platform']} -> {st1['platform']}"
         assert not c.notes.get("done"), c.notes.get("done")
         print(f"  nothing moved: platform {st1['platform']}; singular/unreachable reason: {sing['data']['reason'][:80]}")
         # Wrong state: a move while stopping (at override 0.2, so the move is

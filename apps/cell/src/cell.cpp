@@ -102,9 +102,10 @@ Cell::Impl::Impl(const Setup& s, const CellOptions& o) : setup(s), opt(o), robot
 }
 
 Cell::Impl::~Impl() {
+  // The planner before the cell thread: a plan it finishes posts its parts to the cell thread.
   if (server) server->stop();
-  if (cell_thread) cell_thread->stop();
   if (planner) planner->stop();
+  if (cell_thread) cell_thread->stop();
   if (cycle) cycle->stop();
   if (record) record->stop();
 }
@@ -153,8 +154,8 @@ int Cell::run(const std::atomic<int>* signal, const std::atomic<int>* signals) {
     }
   }
   m.server->stop();  // the shutdown reply is flushed, every client closed (1001)
+  m.planner->stop();  // before the cell thread, which takes what it planned (and frees it if not queued)
   m.cell_thread->stop();
-  m.planner->stop();
   m.cycle->stop();
   const canopen::ReleaseResult rr = m.ctl->release();
   static_cast<void>(rr);

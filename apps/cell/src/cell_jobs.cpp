@@ -100,13 +100,14 @@ std::vector<Part> Cell::Impl::plan_parts(const JobRequest& job, const Vec3& from
   o.profile = job.profile;
   const double base = setup.robot.m_load;
   std::vector<Part> parts;
+  std::vector<std::unique_ptr<MovePlan>> owned;  // until every part is planned: a later part that fails frees them
   auto add = [&](const Vec3& start, const std::vector<Move>& moves, double payload) {
     Robot carrying = robot;
     carrying.m_load = payload;
-    auto plan = std::make_unique<MovePlan>(plan_moves(carrying, start, moves, o, payload));
-    duration += plan->duration();
+    owned.push_back(std::make_unique<MovePlan>(plan_moves(carrying, start, moves, o, payload)));
+    duration += owned.back()->duration();
     Part p;
-    p.motion = plan.release();
+    p.motion = owned.back().get();
     p.job = job.id;
     p.epoch = job.epoch;
     p.payload = payload;
@@ -127,6 +128,7 @@ std::vector<Part> Cell::Impl::plan_parts(const JobRequest& job, const Vec3& from
     parts[k].first = k == 0;
     parts[k].last = k + 1 == parts.size();
   }
+  for (auto& plan : owned) static_cast<void>(plan.release());  // the parts own them now
   return parts;
 }
 
