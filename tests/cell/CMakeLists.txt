@@ -5,7 +5,7 @@ if(NOT TARGET lindelta_cell)
   return()
 endif()
 lindelta_add_test(test_cell_target
-  SOURCES test_warp.cpp test_cell_target.cpp
+  SOURCES test_warp.cpp test_cell_target.cpp test_cell_config.cpp
   LIBS lindelta_cell lindelta::trajectory lindelta_test_support)
 target_include_directories(test_cell_target PRIVATE ${PROJECT_SOURCE_DIR}/apps/cell/src)
 
