@@ -317,6 +317,16 @@ async def contention():
         assert job["id"] < r["id"]
         e = await c.error("override", {"factor": 0.5})
         assert e["code"] == -32002 and e["data"]["holder"] == s["id"], e
+        # Releasing control mid-jog stops the jog at once (not at the dead-man).
+        await c.result("subscribe", {"topics": ["done", "motion"], "rate": 250})
+        await jog_for(b, (0.1, 0, 0), 0.3)
+        await b.result("jog", {"velocity": [0.1, 0, 0]})  # renewed: the dead-man alone would stand it >= 0.2 s later
+        n = len(c.notes["motion"])
+        released = time.monotonic()
+        await b.result("control", {"take": False})
+        t_rest = await rest_after(c, released, n)
+        print(f"control released mid-jog: at rest {t_rest - released:.3f} s later")
+        assert t_rest - released < 0.2, f"the jog did not stop on release: {t_rest - released:.3f} s"
         await b.result("shutdown")
         assert srv.wait() == 0
 
