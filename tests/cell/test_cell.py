@@ -238,7 +238,9 @@ async def expect(c, method, params, code, words=(), raw=None):
 
 
 async def hostile():
-    with server() as srv:
+    # A long stop ramp (0.4 s from override 0.2) keeps the group in stopping
+    # while the move sent during it is judged, also on a loaded machine.
+    with server(extra="serve: {stop_ramp: 2.0}\n") as srv:
         c = await Client.connect(srv.url)
         await c.result("subscribe", {"topics": ["motion", "done"], "rate": 50})
         print("hostile input, disabled:")
@@ -263,6 +265,7 @@ async def hostile():
         await expect(c, "home", {}, 10, ["homing is not available in this build", "state disabled"])
         await c.result("enable")
         print("hostile input, standby:")
+        await asyncio.sleep(0.2)  # the hold settled
         st0 = await c.result("status")
         await expect(c, "move", {"to": [0.0, 0.0, -0.3]}, 3, ["unreachable", "state standby"])
         await expect(c, "move", {"to": [0.6, 0.0, -0.9]}, 3, ["state standby"])
@@ -496,6 +499,18 @@ async def program():
                        timeout=20)
     assert r.returncode == 2 and "token" in r.stderr and len(r.stderr.strip().splitlines()) == 1, (r.returncode, r.stderr)
     print(f"--listen 0.0.0.0:0 without --token-file -> exit {r.returncode}: {r.stderr.strip()}")
+    # A port in use: exit 2, one line naming the address, no record folder left behind.
+    import socket
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        out = os.path.join(d, "in-use")
+        r = subprocess.run([ARGS.ctrl, "serve", "--config", os.path.join(ARGS.source, "config", "lindelta.yaml"),
+                            "--out", out, "--listen", f"127.0.0.1:{port}"], capture_output=True, text=True, timeout=20)
+    assert r.returncode == 2 and f"127.0.0.1:{port}" in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    assert not os.path.exists(out), os.listdir(out)
+    print(f"port in use -> exit {r.returncode}: {r.stderr.strip()}; nothing written")
 
 
 CASES = {"program": program, "must_show": must_show, "hostile": hostile, "contention": contention, "faults": faults, "signal": sigterm,

@@ -128,11 +128,11 @@ Cell::~Cell() = default;
 void Cell::start() {
   Impl& m = *impl_;
   m.ctl->configure();
-  m.record->start();
-  m.cycle->start();
   m.planner = std::make_unique<Worker>();
   m.cell_thread = std::make_unique<Worker>([&m] { m.tick(); });
-  m.server->start();
+  m.server->start();  // binds: an address in use fails here, before any file is written
+  m.record->start();
+  m.cycle->start();
   m.log_event(fmt::format(R"({{"t":{},"event":"start","bus":"{}","listen":"{}","port":{}}})", num(monotonic_s()),
                           m.opt.bus, m.opt.server.listen, m.server->port()));
 }

@@ -24,7 +24,11 @@ std::FILE* open_or_throw(const std::string& path, const char* mode) {
 
 RecordFiles::RecordFiles(const std::string& dir, const RecordLimits& limits,
                          std::function<bool(controller::CycleRecord&)> next_row)
-    : dir_(dir), limits_(limits), next_row_(std::move(next_row)) {
+    : dir_(dir), limits_(limits), next_row_(std::move(next_row)) {}
+
+// In start(), not before: a program that fails to start (an address in use)
+// leaves no record behind, and an earlier run's stays where it was.
+void RecordFiles::open() {
   std::error_code ec;
   fs::create_directories(dir_, ec);
   if (ec) throw io::WriteError(dir_, ec.value());
@@ -46,6 +50,7 @@ RecordFiles::~RecordFiles() {
 std::string RecordFiles::csv(int k) const { return k == 0 ? dir_ + "/run.csv" : fmt::format("{}/run.{}.csv", dir_, k); }
 
 void RecordFiles::start() {
+  open();
   thread_ = std::thread([this] { loop(); });
 }
 

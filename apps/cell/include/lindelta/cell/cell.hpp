@@ -46,8 +46,9 @@ class Cell {
   Cell(const Cell&) = delete;
   Cell& operator=(const Cell&) = delete;
 
-  // Brings the bus up (throws canopen::BringUpError naming the node), starts
-  // the threads and listens (throws serve::ConfigError naming the address).
+  // Brings the bus up (throws canopen::BringUpError naming the node), listens
+  // (throws serve::ConfigError naming the address), then opens the record
+  // (io::WriteError naming the file) and starts the cycle.
   void start();
   std::uint16_t port() const;
   // Serves until `shutdown` was called or *signal turned non-zero (its

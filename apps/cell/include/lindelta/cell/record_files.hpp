@@ -25,11 +25,12 @@ struct RecordLimits {
 
 class RecordFiles {
  public:
-  // Creates DIR and opens run.csv and events.log (appending to events.log);
-  // throws io::WriteError naming the file. `next_row` is the cycle's ring.
+  // `next_row` is the cycle's ring. Touches no file before start().
   RecordFiles(const std::string& dir, const RecordLimits& limits,
               std::function<bool(controller::CycleRecord&)> next_row);
   ~RecordFiles();  // stop()
+  // Creates DIR, moves an earlier run.csv to run.1.csv, opens run.csv and
+  // events.log (appending), starts the writer; throws io::WriteError naming the file.
   void start();
   void stop();     // writes what is left, closes
   // Any non-RT thread: one line to events.log (JSON text without the newline).
@@ -41,6 +42,7 @@ class RecordFiles {
   const std::string& dir() const noexcept { return dir_; }
 
  private:
+  void open();
   void loop();
   bool write_rows();
   void rotate();
