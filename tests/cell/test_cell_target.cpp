@@ -23,7 +23,7 @@ struct CellTargetTest : ::testing::Test {
   lindelta::Setup setup = load_setup(LINDELTA_SOURCE_DIR "/config/lindelta.yaml");
   MovePlanOptions options() const {
     MovePlanOptions o;
-    o.limits = scaling_limits(setup.config.limits, torque_limit(setup.config));
+    o.limits = motion_limits(setup.config);
     return o;
   }
   Part part(const Vec3& from, const Vec3& to, std::uint64_t job, Profile profile = Profile::TimeOptimal) const {

@@ -70,7 +70,7 @@ Cell::Impl::Impl(const Setup& s, const CellOptions& o) : setup(s), opt(o), robot
   open_bus();
   ctl = std::make_unique<controller::Controller>(robot, *bus, master_config(cfg), cycle_config(cfg),
                                                  controller::make_law(cfg.mode, cfg.gains));
-  plan_options.limits = scaling_limits(cfg.limits, torque_limit(cfg));
+  plan_options.limits = motion_limits(cfg);
   plan_options.check_rate = cfg.cycle_rate;
   plan_options.margin = std::max(plan_options.margin, ctl->law().torque_headroom());
   TargetConfig tc;
