@@ -1,6 +1,7 @@
 #include "lindelta/canopen/drive_proxy.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "lindelta/canopen/pdo.hpp"
 #include "reason.hpp"
@@ -19,6 +20,7 @@ void DriveProxy::request_fault_reset() noexcept {
 
 void DriveProxy::clear_events() noexcept {
   health_.emcy = health_.emcy_warning = health_.rebooted = health_.boot_up = health_.malformed = false;
+  health_.position_jump = health_.reference_lost = false;  // the reference itself stays lost until homed
   health_.reset_failed = false;
   reason_[0] = '\0';  // live conditions set it again on the next read()
 }
@@ -36,10 +38,37 @@ bool DriveProxy::set_torque(double nm) noexcept {
   return true;
 }
 
+void DriveProxy::lose_reference(const char* why) noexcept {
+  if (encoder_ != EncoderKind::Incremental || !referenced_) return;
+  referenced_ = false;
+  const auto r = fmt::format_to_n(ref_note_, sizeof ref_note_ - 1, "lost: {}", why);
+  *r.out = '\0';
+  health_.reference_lost = true;
+  detail::set_first(reason_, "node {}: reference lost ({}): home again", node_, why);
+}
+
 void DriveProxy::on_tpdo1(const can::Frame& f, double period) noexcept {
+  const std::uint16_t before = fb_.statusword;
   fb_.statusword = static_cast<std::uint16_t>(get_le(&f.data[0], 2));
   fb_.state = decode_state(fb_.statusword);
   const auto counts = static_cast<std::int32_t>(get_le(&f.data[2], 4));
+  // Bit 4 (voltage enabled) dropping where the power stage must be on: it lost its supply.
+  const bool powered = fb_.state == Cia402State::SwitchedOn || fb_.state == Cia402State::OperationEnabled ||
+                       fb_.state == Cia402State::QuickStopActive;
+  if (have_position_ && powered && (before & sw::voltage_enabled) && !(fb_.statusword & sw::voltage_enabled))
+    lose_reference("statusword bit 4: the power stage lost its voltage");
+  // Homing redefines the position on purpose; otherwise a step no slider can make is a lost count.
+  const int periods = syncs_since_tpdo_ > 0 ? syncs_since_tpdo_ : 1;
+  if (have_position_ && jump_counts_ > 0 && homing_.phase != HomingPhase::Running &&
+      std::fabs(double(counts) - double(fb_.position_counts)) > jump_counts_ * periods + 2) {
+    if (!health_.position_jump)
+      detail::set_first(reason_, "node {}: position jumped {} counts ({:.2f} mm) between two TPDOs, faster than {:.3g} m/s",
+                        node_, std::int64_t{counts} - fb_.position_counts,
+                        std::fabs(scale_.to_metres(counts) - fb_.position) * 1e3,
+                        jump_counts_ / scale_.counts_per_metre() / period);
+    health_.position_jump = true;
+    lose_reference("the position jumped between two TPDOs");
+  }
   fb_.torque_permille = static_cast<std::int16_t>(get_le(&f.data[6], 2));
   const double pos = scale_.to_metres(counts);
   if (!velocity_pdo_) {
@@ -61,6 +90,14 @@ void DriveProxy::on_tpdo2(const can::Frame& f) noexcept {
 
 void DriveProxy::on_emcy(const Emcy& e, bool stops) noexcept {
   emcy_ = e;
+  // The count of an incremental encoder does not survive its sensor's fault
+  // nor, on many drives, a supply that drops (mains 31xx, DC link 32xx).
+  const std::uint16_t cls = e.code & 0xFF00;
+  if (cls == 0x7300 || cls == 0x3100 || cls == 0x3200) {
+    char why[96];
+    std::snprintf(why, sizeof why, "EMCY 0x%04X %s", e.code, describe_emcy(e.code));
+    lose_reference(why);
+  }
   if (e.code == 0x0000) {  // error reset: the drive has no error left; a stop already begun stays
     health_.emcy_warning = false;
     return;
@@ -139,6 +176,7 @@ can::Frame DriveProxy::make_rpdo(double, can::Nanos now) noexcept {
       break;
     default:
       cw = next_controlword(st, goal_);
+      if (cw == cw::enable_operation) cw = static_cast<std::uint16_t>(cw | cw_bits_);  // bit 4 of homing mode
   }
   // Setpoints only count once the drive is enabled and stays so; until then CSP
   // holds the actual position (so enabling never jumps) and torques are zero.

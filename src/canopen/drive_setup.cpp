@@ -49,6 +49,7 @@ DriveSetupResult DriveSetup::run() {
   set_cycle_period();
   set_heartbeats();
   set_quick_stop();
+  probe_reference();
   set_mode();
   read_feedback();
   return r_;
@@ -158,6 +159,36 @@ void DriveSetup::check_supported_mode() {
     fail(BringUpFailure::ModeUnsupported, od::supported_modes, 0, modes,
          fmt::format("drive does not support {} (0x6502 supported drive modes = 0x{:08X})", mode_name(cfg_.mode),
                      modes));
+  if (ax_.encoder == EncoderKind::Incremental && !(modes & supported_mode_bit(mode_homing)))
+    fail(BringUpFailure::ModeUnsupported, od::supported_modes, 0, modes,
+         fmt::format("incremental encoder, but the drive has no homing mode (6) to find its reference (0x6502 "
+                     "supported drive modes = 0x{:08X}): set axes[].encoder: absolute only if it is one",
+                     modes));
+}
+
+// An incremental axis: is the drive still referenced (homed since its
+// power-up, e.g. by an earlier run)? In homing mode its statusword says so,
+// bit 12 set and 13 clear (python-canopen's is_homed() asks the same way).
+void DriveSetup::probe_reference() {
+  if (ax_.encoder != EncoderKind::Incremental) return;
+  write(od::controlword, 0, cw::disable_voltage, 2);  // the mode changes only with the power stage off, Halt clear
+  const std::uint32_t abort = try_write(od::modes_of_operation, 0, static_cast<std::uint8_t>(mode_homing), 1);
+  if (abort)
+    fail(BringUpFailure::ModeRefused, od::modes_of_operation, 0, abort,
+         fmt::format("drive refused homing mode (6) to read its reference: SDO download 0x6060:00 aborted with 0x{:08X} ({})",
+                     abort, describe_abort(abort)));
+  const can::Nanos deadline = link_.now() + seconds(cfg_.mode_timeout);
+  for (;;) {
+    const std::uint32_t shown = read(od::modes_display, 0);
+    if (static_cast<std::int8_t>(shown) == mode_homing) break;
+    if (link_.now() > deadline)
+      fail(BringUpFailure::ModeNotConfirmed, od::modes_display, 0, shown,
+           fmt::format("homing mode (6) not confirmed: 0x6061 modes of operation display still {} after {:.1f} s",
+                       static_cast<std::int8_t>(shown), cfg_.mode_timeout));
+    link_.pause(n_, 10ms);
+  }
+  const std::uint32_t status = read(od::statusword, 0);
+  r_.referenced = (status & sw::homing_attained) && !(status & sw::homing_error);
 }
 
 void DriveSetup::check_rated_torque() {

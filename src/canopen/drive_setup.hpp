@@ -49,6 +49,7 @@ struct DriveSetupResult {
   double rated_torque = 0;           // [N·m] 0x6076
   std::int32_t position_counts = 0;  // 0x6064 at the end of the set-up
   std::uint16_t statusword = 0;
+  bool referenced = false;           // incremental encoder: statusword bit 12 (and not 13) in homing mode
 };
 
 class DriveSetup {
@@ -71,6 +72,7 @@ class DriveSetup {
   void set_cycle_period();
   void set_heartbeats();
   void set_quick_stop();
+  void probe_reference();
   void set_mode();
   void read_feedback();
 

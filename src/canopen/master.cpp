@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -31,6 +32,11 @@ Master::Master(can::Bus& bus, MasterConfig config) : bus_(bus), cfg_(std::move(c
     const double hb = a.heartbeat_timeout > 0 ? a.heartbeat_timeout : cfg_.bus.heartbeat_timeout;
     d.hb_timeout_ = cfg_.bus.heartbeat_period > 0 ? detail::seconds(hb) : can::Nanos{0};
     d.reset_timeout_ = detail::seconds(cfg_.fault_reset_timeout);
+    d.encoder_ = a.encoder;
+    d.referenced_ = a.encoder == EncoderKind::Absolute;
+    if (!d.referenced_) detail::set_first(d.ref_note_, "not known before bring-up");
+    d.jump_counts_ = cfg_.homing.jump_speed * d.scale_.counts_per_metre() * period_;
+    d.mode_shown_ = mode_value(cfg_.mode);
   }
   consumer_.resize(drives_.size());
   PdoLayout layout;
@@ -43,6 +49,9 @@ Master::Master(can::Bus& bus, MasterConfig config) : bus_(bus), cfg_(std::move(c
         "(lower the cycle rate{})",
         drives_.size(), cfg_.velocity_pdo ? " with a velocity TPDO" : "", cfg_.cycle_rate, budget_.bits_worst,
         budget_.load_worst * 100, cfg_.bus.bitrate, cfg_.velocity_pdo ? " or drop the velocity TPDO" : ""));
+  // An expedited SDO request and its answer: two 8-byte frames, 135 bits each worst case.
+  const double spare = cfg_.bus.bitrate / cfg_.cycle_rate - budget_.bits_worst;
+  sdo_gap_ = spare > 0 ? std::max(1, static_cast<int>(std::ceil(270.0 / spare))) : 4;
 }
 
 DriveProxy* Master::find(int node) noexcept {
@@ -97,6 +106,7 @@ void Master::dispatch(const can::Frame& f, can::Nanos now) noexcept {
       if (st == NmtState::BootUp) {
         d->booted_ = true;
         ++d->boots_;
+        if (!configuring_) d->lose_reference("boot-up message: the drive rebooted");
       }
       if (running_ && st != NmtState::Operational) {
         if (st == NmtState::BootUp) {
@@ -123,6 +133,7 @@ void Master::dispatch(const can::Frame& f, can::Nanos now) noexcept {
       return d->on_emcy(e, stops);
     }
     case Function::SdoTx:
+      if (d && cyc_sdo_.state() == SdoState::Busy && cyc_sdo_.node() == c.node) return cyc_sdo_.on_frame(f, now);
       if (d && sdo_.state() == SdoState::Busy && sdo_.node() == c.node) return sdo_.on_frame(f, now);
       break;
     default:
@@ -141,10 +152,12 @@ void Master::read(can::Nanos now) noexcept {
     dispatch(f, now);
   }
   for (auto& d : drives_) d.check(now, running_);
+  homing_read(now);
 }
 
 void Master::write(can::Nanos now) noexcept {
   if (!running_) return;
+  homing_write(now);  // bit 4's edge goes into this cycle's RPDO
   for (auto& d : drives_) {
     const can::SendStatus s = bus_.send(d.make_rpdo(period_, now));
     if (s == can::SendStatus::BufferFull) ++stats_.tx_full;
@@ -155,6 +168,7 @@ void Master::write(can::Nanos now) noexcept {
   else if (s == can::SendStatus::Error) ++stats_.tx_errors;
   for (auto& d : drives_) ++d.syncs_since_tpdo_;
   ++stats_.cycles;
+  sdo_in_cycle_write(now);  // after the SYNC: its answer comes within the period
   if (heartbeat_on_) produce_heartbeat(now);
 }
 

@@ -7,6 +7,7 @@
 #include "drive_setup.hpp"
 #include "lindelta/canopen/master.hpp"
 #include "lindelta/canopen/pdo.hpp"
+#include "reason.hpp"
 #include "seconds.hpp"
 
 namespace lindelta::canopen {
@@ -27,10 +28,14 @@ bool Master::all_operational() const {
 }
 
 void Master::reset_nodes() {
+  // Reset communication restarts what bring-up configures (PDOs, heartbeats,
+  // 0x1016) and leaves the drive's application, and a homing reference, alone.
+  const bool node = cfg_.bus.reset == NmtReset::Node;
   for (auto& d : drives_) {
     d.booted_ = false;
     d.nmt_ = NmtState::Unknown;
-    check(send_nmt(NmtCommand::ResetNode, d.node_), "NMT reset node");
+    check(send_nmt(node ? NmtCommand::ResetNode : NmtCommand::ResetCommunication, d.node_),
+          node ? "NMT reset node" : "NMT reset communication");
     consumer_[static_cast<std::size_t>(by_node_[d.node_])] = {};  // the reset puts the drive's own 0x1016 back
   }
   const Wait w = wait_until(bus_.now() + detail::seconds(cfg_.bus.boot_timeout), &Master::all_booted);
@@ -44,9 +49,9 @@ void Master::reset_nodes() {
     }
   if (!missing.empty())
     throw BringUpError(BringUpFailure::NoBootUp, first, 0, 0, 0,
-                       fmt::format("node {}: no boot-up message within {:.1f} s after NMT reset node (is the drive "
+                       fmt::format("node {}: no boot-up message within {:.1f} s after NMT reset {} (is the drive "
                                    "powered and on {}, with the right node id and bit rate?)",
-                                   missing, cfg_.bus.boot_timeout, bus_.name()));
+                                   missing, cfg_.bus.boot_timeout, node ? "node" : "communication", bus_.name()));
 }
 
 struct Master::SetupLinkImpl final : detail::SetupLink {
@@ -110,6 +115,16 @@ void Master::configure_with_retries(DriveProxy& d) {
       d.fb_.position = d.scale_.to_metres(r.position_counts);
       d.fb_.statusword = r.statusword;
       d.fb_.state = decode_state(r.statusword);
+      d.mode_shown_ = mode_value(cfg_.mode);
+      d.homing_ = HomingStatus{};
+      d.cw_bits_ = 0;
+      d.homing_start_ = false;
+      if (d.encoder_ == EncoderKind::Incremental) {
+        d.referenced_ = r.referenced;
+        d.ref_note_[0] = '\0';
+        if (!r.referenced)
+          detail::set_first(d.ref_note_, "never homed since the drive's power-up (statusword bit 12 clear in homing mode)");
+      }
       return;
     } catch (const detail::NodeRebooted&) {
       guard_node_ = 0;
@@ -128,13 +143,18 @@ void Master::configure() {
   cleared_.clear();
   emcy_count_ = 0;
   needs_release_ = true;
-  reset_nodes();
+  cyc_drive_ = -1;
+  cyc_sdo_ = SdoClient{};
+  configuring_ = true;
   try {
+    reset_nodes();
     for (auto& d : drives_) configure_with_retries(d);
   } catch (...) {
     guard_node_ = 0;
+    configuring_ = false;
     throw;
   }
+  configuring_ = false;
 }
 
 void Master::start() {
@@ -161,6 +181,7 @@ void Master::start() {
     d.goal_ = Cia402Goal::DisableVoltage;
     d.health_ = Health{};
     d.reason_[0] = '\0';
+    d.have_position_ = false;  // no jump is measured across the bring-up
   }
   running_ = true;
 }

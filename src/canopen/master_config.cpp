@@ -33,6 +33,13 @@ void validate(const MasterConfig& c) {
     bad(fmt::format("quick_stop.option_code {} must be 0..8 (CiA 402) or negative (manufacturer specific)", *q.option_code));
   if (!(q.deceleration >= 0 && std::isfinite(q.deceleration)))
     bad(fmt::format("quick_stop.deceleration {} m/s² must be >= 0", q.deceleration));
+  const HomingConfig& h = c.homing;
+  if (!(h.search_speed > 0 && std::isfinite(h.search_speed)) || !(h.zero_speed > 0 && std::isfinite(h.zero_speed)))
+    bad(fmt::format("homing speeds {} and {} m/s must be > 0", h.search_speed, h.zero_speed));
+  if (!(h.acceleration > 0 && std::isfinite(h.acceleration)))
+    bad(fmt::format("homing.acceleration {} m/s² must be > 0", h.acceleration));
+  if (!(h.timeout > 0 && std::isfinite(h.timeout))) bad(fmt::format("homing.timeout {} s must be > 0", h.timeout));
+  if (!(h.jump_speed >= 0 && std::isfinite(h.jump_speed))) bad(fmt::format("homing.jump_speed {} m/s must be >= 0", h.jump_speed));
   std::array<bool, 128> used{};
   for (std::size_t i = 0; i < c.axes.size(); ++i) {
     const AxisConfig& a = c.axes[i];
@@ -51,6 +58,16 @@ void validate(const MasterConfig& c) {
     if (q.deceleration > 0 && a.counts_per_rev > 0 && a.pulley_radius > 0 &&
         !(q.deceleration * AxisScaling{a.counts_per_rev, a.pulley_radius}.counts_per_metre() < 4294967295.0))
       bad(where + fmt::format("quick_stop.deceleration {} m/s² does not fit 0x6085 (UNSIGNED32 counts/s²)", q.deceleration));
+    if (!known_homing_method(a.homing_method))
+      bad(where + fmt::format("homing method {} is none lindelta knows (17-22, 33, 34, 35, 37, -1, -2)", a.homing_method));
+    if (!std::isfinite(a.homing_offset)) bad(where + "homing offset must be finite");
+    if (a.counts_per_rev > 0 && a.pulley_radius > 0) {
+      const double cpm = AxisScaling{a.counts_per_rev, a.pulley_radius}.counts_per_metre();
+      if (!(std::abs(a.homing_offset) * cpm < 2147483647.0))
+        bad(where + fmt::format("homing offset {} m does not fit 0x607C (INTEGER32 counts)", a.homing_offset));
+      if (!(std::max(h.search_speed, h.zero_speed) * cpm < 4294967295.0) || !(h.acceleration * cpm < 4294967295.0))
+        bad(where + "homing speeds or acceleration do not fit 0x6099 / 0x609A (UNSIGNED32 counts/s, counts/s²)");
+    }
     const double hb = a.heartbeat_timeout > 0 ? a.heartbeat_timeout : b.heartbeat_timeout;
     if (b.heartbeat_period > 0 && !(hb > b.heartbeat_period))
       bad(where + fmt::format("heartbeat timeout {} s must exceed the heartbeat period {} s", hb, b.heartbeat_period));

@@ -163,6 +163,10 @@ const char* object_name(std::uint16_t i) noexcept {
     case od::rated_torque: return "motor rated torque";
     case od::torque_actual: return "torque actual value";
     case od::target_position: return "target position";
+    case od::home_offset: return "home offset";
+    case od::homing_method: return "homing method";
+    case od::homing_speeds: return "homing speeds";
+    case od::homing_acceleration: return "homing acceleration";
     case od::torque_offset: return "torque offset";
     case od::interpolation_period: return "interpolation time period";
     case od::supported_modes: return "supported drive modes";

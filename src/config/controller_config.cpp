@@ -19,6 +19,7 @@ canopen::MasterConfig master_config(const ControllerConfig& c) {
   m.quick_stop = c.quick_stop;
   m.emcy = c.emcy;
   m.reset_faults = c.reset_faults;
+  m.homing = c.homing;
   return m;
 }
 

@@ -14,6 +14,7 @@
 #include "lindelta/canopen/interpolation_period.hpp"
 #include "lindelta/config/load.hpp"
 #include "drive_profile_reader.hpp"
+#include "homing_reader.hpp"
 #include "lindelta/config/number_text.hpp"
 #include "lindelta/control/gains.hpp"
 #include "read_text.hpp"
@@ -192,7 +193,7 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
   cfg.config_path = file;
   if (root.IsNull() || !root.IsDefined())
     fail_at(file, root.Mark(), "", "empty: expected the keys robot, controller, limits, axes, bus");
-  const Map top(file, root, "", {"robot", "controller", "limits", "axes", "bus", "drives", "lifecycle", "sim"});
+  const Map top(file, root, "", {"robot", "controller", "limits", "axes", "bus", "drives", "lifecycle", "sim", "homing"});
 
   // robot: the URDF and what URDF has no place for.
   const Map r = top.map("robot", {"urdf", "payload", "singularity"});
@@ -244,9 +245,10 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
 
   const std::vector<Map> axes =
       top.maps("axes", 3, {"node_id", "pulley_radius", "inertia", "friction", "counts_per_rev",
-                           "polarity", "home_offset", "rated_torque", "max_torque"});
+                           "polarity", "home_offset", "rated_torque", "max_torque", "encoder"});
   for (std::size_t i = 0; i < 3; ++i) {
     read_axis(axes[i], robot.drive[i], cfg.axis[i]);
+    config_detail::read_encoder(axes[i], cfg.axis[i]);
     for (std::size_t j = 0; j < i; ++j)
       if (cfg.axis[j].node_id == cfg.axis[i].node_id)
         axes[i].fail("node_id", "node id " + std::to_string(cfg.axis[i].node_id) +
@@ -257,7 +259,8 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
   }
 
   const Map b = top.map("bus", {"interface", "bitrate", "sdo_timeout", "boot_timeout",
-                                "heartbeat_period", "heartbeat_timeout", "pdo_timeout_cycles"});
+                                "heartbeat_period", "heartbeat_timeout", "pdo_timeout_cycles", "nmt_reset"});
+  config_detail::read_nmt_reset(b, cfg.bus);
   cfg.bus.interface = b.string("interface");
   if (cfg.bus.interface.empty() || cfg.bus.interface.size() > 15 ||
       cfg.bus.interface.find_first_of("/ \t:") != std::string::npos)
@@ -288,10 +291,13 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
 
   if (top.has("drives")) read_drives(top, cfg);
   if (top.has("lifecycle")) read_lifecycle(top, cfg.lifecycle);
+  config_detail::HomingKeys homing;
+  if (top.has("homing")) config_detail::read_homing(top, cfg, homing);
 
   if (top.has("sim")) {
     const Map s = top.map("sim", {"mass_mismatch", "friction", "friction_coulomb", "friction_viscous",
-                                  "torque_noise", "substeps", "seed", "plant", "drive", "engine"});
+                                  "torque_noise", "substeps", "seed", "plant", "drive", "engine", "start_position",
+                                  "rails"});
     sim::PlantConfig& sim = cfg.sim;
     if (s.has("engine")) {
       const std::string e = s.string("engine");
@@ -312,6 +318,7 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
       read_plant(s, file, sim);
     }
     if (s.has("drive")) config_detail::read_drive_profiles(s, sim.drives);
+    config_detail::read_sim_start_and_rails(s, sim);
   }
   if (cfg.sim.machine_urdf.empty()) cfg.sim.machine_urdf = cfg.urdf_path;  // the plant is the model
 
@@ -356,6 +363,7 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
       ch.d_max = p[1];
     }
   }
+  config_detail::finish_homing(robot, homing, cfg);
   return setup;
 }
 

@@ -108,6 +108,11 @@ const Map::Item& Map::item(const char* key) const {
 
 bool Map::has(const char* key) const { return find(key) != nullptr; }
 
+bool Map::is_list(const char* key) const {
+  const Item* i = find(key);
+  return i && i->value.IsSequence();
+}
+
 int Map::line(const char* key) const {
   const Item* i = find(key);
   const YAML::Mark m = i ? i->key_node.Mark() : mark_;

@@ -32,6 +32,7 @@ class Map {
       std::initializer_list<const char*> allowed);
 
   bool has(const char* key) const;
+  bool is_list(const char* key) const;  // present and a YAML sequence
   int line(const char* key) const;  // 1-based line of the key, the map's own if absent
   std::string where(const char* key) const;  // "axes[1].pulley_radius"
   [[noreturn]] void fail(const char* key, const std::string& what) const;

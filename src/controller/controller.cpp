@@ -72,7 +72,30 @@ Vec3 Controller::measured_position() const noexcept {
 // --- requests ---
 
 bool Controller::enable() noexcept {
-  if (lc_.state() == LifecycleState::Configured && !lc_.ready(bus_.now())) return false;
+  refusal_[0] = '\0';
+  if (lc_.state() == LifecycleState::Configured) {
+    // Nothing moves on a position that means nothing, nor in a mode that is not the run's.
+    for (std::size_t i = 0; i < kAxes; ++i) {
+      const canopen::DriveProxy& d = master_.drive(i);
+      if (d.encoder() == canopen::EncoderKind::Incremental && !d.referenced()) {
+        const char* note = d.reference_note();
+        const bool lost = note[0] == 'l';  // "lost: ..."
+        std::snprintf(refusal_, sizeof refusal_, "node %d not homed (incremental encoder)%s%s", d.node(),
+                      lost ? ": its reference was " : "", lost ? note : "");
+        return false;
+      }
+      if (d.mode_shown() != canopen::mode_value(law_->mode()) || master_.homing_active()) {
+        std::snprintf(refusal_, sizeof refusal_, "node %d: the run's mode is not back after homing (%s)", d.node(),
+                      d.homing().reason[0] ? d.homing().reason : "still restoring it");
+        return false;
+      }
+    }
+    if (just_homed_ && !check_logged_) {
+      std::snprintf(refusal_, sizeof refusal_, "%s", "the positions after homing are not checked yet");
+      return false;
+    }
+    if (!lc_.ready(bus_.now())) return false;
+  }
   return lc_.enable(bus_.now());
 }
 
@@ -145,6 +168,8 @@ void Controller::read(can::Nanos now) noexcept {
     all_fresh_ = all_fresh_ && fb.tpdos > 0;
     obs_.drive[i].state = fb.state;
     obs_.drive[i].fresh = fb.fresh;
+    obs_.drive[i].homing = master_.drive(i).homing().phase;
+    obs_.drive[i].homing_restored = master_.drive(i).homing().restored;
   }
   st_.feedback = obs_.feedback = all_fresh_;
   if (all_fresh_) {
@@ -177,12 +202,25 @@ void Controller::update(can::Nanos now) noexcept {
   obs_.signals = stops_;
   obs_.motion_done = disable_req_;
   obs_.segment = rec_.segment;
+  const LifecycleState before = lc_.state();
   const Decision& dec = lc_.update(obs_);
   if (lc_.state() != LifecycleState::Moving && lc_.state() != LifecycleState::Enabling) disable_req_ = false;
   apply(dec);
+  after_homing_decision(dec, before);
+  observe_homing();
   if (!dec.follow) {
-    rec_.segment = lc_.quick_stop() ? Segment::Fault : lc_.stop_cycle() ? Segment::Halt : Segment::Hold;
+    rec_.segment = lc_.state() == LifecycleState::Homing ? Segment::Homing
+                   : lc_.quick_stop()                    ? Segment::Fault
+                   : lc_.stop_cycle()                    ? Segment::Halt
+                                                         : Segment::Hold;
     rec_.tau_cmd = Vec3::Constant(none);  // nothing was commanded
+  }
+  if (just_homed_ && !check_logged_ && lc_.state() == LifecycleState::Configured && lc_.settled() &&
+      obs_.fault.cause == Cause::None) {
+    homing_.platform = meas_data_.P;  // FK of the positions after homing, checked this cycle
+    homing_.completed = true;
+    check_logged_ = true;
+    log_homing(HomingEventKind::Checked);
   }
   if (following && lc_.following()) ++k_;
   if (reset_req_) step_reset();

@@ -10,6 +10,7 @@ const char* to_string(Segment s) noexcept {
     case Segment::Stop: return "stop";
     case Segment::Halt: return "halt";
     case Segment::Fault: return "fault";
+    case Segment::Homing: return "homing";
   }
   return "?";
 }

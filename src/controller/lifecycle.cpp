@@ -20,6 +20,7 @@ const char* to_string(LifecycleState s) noexcept {
     case LifecycleState::Released: return "released";
     case LifecycleState::Faulted: return "faulted";
     case LifecycleState::Aborted: return "aborted";
+    case LifecycleState::Homing: return "homing";
   }
   return "?";
 }
@@ -50,6 +51,8 @@ const char* to_string(Cause c) noexcept {
     case Cause::Timeout: return "timeout";
     case Cause::Refused: return "refused";
     case Cause::BringUp: return "bring-up";
+    case Cause::Homing: return "homing failed";
+    case Cause::ReferenceLost: return "reference lost";
   }
   return "?";
 }
@@ -109,6 +112,18 @@ void Lifecycle::note(const Event& e, const Observation& o) noexcept {
 bool Lifecycle::configured(can::Nanos at) noexcept {
   if (state_ != LifecycleState::Unconfigured) return false;
   go(LifecycleState::Configured, 0, at);
+  return true;
+}
+
+bool Lifecycle::home(const std::array<bool, kAxes>& axes, can::Nanos at) noexcept {
+  if (state_ != LifecycleState::Configured || !settled_) return false;
+  if (!(axes[0] || axes[1] || axes[2])) return false;
+  homing_axes_ = axes;
+  homing_step_ = HomingStep::Preparing;
+  homing_step_cycle_ = last_cycle_;
+  still_.fill(0);
+  homed_ = false;
+  go(LifecycleState::Homing, last_cycle_, at);
   return true;
 }
 
@@ -340,6 +355,9 @@ const Decision& Lifecycle::update(const Observation& o) noexcept {
       break;
     case LifecycleState::Disabling:
       disabling(o);
+      break;
+    case LifecycleState::Homing:
+      homing(o);
       break;
     case LifecycleState::Aborted:
       break;  // nothing was enabled: stay disabled

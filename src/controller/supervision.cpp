@@ -17,7 +17,8 @@ Event health_event(const canopen::Master& m) noexcept {
     if (d.healthy()) continue;
     const canopen::Health& h = d.health();
     // The most specific condition names the class; the text is the drive's first cause.
-    const Cause c = h.following_error ? Cause::FollowingError
+    const Cause c = h.reference_lost || h.position_jump ? Cause::ReferenceLost
+                    : h.following_error ? Cause::FollowingError
                     : h.not_following ? Cause::NotFollowing
                     : h.malformed     ? Cause::Malformed
                     : h.pdo_timeout   ? Cause::PdoTimeout
@@ -57,7 +58,10 @@ void Controller::observe(Event& ev) noexcept {
   if (!all_fresh_) return;
   ev = health_event(master_);
   const LifecycleState s = lc_.state();
-  if (following() || s == LifecycleState::Enabling || s == LifecycleState::Configured) {
+  if (s == LifecycleState::Homing || master_.homing_active()) supervise_homing(ev);
+  // Positions of an axis that is not referenced mean nothing: no workspace to check them against.
+  const bool usable = references_usable() && s != LifecycleState::Homing;
+  if (usable && (following() || s == LifecycleState::Enabling || s == LifecycleState::Configured)) {
     Event ws;
     check_workspace(ws);
     if (ws.cause != Cause::None) ev = ws;
@@ -68,11 +72,17 @@ void Controller::observe(Event& ev) noexcept {
 void Controller::check_workspace(Event& ev) noexcept {
   const Status ms = joint_state(robot_, meas_data_, rec_.d, estimator_.velocity());
   if (ms == Status::Ok) return;
-  char text[160];
+  char text[240];
   const int chain = meas_data_.chain;
   char where[24] = "";
   if (chain >= 0) std::snprintf(where, sizeof where, " (chain %d)", chain + 1);
-  if (lc_.state() == LifecycleState::Configured)  // before anything moved: where the robot stands
+  if (lc_.state() == LifecycleState::Configured && just_homed_ && !check_logged_) {  // the reference just found
+    std::snprintf(text, sizeof text, "after homing the slider positions (%.4f, %.4f, %.4f) m are %s%s: the reference "
+                  "is wrong (homing.offset against where the switches are?); nothing moves", rec_.d[0], rec_.d[1],
+                  rec_.d[2], to_string(ms).data(), where);
+    if (homing_.count == 0 || homing_.events[static_cast<std::size_t>(homing_.count - 1)].kind != HomingEventKind::Refused)
+      log_homing(HomingEventKind::Refused);
+  } else if (lc_.state() == LifecycleState::Configured)  // before anything moved: where the robot stands
     std::snprintf(text, sizeof text, "actual slider positions (%.4f, %.4f, %.4f) m: %s%s", rec_.d[0], rec_.d[1],
                   rec_.d[2], to_string(ms).data(), where);
   else

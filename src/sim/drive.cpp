@@ -65,6 +65,7 @@ void SimDrive::Impl::reset(bool communication_only, Nanos t) noexcept {
     errors.clear_history();
     mode_pending = false;
     fe_over = false;
+    encoder_reset();  // the application restarts: an incremental count starts again at 0
   }
   store_errors();
   pdo.reset();
@@ -124,7 +125,7 @@ void SimDrive::Impl::on_sync() noexcept {
   // Latch the RPDOs that arrived in the last period, then sample and send.
   const double T = period();
   r.rpdo_fresh = pdo.latch(*this);
-  motion.sync(static_cast<std::int32_t>(o.target_pos->u32()), power.state() == Cia402State::OperationEnabled, T);
+  motion.sync(static_cast<std::int32_t>(o.target_pos->u32()) - enc_offset, power.state() == Cia402State::OperationEnabled, T);
   r.controlword = static_cast<std::uint16_t>(o.cw->u32());
   r.target_position = static_cast<std::int32_t>(o.target_pos->u32());
   r.torque_offset = static_cast<std::int16_t>(o.tq_off->u32());
@@ -208,9 +209,11 @@ void SimDrive::step_motor(double dt, double load) noexcept {
   if (!(dt > 0)) return;
   const int n = std::max(1, static_cast<int>(std::ceil(dt / 50e-6)));
   const double h = dt / n;
+  const RailSensors& rail = p_->prm.rail;
   for (int i = 0; i < n; ++i) {
     const double tau = p_->torque(h);
     p_->motion.integrate(tau, load, h, p_->brake.holding(), p_->prm);
+    if (rail.hard_low < rail.hard_high) p_->motion.clamp_angle(rail.hard_low, rail.hard_high);
   }
 }
 
@@ -223,7 +226,10 @@ double SimDrive::angle() const noexcept { return p_->motion.angle(); }
 double SimDrive::velocity() const noexcept { return p_->motion.velocity(); }
 double SimDrive::applied_torque() const noexcept { return p_->motion.applied(); }
 bool SimDrive::brake_engaged() const noexcept { return p_->brake.holding(); }
-std::int32_t SimDrive::position_counts() const noexcept { return AxisScaling::saturate(p_->motion.counts()); }
+std::int32_t SimDrive::position_counts() const noexcept { return AxisScaling::saturate(p_->reported_counts()); }
+bool SimDrive::homed() const noexcept { return p_->homing.homed; }
+can::Nanos SimDrive::homed_at() const noexcept { return p_->homing.homed_at; }
+double SimDrive::home_angle() const noexcept { return p_->homing.home_angle; }
 const SyncRecord& SimDrive::last_sync() const noexcept { return p_->sync_rec; }
 std::uint32_t SimDrive::emcy_sent() const noexcept { return p_->emcy_count; }
 std::uint32_t SimDrive::rpdos() const noexcept { return p_->rpdo_count; }

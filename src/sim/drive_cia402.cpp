@@ -26,6 +26,7 @@ void SimDrive::Impl::enter_fault(std::uint16_t code) noexcept {
 
 void SimDrive::Impl::controlword(std::uint16_t c) noexcept {
   const Cia402State from = power.state();
+  const std::uint16_t before = power.last_controlword();
   const Cia402Transition t = power.command(c, o.qs_option->s32() >= 5, fault_present);
   if (t.first == 15) {  // fault reset: every error is gone
     o.err_code->set(0);
@@ -40,8 +41,20 @@ void SimDrive::Impl::controlword(std::uint16_t c) noexcept {
   const bool halt = (c & cw::halt) != 0;
   if (power.state() == Cia402State::OperationEnabled && halt != halted) {
     halted = halt;
-    if (halt) motion.start_stop(deceleration(o.halt_option->s32()));
-    else motion.start_interpolation(static_cast<std::int32_t>(o.target_pos->u32()));
+    if (halt) {
+      homing_interrupt();
+      motion.start_stop(deceleration(o.halt_option->s32()));
+    } else if (mode() == mode_homing) {
+      motion.start_stop(0);  // hold: homing starts on bit 4
+    } else {
+      motion.start_interpolation(static_cast<std::int32_t>(o.target_pos->u32()) - enc_offset);
+    }
+  }
+  // Homing mode: bit 4's rising edge in Operation enabled starts the homing, its falling edge interrupts it.
+  if (power.state() == Cia402State::OperationEnabled && mode() == mode_homing && !halted) {
+    const bool start = c & cw::homing_start, was = before & cw::homing_start;
+    if (start && !was) homing_start();
+    else if (!start && was) homing_interrupt();
   }
 }
 
@@ -76,13 +89,15 @@ void SimDrive::Impl::after_transition(Cia402State from) noexcept {
   using S = Cia402State;
   const S to = power.state();
   if (to == from) return;
+  if (from == S::OperationEnabled) homing_interrupt();
   switch (to) {
     case S::OperationEnabled:
       stage = Stage::On;
       brake.release();
       halted = false;
       fe_over = false;
-      motion.start_interpolation(static_cast<std::int32_t>(o.target_pos->u32()));
+      if (mode() == mode_homing) motion.start_stop(0);  // holding until bit 4 rises
+      else motion.start_interpolation(static_cast<std::int32_t>(o.target_pos->u32()) - enc_offset);
       return;
     case S::QuickStopActive: {
       const std::int32_t option = o.qs_option->s32();
@@ -116,6 +131,7 @@ std::uint16_t SimDrive::Impl::statusword() const noexcept {
   const bool warning = errors.error_register() != 0 && power.state() != Cia402State::Fault &&
                        power.state() != Cia402State::FaultReactionActive;
   std::uint16_t s = power.statusword(inj.power_stage, warning);
+  if (mode() == mode_homing) s |= homing_bits();
   if (power.state() == Cia402State::OperationEnabled && (mode() == mode_csp || mode() == mode_cst)) {
     s |= sw::following;
     if (mode() == mode_csp && following_error() > o.fe_window->u32()) s |= sw::following_error;
@@ -132,7 +148,7 @@ double SimDrive::Impl::torque(double dt) noexcept {
   brake.advance(dt);
   if (stage == Stage::HoldForBrake && brake.holding()) stage = Stage::Off;
   detail::MotorCommand c;
-  c.limit = o.max_tq->u32() * prm.rated_torque / 1000.0;
+  c.limit = o.max_tq->u32() * rated_torque() / 1000.0;
   const Cia402State s = power.state();
   if (stage == Stage::HoldForBrake) {
     c.kind = K::Stop;
@@ -141,13 +157,16 @@ double SimDrive::Impl::torque(double dt) noexcept {
   } else if (s == Cia402State::OperationEnabled) {
     if (halted) {
       c.kind = K::Stop;
+    } else if (mode() == mode_homing) {
+      homing_tick(dt);
+      c.kind = homing.phase == HomingRun::Phase::Moving ? K::Velocity : K::Stop;
     } else if (mode() == mode_csp) {
       c.kind = K::Position;
       c.period = period();
-      c.torque = static_cast<std::int16_t>(o.tq_off->u32()) * prm.rated_torque / 1000.0;
+      c.torque = static_cast<std::int16_t>(o.tq_off->u32()) * rated_torque() / 1000.0;
     } else if (mode() == mode_cst) {
       c.kind = K::Torque;
-      c.torque = static_cast<std::int16_t>(o.target_tq->u32()) * prm.rated_torque / 1000.0;
+      c.torque = static_cast<std::int16_t>(o.target_tq->u32()) * rated_torque() / 1000.0;
     }
   } else if (s == Cia402State::QuickStopActive || s == Cia402State::FaultReactionActive) {
     c.kind = K::Stop;

@@ -17,6 +17,7 @@ void SimDrive::set_power_stage(bool on) noexcept {
     return;
   }
   p_->fault_present = true;
+  p_->homing.homed = p_->prm.encoder == canopen::EncoderKind::Absolute && p_->homing.homed;  // the drive drops its reference
   p_->enter_fault(emcy_code::power_stage);
 }
 void SimDrive::reboot(can::Nanos now) noexcept {
@@ -42,5 +43,9 @@ void SimDrive::force_status_bits(std::uint16_t set, std::uint16_t clear) noexcep
   p_->inj.force_clear = clear;
 }
 void SimDrive::set_short_tpdo(bool on) noexcept { p_->inj.short_tpdo = on; }
+void SimDrive::set_homing_no_switch(bool on) noexcept { p_->inj.homing_no_switch = on; }
+void SimDrive::set_homing_no_bit12(bool on) noexcept { p_->inj.homing_no_bit12 = on; }
+void SimDrive::set_homing_error_after(double s) noexcept { p_->inj.homing_error_after = s; }
+void SimDrive::set_homing_instant(bool on) noexcept { p_->inj.homing_instant = on; }
 
 }  // namespace lindelta::sim

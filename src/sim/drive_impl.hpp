@@ -40,6 +40,36 @@ struct InjectedFaults {
   std::uint32_t abort_code = 0;
   bool abort_writes_only = false;
   std::uint16_t force_set = 0, force_clear = 0;  // statusword bits
+  // Homing going wrong.
+  bool homing_no_switch = false;   // the switches never turn on
+  bool homing_no_bit12 = false;    // bit 12 never set
+  bool homing_instant = false;     // completes at once where it stands
+  double homing_error_after = -1;  // [s] into the homing: bit 13 (< 0: never)
+};
+
+// A homing under way (drive_homing.cpp): up to three stages, each a motion in
+// one direction at one of the two speeds until an event; the last stage's
+// event is the home position.
+struct HomingRun {
+  enum class Phase : std::uint8_t { Idle, Moving, Stopping, Done, Error };
+  enum class Until : std::uint8_t { HomeOn, HomeOff, LowOn, LowOff, HighOn, HighOff, Index, HardStop };
+  struct Stage {
+    int dir = 1;    // +1 toward positive counts
+    int speed = 1;  // 0x6099 sub-index: 1 search for switch, 2 search for zero
+    Until until = Until::Index;
+  };
+  Phase phase = Phase::Idle;
+  std::array<Stage, 3> stages{};
+  int count = 0, stage = 0;
+  bool homed = false;       // referenced: bit 12 in homing mode
+  bool completed = false;   // this homing ended at its home (bit 12 unless it is withheld)
+  double t = 0;             // [s] since the start
+  double blocked_for = 0;   // [s] at the torque limit without turning
+  double prev_angle = 0;
+  std::array<bool, 3> prev{};  // home, low, high switch readings at prev_angle
+  can::Nanos homed_at{0};
+  double home_angle = 0;
+  std::uint32_t noise = 12345;  // the switches' chatter (a fixed LCG: reproducible)
 };
 
 namespace emcy_code {
@@ -64,7 +94,8 @@ struct SimDrive::Impl final : detail::ObjectAccess, detail::PdoSink {
     detail::Entry *cw, *sw, *mode_op, *mode_disp, *pos, *vel, *tq, *target_pos, *target_tq, *tq_off, *max_tq,
         *err_code, *err_reg, *hb_time, *ip_value, *ip_index, *fe_window, *fe_time, *qs_option, *hb_consumer,
         *halt_option, *fault_option, *profile_decel, *qs_decel, *sync_cob, *emcy_cob, *cycle_period,
-        *error_behaviour, *abort_connection, *history_count;
+        *error_behaviour, *abort_connection, *history_count, *rated, *home_off, *homing_method, *homing_speed1,
+        *homing_speed2, *homing_accel;
   } o{};
   detail::NmtSlave nmt;
   detail::PowerState power;
@@ -93,6 +124,10 @@ struct SimDrive::Impl final : detail::ObjectAccess, detail::PdoSink {
   SyncRecord sync_rec;
   std::uint32_t rpdo_count = 0, emcy_count = 0;
   can::Nanos now{0};
+  // The encoder: the position the drive reports is motion.counts() + enc_offset
+  // (incremental: 0 at power-up; homing moves it so the home position reads 0x607C).
+  double enc_offset = 0;
+  HomingRun homing;
 
   // drive_objects.cpp
   void build_objects();
@@ -106,6 +141,7 @@ struct SimDrive::Impl final : detail::ObjectAccess, detail::PdoSink {
   void store_errors() noexcept;    // 0x1001, 0x1003, 0x603F from `errors`
   double period() const noexcept;  // 0x60C2 [s]
   std::int8_t mode() const noexcept { return static_cast<std::int8_t>(o.mode_disp->u32()); }
+  double rated_torque() const noexcept { return o.rated->u32() / 1000.0; }  // [N·m] 0x6076 (writable)
 
   // drive.cpp
   void send(const can::Frame& f) noexcept;
@@ -128,6 +164,20 @@ struct SimDrive::Impl final : detail::ObjectAccess, detail::PdoSink {
   std::uint16_t statusword() const noexcept;
   double torque(double dt) noexcept;
   double following_error() const noexcept;  // [counts] |target − actual| as the drive sees it
+
+  // drive_homing.cpp
+  double reported_counts() const noexcept { return motion.counts() + enc_offset; }
+  void encoder_reset() noexcept;             // power-on, reset node, reboot
+  void homing_start() noexcept;              // bit 4's rising edge in Operation enabled, mode 6
+  void homing_interrupt() noexcept;          // bit 4 falling, Halt, or leaving Operation enabled
+  void homing_tick(double dt) noexcept;      // each torque(dt) while enabled in mode 6
+  void homing_begin_stage() noexcept;
+  bool homing_event(const HomingRun::Stage& st, double from, double to, double& at) noexcept;
+  void homing_found(double angle) noexcept;
+  void homing_error() noexcept;
+  bool switch_on(int which, double angle) noexcept;  // 0 home, 1 low limit, 2 high limit
+  std::uint16_t homing_bits() const noexcept;        // statusword bits 10, 12, 13 in mode 6
+  double rad_per_s(std::uint16_t index, std::uint8_t sub) const noexcept;  // a 0x6099 / 0x609A value
 
   // drive_supervision.cpp
   void supervise(can::Nanos t) noexcept;  // from tick(): heartbeat, SYNC loss, following error

@@ -98,9 +98,16 @@ void SimDrive::Impl::build_objects() {
   od.add(od::velocity_actual, 0, 4, Ro, 0, true);
   od.add(od::target_torque, 0, 2, Rw, 0, true);
   od.add(od::max_torque, 0, 2, Rw, static_cast<std::uint32_t>(std::lround(prm.max_torque / prm.rated_torque * 1000)), true);
-  od.add(od::rated_torque, 0, 4, Const, static_cast<std::uint32_t>(std::lround(prm.rated_torque * 1000)));
+  od.add(od::rated_torque, 0, 4, Rw, static_cast<std::uint32_t>(std::lround(prm.rated_torque * 1000)));  // rw: CiA 402
   od.add(od::torque_actual, 0, 2, Ro, 0, true);
   od.add(od::target_position, 0, 4, Rw, 0, true);
+  // Homing (mode 6): method 0 (none) until written; speeds and acceleration a typical drive's defaults.
+  od.add(od::home_offset, 0, 4, Rw, 0, true);
+  od.add(od::homing_method, 0, 1, Rw, 0, true);
+  od.add(od::homing_speeds, 0, 1, Const, 2);
+  od.add(od::homing_speeds, 1, 4, Rw, to_counts(2.0), true);
+  od.add(od::homing_speeds, 2, 4, Rw, to_counts(0.2), true);
+  od.add(od::homing_acceleration, 0, 4, Rw, to_counts(50.0), true);
   od.add(od::torque_offset, 0, 2, Rw, 0, true);
   od.add(od::interpolation_period, 0, 1, Const, 2);
   od.add(od::interpolation_period, 1, 1, Rw, 1);
@@ -137,7 +144,13 @@ void SimDrive::Impl::build_objects() {
        .cycle_period = at(od::cycle_period, 0),
        .error_behaviour = at(od::error_behaviour, 1),
        .abort_connection = at(od::abort_connection, 0),
-       .history_count = at(od::error_history, 0)};
+       .history_count = at(od::error_history, 0),
+       .rated = at(od::rated_torque, 0),
+       .home_off = at(od::home_offset, 0),
+       .homing_method = at(od::homing_method, 0),
+       .homing_speed1 = at(od::homing_speeds, 1),
+       .homing_speed2 = at(od::homing_speeds, 2),
+       .homing_accel = at(od::homing_acceleration, 0)};
 }
 
 double SimDrive::Impl::period() const noexcept {
@@ -147,9 +160,9 @@ double SimDrive::Impl::period() const noexcept {
 
 void SimDrive::Impl::refresh() noexcept {
   o.sw->set(statusword());
-  o.pos->set(static_cast<std::uint32_t>(AxisScaling::saturate(motion.counts())));
+  o.pos->set(static_cast<std::uint32_t>(AxisScaling::saturate(reported_counts())));
   o.vel->set(static_cast<std::uint32_t>(AxisScaling::saturate(motion.velocity() / motion.rad_per_count())));
-  const double pm = std::round(motion.measured_torque() / prm.rated_torque * 1000.0);
+  const double pm = std::round(motion.measured_torque() / rated_torque() * 1000.0);
   o.tq->set(static_cast<std::uint16_t>(static_cast<std::int16_t>(std::clamp(pm, -32768.0, 32767.0))));
 }
 
@@ -197,6 +210,12 @@ static std::uint32_t check_range(std::uint16_t index, std::uint8_t sub, std::uin
       return v & 0x60000000u ? ac::bad_value : 0;
     case od::emcy_cob_id:
       return v & 0x60000000u ? ac::bad_value : 0;
+    case od::homing_method:  // the methods this drive has
+      return known_homing_method(static_cast<std::int8_t>(v)) ? 0 : ac::bad_value;
+    case od::homing_speeds:
+    case od::homing_acceleration:
+    case od::rated_torque:
+      return v == 0 ? ac::value_too_low : 0;
     default:
       return 0;
   }

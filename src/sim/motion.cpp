@@ -27,13 +27,13 @@ void Motion::set_feedback(double angle, double velocity, double measured_torque)
   measured_ = measured_torque;
 }
 
-void Motion::start_interpolation(std::int32_t target) noexcept {
+void Motion::start_interpolation(double target) noexcept {
   prev_target_ = cur_target_ = target;
   t_sync_ = 0;
   stopping_ = false;
 }
 
-void Motion::sync(std::int32_t target, bool enabled, double period) noexcept {
+void Motion::sync(double target, bool enabled, double period) noexcept {
   const double here = prev_target_ + std::min(2.0, t_sync_ / period) * (cur_target_ - prev_target_);
   prev_target_ = enabled ? here : target;
   cur_target_ = target;
@@ -51,6 +51,25 @@ void Motion::start_stop(double decel) noexcept {
   th_ref_ = angle_;
   decel_ = decel;
   integral_ = applied_ - inertia_ * accel_;
+}
+
+void Motion::start_velocity(double w, double accel) noexcept {
+  stopping_ = false;
+  w_ref_ = std::fabs(velocity_) < still_velocity_ ? 0.0 : velocity_;
+  th_ref_ = angle_;
+  w_target_ = w;
+  accel_v_ = accel;
+  integral_ = applied_ - inertia_ * accel_;
+}
+
+void Motion::clamp_angle(double lo, double hi) noexcept {
+  if (angle_ < lo) {
+    angle_ = lo;
+    velocity_ = std::max(0.0, velocity_);
+  } else if (angle_ > hi) {
+    angle_ = hi;
+    velocity_ = std::min(0.0, velocity_);
+  }
 }
 
 bool Motion::stopped() const noexcept {
@@ -75,6 +94,19 @@ double Motion::stop_torque(double dt, double limit) noexcept {
   return tau;
 }
 
+// The stop's loop on a reference ramping to w_target_ instead of zero.
+double Motion::velocity_torque(double dt, double limit) noexcept {
+  const double reserve = std::max(0.0, 0.9 * (limit - std::fabs(integral_)) / inertia_);
+  const double dw = std::min(accel_v_, reserve) * dt;
+  const double w0 = w_ref_;
+  w_ref_ = std::fabs(w_target_ - w_ref_) <= dw ? w_target_ : w_ref_ + std::copysign(dw, w_target_ - w_ref_);
+  th_ref_ += 0.5 * (w0 + w_ref_) * dt;
+  const double e = th_ref_ - angle_;
+  const double tau = hold_kp_ * e + hold_kd_ * (w_ref_ - velocity_) + integral_ + inertia_ * (w_ref_ - w0) / dt;
+  if (w_ref_ == w_target_ && std::fabs(tau) < limit) integral_ += hold_ki_ * e * dt;
+  return tau;
+}
+
 double Motion::torque(double dt, const MotorCommand& c) noexcept {
   if (dt > 0) accel_ = (velocity_ - last_velocity_) / dt;
   last_velocity_ = velocity_;
@@ -83,6 +115,7 @@ double Motion::torque(double dt, const MotorCommand& c) noexcept {
   switch (c.kind) {
     case MotorCommand::Kind::Off: break;
     case MotorCommand::Kind::Stop: tau = stop_torque(dt, c.limit); break;
+    case MotorCommand::Kind::Velocity: tau = velocity_torque(dt, c.limit); break;
     case MotorCommand::Kind::Torque: tau = c.torque; break;
     case MotorCommand::Kind::Position: {
       t_sync_ += dt;

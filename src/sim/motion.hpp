@@ -9,6 +9,8 @@
 //     began (applied torque less inertia × acceleration: gravity is carried
 //     from the first instant, not sagged into) and integrates only once the
 //     ramp is done (an inertia the drive misjudges is not wound into it);
+//   Velocity (homing): the same loop on a reference whose speed ramps to a
+//     target speed at a given acceleration (a profile generator's);
 //   Off: none.
 // Clamped to the maximum torque. The plant (or the built-in motor) closes the
 // loop through set_feedback().
@@ -20,7 +22,7 @@
 namespace lindelta::sim::detail {
 
 struct MotorCommand {
-  enum class Kind : std::uint8_t { Off, Position, Torque, Stop };
+  enum class Kind : std::uint8_t { Off, Position, Torque, Stop, Velocity };
   Kind kind = Kind::Off;
   double period = 1e-3;  // [s] interpolation period (Position)
   double torque = 0;     // [N·m] torque offset (Position) or target torque (Torque)
@@ -40,10 +42,10 @@ class Motion {
   double rad_per_count() const noexcept { return rad_per_count_; }
 
   // Entering Operation enabled: the interpolation starts at the target.
-  void start_interpolation(std::int32_t target) noexcept;
+  void start_interpolation(double target) noexcept;
   // At SYNC, with the new target: the next segment starts where the
   // reference is now (while `enabled`), else at the target.
-  void sync(std::int32_t target, bool enabled, double period) noexcept;
+  void sync(double target, bool enabled, double period) noexcept;
   double target_counts() const noexcept { return cur_target_; }
   // The position demand now: the target interpolated over the period (what a
   // drive's following-error check compares with, not the period's end target).
@@ -56,6 +58,12 @@ class Motion {
   // Stopping, the ramp has reached zero and the motor has turned slower than
   // DriveParams::standstill_velocity for standstill_time (as seen by torque()).
   bool stopped() const noexcept;
+  // Velocity commands from now on: from the speed it turns at, ramping to
+  // `w` [rad/s] at `accel` [rad/s²] (homing's search and approach).
+  void start_velocity(double w, double accel) noexcept;
+
+  // The built-in motor's mechanical ends: the angle held within [lo, hi].
+  void clamp_angle(double lo, double hi) noexcept;
 
   // The torque for the next dt (advances the interpolation or the ramp by dt).
   double torque(double dt, const MotorCommand& c) noexcept;
@@ -67,6 +75,7 @@ class Motion {
 
  private:
   double stop_torque(double dt, double limit) noexcept;
+  double velocity_torque(double dt, double limit) noexcept;
 
   double inertia_, kp_, kd_, hold_kp_, hold_kd_, hold_ki_, rad_per_count_, still_velocity_, still_time_;
   double angle_ = 0, velocity_ = 0, measured_ = 0, applied_ = 0;
@@ -75,6 +84,7 @@ class Motion {
   // Stop: reference speed and angle, deceleration, integral term [N·m].
   bool stopping_ = false;
   double w_ref_ = 0, th_ref_ = 0, decel_ = 0, integral_ = 0, still_for_ = 0;
+  double w_target_ = 0, accel_v_ = 0;  // Velocity
 };
 
 }  // namespace lindelta::sim::detail

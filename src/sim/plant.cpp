@@ -4,11 +4,20 @@
 #include "lindelta/model/dynamics.hpp"
 #include "lindelta/model/kinematics.hpp"
 #include "lindelta/sim/drive_bank.hpp"
+#include "lindelta/sim/rail.hpp"
 
 namespace lindelta::sim {
 
 Robot plant_robot(const Robot& model, const PlantConfig& sim) {
   Robot r = sim.machine ? *sim.machine : model;
+  // The machine's rails run on to their hard stops: its travel is theirs (and
+  // a little: a slider pressed into a stop goes slightly beyond it).
+  const std::array<canopen::AxisConfig, 3> none{};
+  const std::array<Rail, 3> rails = resolve_rails(r, sim, none);
+  for (std::size_t i = 0; i < 3; ++i) {
+    r.chain[i].d_min = std::min(r.chain[i].d_min, rails[i].hard_low - 0.01);
+    r.chain[i].d_max = std::max(r.chain[i].d_max, rails[i].hard_high + 0.01);
+  }
   const double k = 1.0 + sim.mass_mismatch;
   r.m_p *= k;
   r.m_load *= k;
@@ -39,6 +48,22 @@ std::vector<DriveParams> robot_drive_params(const std::array<canopen::AxisConfig
 Plant::Plant(const Robot& machine, const PlantConfig& sim, const std::array<canopen::AxisConfig, 3>& axes)
     : robot_(machine), sim_(sim), axes_(axes), rng_(sim.seed) {
   validate(sim_);
+  const std::array<Rail, 3> rails = resolve_rails(sim.machine ? *sim.machine : machine, sim, axes);
+  for (std::size_t i = 0; i < 3; ++i) stops_[i] = {rails[i].hard_low, rails[i].hard_high};
+}
+
+// A slider pressed into a hard stop: a stiff, damped end of the rail that
+// only pushes (the drive's own torque is what it measures).
+Vec3 Plant::stop_torque() const noexcept {
+  constexpr double k = 2e5, c = 2e3;  // [N/m], [N·s/m]
+  Vec3 t = Vec3::Zero();
+  for (int i = 0; i < 3; ++i) {
+    const double r = robot_.drive[i].r;
+    const auto& [lo, hi] = stops_[static_cast<std::size_t>(i)];
+    if (d_[i] < lo) t[i] = r * std::max(0.0, k * (lo - d_[i]) - c * dd_[i]);
+    else if (d_[i] > hi) t[i] = -r * std::max(0.0, k * (d_[i] - hi) + c * dd_[i]);
+  }
+  return t;
 }
 
 void Plant::feedback(std::array<SimDrive*, 3>& drives, const Vec3& torque) noexcept {
@@ -71,7 +96,7 @@ Status Plant::step(std::array<SimDrive*, 3> drives, double period) noexcept {
       braked_[i] = drives[i]->brake_engaged();
       if (braked_[i]) dd_[i] = 0.0;
     }
-    const Status st = advance(h, tau_, braked_, d_, dd_);
+    const Status st = advance(h, tau_ + stop_torque(), braked_, d_, dd_);
     if (st != Status::Ok) return st;
     mean += tau_ / sim_.substeps;
   }

@@ -20,6 +20,14 @@ void validate(const PlantConfig& c) {
   if (!(c.torque_noise >= 0 && std::isfinite(c.torque_noise)))
     bad(fmt::format("torque_noise {} must be finite and >= 0", c.torque_noise));
   if (c.substeps < 1 || c.substeps > 1000) bad(fmt::format("substeps {} must be 1..1000", c.substeps));
+  if (c.start_position && !c.start_position->allFinite()) bad("start_position must be finite");
+  for (std::size_t i = 0; i < c.rails.size(); ++i) {
+    const RailConfig& r = c.rails[i];
+    if (!(r.bounce >= 0 && std::isfinite(r.bounce))) bad(fmt::format("rails[{}].bounce {} must be >= 0", i, r.bounce));
+    for (const auto& pair : {r.limit_switches, r.hard_stops})
+      if (!std::isnan(pair[0]) && !std::isnan(pair[1]) && !(pair[0] < pair[1]))
+        bad(fmt::format("rails[{}]: the lower end of a pair must be below the upper ({} .. {})", i, pair[0], pair[1]));
+  }
 }
 
 }  // namespace lindelta::sim

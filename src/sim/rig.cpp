@@ -8,6 +8,7 @@
 
 #include "lindelta/model/kinematics.hpp"
 #include "lindelta/sim/make_plant.hpp"
+#include "lindelta/sim/rail.hpp"
 
 namespace lindelta::sim {
 
@@ -15,19 +16,23 @@ Rig::Rig(const Robot& model, const PlantConfig& sim, const std::array<canopen::A
          const Vec3& start_pose) {
   // Where the machine stands and what its drives are tuned to are the plant's.
   const Robot machine = plant_robot(model, sim);
-  Data data;
-  const Status st = inverse_kinematics(machine, data, start_pose);
-  if (st != Status::Ok)
-    throw std::invalid_argument(fmt::format("simulated robot: start pose ({}, {}, {}) m: {}", start_pose.x(),
-                                            start_pose.y(), start_pose.z(), to_string(st)));
-  const Vec3 d = data.d;
+  const Robot& geometry = sim.machine ? *sim.machine : model;  // its travel before the rails' ends
+  const Vec3 d = start_positions(geometry, sim, start_pose);
   master_ = &hub_.endpoint("master");
   // The bank answers while the master waits during set-up; the robot stands
   // still (brakes on) until the cycle runs.
-  bank_ = std::make_unique<DriveBank>(hub_, robot_drive_params(axes, machine, d, sim.drives));
+  std::vector<DriveParams> params = robot_drive_params(axes, machine, d, sim.drives);
+  const std::array<Rail, 3> rails = resolve_rails(geometry, sim, axes);
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    params[i].encoder = axes[i].encoder;
+    params[i].rail = rail_sensors(rails[i], axes[i]);
+    params[i].rail.hard_low = params[i].rail.hard_high = 0;  // the plant has the hard stops
+  }
+  bank_ = std::make_unique<DriveBank>(hub_, params);
   plant_ = make_plant(model, sim, axes, sim.machine_urdf);  // sim.engine
   plant_->reset(d, ptrs());
-  bank_->power_on();
+  sampled_ = d;
+  bank_->power_on();  // an incremental encoder counts from here
 }
 
 void Rig::slow_setup(double sdo_delay, bool real_time) {
@@ -43,6 +48,7 @@ void Rig::slow_setup(double sdo_delay, bool real_time) {
 }
 
 Status Rig::advance(double period) noexcept {
+  sampled_ = plant_->d();  // what the drives sample at the SYNC they take now
   bank_->process(hub_.now());
   const Status st = plant_->step(ptrs(), period);
   hub_.advance(std::chrono::nanoseconds(static_cast<std::int64_t>(period * 1e9 + 0.5)));

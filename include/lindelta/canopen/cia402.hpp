@@ -36,6 +36,10 @@ constexpr std::uint16_t target_reached = 1u << 10;
 constexpr std::uint16_t internal_limit = 1u << 11;
 constexpr std::uint16_t following = 1u << 12;        // CSP/CST: drive follows the command value
 constexpr std::uint16_t following_error = 1u << 13;  // CSP
+// Homing mode (6): bits 13, 12, 10 = 0 0 0 in progress, 0 0 1 interrupted or not
+// started, 0 1 0 attained (target not yet reached), 0 1 1 completed, 1 0 x error.
+constexpr std::uint16_t homing_attained = 1u << 12;
+constexpr std::uint16_t homing_error = 1u << 13;
 }  // namespace sw
 
 namespace cw {  // controlword commands
@@ -47,6 +51,7 @@ constexpr std::uint16_t disable_operation = 0x0007;
 constexpr std::uint16_t enable_operation = 0x000F;
 constexpr std::uint16_t fault_reset = 0x0080;
 constexpr std::uint16_t halt = 0x0100;
+constexpr std::uint16_t homing_start = 0x0010;  // bit 4 in homing mode: its rising edge starts the homing
 }  // namespace cw
 
 // What the master wants the drive to be in. In Fault, Fault reaction active,

@@ -13,6 +13,9 @@
 #include "lindelta/canopen/objects.hpp"
 #include "lindelta/canopen/units.hpp"
 #include "lindelta/canopen/drive_mode.hpp"
+#include "lindelta/canopen/homing.hpp"
+#include "lindelta/canopen/homing_config.hpp"
+#include "lindelta/canopen/sdo_script.hpp"
 
 namespace lindelta::canopen {
 
@@ -41,10 +44,12 @@ struct Health {
   bool boot_up = false;          // ... and it was a boot-up (not in ok(): says which of the two)
   bool malformed = false;        // latched: a frame from this node with the wrong length
   bool reset_failed = false;     // latched: fault reset did not clear the fault
+  bool position_jump = false;    // latched: the position jumped between two TPDOs faster than physics allows
+  bool reference_lost = false;   // latched: an incremental encoder lost its count (reboot, power stage, encoder EMCY, jump)
   bool emcy_warning = false;     // latched until an EMCY error reset (0x0000): a warning EMCY (not in ok())
   bool ok() const noexcept {
     return !(fault || heartbeat_lost || following_error || not_following || pdo_timeout || emcy ||
-             rebooted || malformed || reset_failed);
+             rebooted || malformed || reset_failed || position_jump || reference_lost);
   }
 };
 
@@ -62,6 +67,19 @@ class DriveProxy {
   const char* reason() const noexcept { return reason_; }
   const Emcy& last_emcy() const noexcept { return emcy_; }
   NmtState nmt_state() const noexcept { return nmt_; }
+
+  // Where the slider is (docs/homing.md). Referenced: an absolute encoder, or an
+  // incremental one homed (or found homed at bring-up, statusword bit 12 in
+  // mode 6) and not lost since: by a boot-up, a power stage that lost its
+  // supply, an encoder EMCY (0x73xx) or a jump of the position.
+  EncoderKind encoder() const noexcept { return encoder_; }
+  bool referenced() const noexcept { return referenced_; }
+  // Why an incremental axis is not referenced ("never homed since bring-up",
+  // "lost: boot-up message (the drive rebooted)"), "" while it is.
+  const char* reference_note() const noexcept { return ref_note_; }
+  const HomingStatus& homing() const noexcept { return homing_; }
+  // The mode 0x6061 last confirmed (the run's, or 6 while homing).
+  std::int8_t mode_shown() const noexcept { return mode_shown_; }
 
   // The goal: each write() sends the next controlword toward it (next_controlword:
   // in Fault every goal sends 0x0000, so no goal re-enables a faulted drive).
@@ -96,6 +114,7 @@ class DriveProxy {
  private:
   friend class Master;
   void on_tpdo1(const can::Frame& f, double period) noexcept;
+  void lose_reference(const char* why) noexcept;
   void on_tpdo2(const can::Frame& f) noexcept;
   void on_emcy(const Emcy& e, bool stops) noexcept;
   void check(can::Nanos now, bool running) noexcept;
@@ -127,6 +146,19 @@ class DriveProxy {
   std::int32_t target_counts_ = 0;
   std::int16_t torque_cmd_ = 0;
   char reason_[160] = {};
+  // Reference and homing.
+  EncoderKind encoder_ = EncoderKind::Absolute;
+  bool referenced_ = true;
+  char ref_note_[120] = {};
+  double jump_counts_ = 0;  // per SYNC period, 0: unchecked
+  std::uint16_t cw_bits_ = 0;  // bit 4 in homing mode, ORed into Enable operation
+  bool homing_start_ = false;  // requested: raise bit 4 once Ready and enabled
+  bool homing_restore_ = false;  // the run's mode is due once the power is off
+  int homing_tpdos_ = 0;  // TPDOs since the edge
+  std::uint16_t homing_before_ = 0;  // statusword at the edge
+  std::int8_t mode_shown_ = 0;
+  HomingStatus homing_;
+  SdoScript script_;
 };
 
 }  // namespace lindelta::canopen

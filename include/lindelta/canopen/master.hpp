@@ -127,6 +127,24 @@ class Master {
   // if it does not answer.
   bool refresh_feedback(std::size_t i);
 
+  // --- homing (CiA 402 mode 6) in the cycle: canopen/homing.hpp, docs/homing.md ---
+  // noexcept, allocation-free; the SDO steps run in the cycle (SdoScript), one
+  // request at a time for all drives, every sdo_gap() cycles at most.
+  // Begins homing drive i (its power stage off): configures it for homing, then
+  // waits for start_homing(). False if the bus is not running or it is homing.
+  bool begin_homing(std::size_t i, can::Nanos now) noexcept;
+  // Drive i's start: bit 4 rises in the first write() with the drive Ready and
+  // in Operation enabled after a controlword with bit 4 clear.
+  void start_homing(std::size_t i) noexcept;
+  // Every drive still homing fails with `why` (bit 4 low at once); each goes
+  // back to the run's mode once its power stage is off.
+  void abort_homing(const char* why) noexcept;
+  // A drive's homing is under way (neither Idle nor Done).
+  bool homing_active() const noexcept;
+  // Cycles between two SDO requests in the cycle: one request and its answer
+  // (270 bits worst case) fit in the bus time the PDOs and SYNC leave free.
+  int sdo_gap() const noexcept { return sdo_gap_; }
+
  private:
   struct SetupLinkImpl;  // the master's side of a drive's set-up (drive_setup.hpp)
 
@@ -156,6 +174,15 @@ class Master {
   bool all_operational() const;
   void reset_nodes();
   void configure_with_retries(DriveProxy& d);
+  // master_homing.cpp
+  void homing_read(can::Nanos now) noexcept;
+  void homing_write(can::Nanos now) noexcept;
+  void homing_step(DriveProxy& d, can::Nanos now) noexcept;
+  void homing_running(DriveProxy& d, can::Nanos now) noexcept;
+  void homing_fail(DriveProxy& d, can::Nanos now, const char* why) noexcept;
+  void homing_restore(DriveProxy& d, can::Nanos now) noexcept;
+  void sdo_in_cycle_read(can::Nanos now) noexcept;
+  void sdo_in_cycle_write(can::Nanos now) noexcept;
 
   can::Bus& bus_;
   MasterConfig cfg_;
@@ -183,6 +210,13 @@ class Master {
   int guard_node_ = 0;             // the node being configured ...
   std::uint32_t guard_boots_ = 0;  // ... and its boot-up count when that started
   double period_ = 1e-3;
+  bool configuring_ = false;  // our own NMT reset's boot-ups are expected: no reference lost by them
+  // SDO in the cycle (homing): its own client, one transfer at a time.
+  SdoClient cyc_sdo_;
+  int cyc_drive_ = -1;  // whose transfer is in flight
+  std::size_t cyc_next_ = 0;
+  std::uint64_t cyc_last_ = 0;
+  int sdo_gap_ = 2;
 };
 
 }  // namespace lindelta::canopen

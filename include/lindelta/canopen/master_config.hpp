@@ -10,6 +10,7 @@
 
 #include "lindelta/canopen/drive_mode.hpp"
 #include "lindelta/canopen/emcy.hpp"
+#include "lindelta/canopen/homing_config.hpp"
 
 namespace lindelta::canopen {
 
@@ -27,7 +28,10 @@ struct AxisConfig {
   double counts_per_rev = 0;    // encoder counts per motor revolution
   double pulley_radius = 0;     // r [m]: slider metres per motor radian
   int polarity = 1;             // +1: +counts moves the slider along +s_i; -1: reversed
-  double home_offset = 0;       // slider position d [m] at encoder count 0
+  double home_offset = 0;       // slider position d [m] at encoder count 0 (incremental: once homed)
+  EncoderKind encoder = EncoderKind::Absolute;
+  std::int8_t homing_method = 21;  // 0x6098 (homing_config.hpp)
+  double homing_offset = 0;     // [m] 0x607C: the home position is at d = home_offset + homing_offset
   double rated_torque = 0;      // [N·m], expected 0x6076 of the drive (0: accept the drive's)
   double max_torque = 0;        // [N·m], commanded torque is clamped to this (0: no clamp)
   double heartbeat_timeout = 0; // [s] this node's consumer time; 0: BusConfig::heartbeat_timeout
@@ -42,6 +46,7 @@ struct BusConfig {
   double heartbeat_period = 0.05;   // [s] producer time written to each drive's 0x1017
   double heartbeat_timeout = 0.15;  // [s] master's consumer time per node
   int pdo_timeout_cycles = 3;       // SYNCs without a drive's TPDO before it counts as lost
+  NmtReset reset = NmtReset::Communication;  // what bring-up sends first (homing_config.hpp)
 };
 
 // How every drive stops on a quick stop (CiA 402), written at bring-up and read back.
@@ -76,6 +81,7 @@ struct MasterConfig {
   // cleared 0x603F codes reported in Master::faults_cleared()); false: refuse it
   // (BringUpError DriveInFault with 0x603F).
   bool reset_faults = false;
+  HomingConfig homing;  // for the axes with incremental encoders (and home on request)
 };
 
 // Throws std::invalid_argument naming the field ("axis 2 (node 3): counts_per_rev must be > 0").

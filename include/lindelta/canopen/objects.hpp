@@ -109,6 +109,10 @@ constexpr std::uint16_t max_torque = 0x6072;
 constexpr std::uint16_t rated_torque = 0x6076;  // [mN·m]
 constexpr std::uint16_t torque_actual = 0x6077;
 constexpr std::uint16_t target_position = 0x607A;
+constexpr std::uint16_t home_offset = 0x607C;            // [position units] position actual at the home position
+constexpr std::uint16_t homing_method = 0x6098;          // INTEGER8
+constexpr std::uint16_t homing_speeds = 0x6099;          // sub 1 search for switch, sub 2 search for zero [units/s]
+constexpr std::uint16_t homing_acceleration = 0x609A;    // [units/s²]
 constexpr std::uint16_t profile_deceleration = 0x6084;     // the slow-down ramp [position units/s²]
 constexpr std::uint16_t quick_stop_deceleration = 0x6085;  // the quick-stop ramp [position units/s²]
 constexpr std::uint16_t torque_offset = 0x60B2;
@@ -119,6 +123,7 @@ constexpr std::uint16_t supported_modes = 0x6502;
 constexpr std::uint32_t device_profile_402 = 402;  // low 16 bits of 0x1000
 
 // CiA 402 modes of operation (0x6060) and their bit in 0x6502.
+constexpr std::int8_t mode_homing = 6;
 constexpr std::int8_t mode_csp = 8;
 constexpr std::int8_t mode_cst = 10;
 constexpr std::uint32_t supported_mode_bit(std::int8_t mode) noexcept {

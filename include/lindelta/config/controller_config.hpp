@@ -34,6 +34,7 @@ struct ControllerConfig {
   canopen::QuickStopConfig quick_stop;  // drives: quick_stop_option, quick_stop_deceleration
   canopen::EmcyPolicy emcy;             // drives: emcy_stop_register, emcy_stop_classes
   bool reset_faults = false;            // reset a fault found at bring-up (else refuse the drive)
+  canopen::HomingConfig homing;         // homing: speeds, acceleration, timeout, jump speed (method, offset: axis[i])
   sim::PlantConfig sim;
 };
 

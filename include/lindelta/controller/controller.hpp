@@ -17,7 +17,7 @@
 //                decision (docs/architecture.md: the stop sequence), the
 //                control law;
 //   write(now)   every RPDO, then one SYNC.
-// Requests (enable, disable, stop, reset, follow, set_payload) are called
+// Requests (enable, disable, stop, reset, home, follow, set_payload) are called
 // from the loop's thread between cycles and take effect in the next update().
 //
 // Timing: the TPDO read in cycle k was sampled by the drives at SYNC k−1, one
@@ -37,6 +37,7 @@
 #include "lindelta/controller/control_law.hpp"
 #include "lindelta/controller/cycle_config.hpp"
 #include "lindelta/controller/cycle_record.hpp"
+#include "lindelta/controller/homing_record.hpp"
 #include "lindelta/controller/lifecycle.hpp"
 #include "lindelta/controller/target.hpp"
 #include "lindelta/model/robot.hpp"
@@ -85,7 +86,23 @@ class Controller {
   // --- requests, between cycles (noexcept; false: not allowed now) ---
   // Configured (feedback settled) → Ready → Enabling → Moving: every drive to
   // Operation enabled holding where it stands, then the target is followed.
+  // Refused (refusal() says why) while an axis with an incremental encoder is
+  // not referenced, or a homing has not given the run's mode back.
   bool enable() noexcept;
+  // Configured (feedback settled) → Homing → Configured: the axes with an
+  // incremental encoder (or those in `axes`) find their reference by CiA 402
+  // homing (docs/homing.md, lifecycle.hpp), and are left referenced, at rest,
+  // powered off, in the run's mode; the measured platform position is then
+  // checked against the workspace before anything else may move. A fault or a
+  // signal meanwhile is the same stop as a run's. False (refusal()) if not now.
+  bool home() noexcept;
+  bool home(const std::array<bool, kAxes>& axes) noexcept;
+  // The node id of the first axis with an incremental encoder that is not
+  // referenced (0: every axis is).
+  int unreferenced() const noexcept;
+  // Why the last enable() or home() was refused ("" if it was not).
+  const char* refusal() const noexcept { return refusal_; }
+  const HomingRecord& homing_record() const noexcept { return homing_; }
   // Moving: hold the target's pose (its end) to a confirmed standstill, then
   // power off (Released). The end of a job.
   bool disable() noexcept;
@@ -147,6 +164,12 @@ class Controller {
   void apply(const Decision& dec) noexcept;
   void step_reset() noexcept;
   void summarize() noexcept;
+  // controller_homing.cpp
+  void observe_homing() noexcept;
+  void supervise_homing(Event& ev) noexcept;
+  void after_homing_decision(const Decision& dec, LifecycleState before) noexcept;
+  void log_homing(HomingEventKind k, int node = 0) noexcept;
+  bool references_usable() const noexcept;
   Segment segment_at(double t) const noexcept;
 
   Robot robot_;
@@ -176,8 +199,16 @@ class Controller {
   std::uint64_t cycle_ = 0, clamped_ = 0;
   LawOutput out_;
   bool out_ok_ = false;
-  char reason_[192] = {};
-  char text_[192] = {};
+  char reason_[256] = {};
+  char text_[256] = {};
+  // Homing.
+  HomingRecord homing_;
+  char refusal_[320] = {};
+  HomingStep last_step_ = HomingStep::Preparing;
+  std::array<canopen::HomingPhase, kAxes> last_phase_{};
+  std::array<double, kAxes> travel_{}, last_d_{};
+  std::array<int, kAxes> fast_{};
+  bool just_homed_ = false, check_logged_ = true;
 };
 
 // The first problem the master reports, as a lifecycle event (cause None if healthy).

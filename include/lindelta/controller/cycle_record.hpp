@@ -24,6 +24,7 @@ enum class Segment : std::uint8_t {
   Stop,      // the planned stop after the path
   Halt,      // after the motion: holding its end, or the stop to standstill and power off
   Fault,     // a quick stop (fault or operator)
+  Homing,    // finding the drives' references (nothing commanded by the controller)
 };
 const char* to_string(Segment s) noexcept;
 
@@ -43,6 +44,9 @@ struct CycleRecord {
   std::array<std::uint16_t, 3> statusword{};
   std::int64_t latency_ns = 0;      // wake-up latency of this cycle (the caller's)
   std::int32_t move = -1;           // the move of the job under way, -1 if none
+  // A simulated machine's true slider positions at the instant d was sampled
+  // (sim::Rig::sampled_d(); filled by the caller, none on a real bus).
+  Vec3 true_d = Vec3::Constant(none);
 };
 
 }  // namespace lindelta::controller

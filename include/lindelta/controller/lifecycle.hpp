@@ -6,6 +6,18 @@
 //   any state before Enabling ─fault / signal / abort()→ Aborted (nothing enabled)
 //   Stopping / Disabling ─a drive in fault, out of reach, or a timeout→ Faulted
 //   Released / Faulted / Aborted ─rearm()→ Configured (a resident controller)
+//   Configured ─home()→ Homing → Configured (referenced), or the stop below
+//
+// Homing (docs/homing.md) walks through its steps, each with a timeout:
+// Preparing (the master configures each drive for mode 6 by SDO in the
+// cycle; power off), Enabling (every homed drive to Operation enabled in the
+// same cycle), Running (the start, bit 4, given to every drive in the same
+// cycle, or one after another in LifecycleConfig::home_order; the master
+// watches bits 10/12/13), Settling (standstill, as a stop confirms it),
+// PoweringOff (the final state's goal), Restoring (the run's mode back): then
+// Configured, the feedback to settle again. A fault or a signal while a drive
+// is powered is the quick stop of a run (→ Stopping → Disabling → Released /
+// Faulted); before any is powered it ends in Aborted.
 //
 // Requested transitions (configured, ready, enable, abort, rearm) only change
 // the state; update() is called once per cycle with what the cycle observed
@@ -35,6 +47,7 @@
 
 #include "lindelta/can/bus.hpp"
 #include "lindelta/canopen/cia402.hpp"
+#include "lindelta/canopen/homing.hpp"
 #include "lindelta/controller/cycle_record.hpp"
 #include "lindelta/controller/lifecycle_config.hpp"
 
@@ -51,6 +64,7 @@ enum class LifecycleState : std::uint8_t {
   Released,      // end: every drive at standstill and in its final state
   Faulted,       // end: a drive in fault or out of reach, or a stop step timed out
   Aborted,       // end: the run ended before any drive was enabled
+  Homing,        // finding the drives' references (CiA 402 homing); then Configured again
 };
 const char* to_string(LifecycleState s) noexcept;
 // True for Released, Faulted and Aborted.
@@ -78,6 +92,8 @@ enum class Cause : std::uint8_t {
   Timeout,         // a transition did not complete in time
   Refused,         // the motion or the start state failed a check before moving
   BringUp,         // the bus or a drive failed during bring-up / configuration
+  Homing,          // a drive's homing failed (bit 13, a timeout, its set-up, no home within the rail)
+  ReferenceLost,   // a position that can no longer be trusted (reboot, power stage, encoder EMCY, a jump)
 };
 const char* to_string(Cause c) noexcept;
 // Anything but None, Completed and Operator: something went wrong.
@@ -94,10 +110,16 @@ struct Event {
   const char* text = "";  // what happened, in words (copied by the lifecycle)
 };
 
+// The steps of Homing (above).
+enum class HomingStep : std::uint8_t { Preparing, Enabling, Running, Settling, PoweringOff, Restoring };
+const char* to_string(HomingStep s) noexcept;
+
 struct DriveView {
   canopen::Cia402State state = canopen::Cia402State::Unknown;
   bool fresh = false;  // a TPDO arrived this cycle
   double speed = 0;    // |slider velocity estimate| [m/s]
+  canopen::HomingPhase homing = canopen::HomingPhase::Idle;  // the master's homing of it
+  bool homing_restored = false;  // its homing is Done with the run's mode confirmed
 };
 
 // What one cycle observed, for update().
@@ -116,6 +138,7 @@ struct Observation {
 struct Decision {
   std::array<DriveGoal, kAxes> goal{DriveGoal::DisableVoltage, DriveGoal::DisableVoltage, DriveGoal::DisableVoltage};
   bool follow = false;  // compute and send setpoints this cycle
+  std::array<bool, kAxes> home{};  // Homing: give this drive its start (bit 4) now
 };
 
 // Why the run ended, as first seen.
@@ -128,7 +151,7 @@ struct Outcome {
   std::uint64_t cycle = 0;
   int signal = 0;           // the operator's signal, if any
   int later_signals = 0;    // further signals while stopping (ignored: the stop runs to its end)
-  char text[192] = {};
+  char text[256] = {};
 };
 
 // Per drive, how its stop went.
@@ -166,6 +189,8 @@ class Lifecycle {
 
   // Set-up transitions; false (and no change) if not allowed in this state.
   bool configured(can::Nanos at) noexcept;                     // Unconfigured → Configured
+  // Configured (feedback settled) → Homing, for the drives in `axes` (at least one).
+  bool home(const std::array<bool, kAxes>& axes, can::Nanos at) noexcept;
   bool ready(can::Nanos at) noexcept;                          // Configured → Ready
   bool enable(can::Nanos at) noexcept;                         // Ready → Enabling
   // Ends a run that never enabled a drive (→ Aborted); false once Enabling.
@@ -196,6 +221,11 @@ class Lifecycle {
   std::uint64_t transitions_total() const noexcept { return log_count_; }
   double period() const noexcept { return period_; }
   const LifecycleConfig& config() const noexcept { return cfg_; }
+  // Homing: the step, the drives taken part, and whether the last homing came
+  // back to Configured (every drive referenced, the run's mode restored).
+  HomingStep homing_step() const noexcept { return homing_step_; }
+  const std::array<bool, kAxes>& homing_axes() const noexcept { return homing_axes_; }
+  bool homed() const noexcept { return homed_; }
 
  private:
   void go(LifecycleState to, std::uint64_t cycle, can::Nanos at, bool timed_out = false) noexcept;
@@ -210,6 +240,13 @@ class Lifecycle {
   void settle(const Observation& o, bool all_fresh) noexcept;
   void enabling(const Observation& o) noexcept;
   bool elapsed(const Observation& o, double seconds) const noexcept;
+  // lifecycle_homing.cpp
+  void homing(const Observation& o) noexcept;
+  bool homing_interrupted(const Observation& o) noexcept;
+  void homing_next(HomingStep s, const Observation& o) noexcept;
+  void homing_running(const Observation& o) noexcept;
+  bool homing_settled(const Observation& o) noexcept;
+  void homing_timeout(const Observation& o, const char* what, double seconds, bool stop) noexcept;
 
   LifecycleConfig cfg_;
   double period_;
@@ -222,6 +259,11 @@ class Lifecycle {
   std::array<DriveStop, kAxes> drives_{};
   std::array<Transition, max_transitions> log_{};
   std::uint64_t log_count_ = 0;
+  HomingStep homing_step_ = HomingStep::Preparing;
+  std::uint64_t homing_step_cycle_ = 0;
+  std::array<bool, kAxes> homing_axes_{};
+  std::array<int, kAxes> still_{};
+  bool homed_ = false;
 };
 
 }  // namespace lindelta::controller

@@ -3,6 +3,7 @@
 // (config/lindelta.yaml, section `lifecycle`; every key optional). Plain data;
 // the loader checks the ranges with file and line.
 #pragma once
+#include <array>
 
 namespace lindelta::controller {
 
@@ -22,6 +23,11 @@ struct LifecycleConfig {
   double standstill_timeout = 1.0; // [s] from the stop command to confirmed standstill; then a fault (see lifecycle.hpp)
   double disable_timeout = 0.5;    // [s] from standstill to the final state
   FinalState final_state = FinalState::DisableVoltage;
+  // Homing: all drives started in the same cycle (a delta's sliders move
+  // together, the platform parallel to the rails' common axis), or one after
+  // the other in home_order (axis indices 0..2).
+  bool home_together = true;
+  std::array<int, 3> home_order{0, 1, 2};
 };
 
 }  // namespace lindelta::controller

@@ -2,7 +2,8 @@
 // the objects lindelta's master uses (0x1000, 0x1001, 0x1006, 0x1008, 0x1016, 0x1017,
 // 0x1018, 0x1400-0x1403, 0x1600-0x1603, 0x1800-0x1803, 0x1A00-0x1A03, 0x603F,
 // 0x6040/41, 0x605A, 0x605D, 0x605E, 0x6060/61, 0x6064, 0x6065, 0x606C, 0x6071,
-// 0x6072, 0x6076, 0x6077, 0x607A, 0x6084, 0x6085, 0x60B2, 0x60C2, 0x6502), an SDO server (expedited and segmented),
+// 0x6072, 0x6076, 0x6077, 0x607A, 0x607C, 0x6084, 0x6085, 0x6098, 0x6099, 0x609A, 0x60B2, 0x60C2, 0x6502),
+// an SDO server (expedited and segmented),
 // NMT with boot-up, heartbeat producer and consumer (a silent master faults
 // it with EMCY 0x8130), EMCY on fault, PDOs as the master maps
 // them (RPDO latched at SYNC, synchronous TPDO sent at SYNC) and the power
@@ -21,6 +22,14 @@
 // motor sees DriveParams::inertia. step_motor(dt) uses a built-in
 // single-inertia motor instead. A plant locks the motor while brake_engaged().
 //
+// Homing (mode 6, drive_homing.cpp): the methods of canopen/homing_config.hpp
+// against the rail's sensors (RailSensors: home and limit switches, the
+// index pulse once per motor revolution, switch bounce) and the hard stop
+// (the torque rises: the drive sees it), with the position latched exactly
+// at the edge or index as a drive's capture input does. An incremental
+// encoder counts from 0 at power-up, a reset node and a reboot; an absolute
+// one (and a homing reference on it) survives them.
+//
 // Everything after construction is noexcept and allocation-free.
 #pragma once
 #include <cstdint>
@@ -28,10 +37,27 @@
 
 #include "lindelta/can/bus.hpp"
 #include "lindelta/canopen/cia402.hpp"
+#include "lindelta/canopen/homing_config.hpp"
 #include "lindelta/canopen/objects.hpp"
 #include "lindelta/sim/drive_profile.hpp"
 
 namespace lindelta::sim {
+
+// What the drive's homing inputs see along its rail, in its motor angle θ
+// [rad] (the angle the plant, or the built-in motor, gives it). A switch
+// that is not `present` never triggers.
+struct RailSensors {
+  struct Switch {
+    bool present = false;
+    double edge = 0;            // [rad]
+    bool active_above = false;  // on for θ > edge (else for θ < edge)
+  };
+  Switch home, limit_low, limit_high;  // limit_low: on below its edge, limit_high: above
+  double index_phase = 0;              // [rad] an index pulse at θ = index_phase + 2πk
+  double bounce = 0;                   // [rad] the switches chatter within this of their edges
+  // The built-in motor's mechanical ends (a plant has its own): none if lo >= hi.
+  double hard_low = 0, hard_high = 0;
+};
 
 struct DriveParams {
   std::uint8_t node = 1;
@@ -43,7 +69,9 @@ struct DriveParams {
   double coulomb = 0;                 // [N·m]
   double bandwidth = 30;              // [Hz] CSP position loop
   double damping = 1.0;               // CSP loop damping ratio
-  std::uint32_t supported_modes = 0x00000280;  // CSP, CST (0x6502): the modes it has the motion for
+  std::uint32_t supported_modes = 0x000002A0;  // homing, CSP, CST (0x6502): the modes it has the motion for
+  canopen::EncoderKind encoder = canopen::EncoderKind::Absolute;
+  RailSensors rail;
   // Timing, rules and stopping; lenient() keeps the drive instant and forgiving.
   DriveProfile profile = DriveProfile::lenient();
   // Factory PDO mapping: 0 = a typical drive's (RPDO1 controlword, TPDO1 statusword, ...);
@@ -121,6 +149,19 @@ class SimDrive {
   void set_mapping_read_only(bool ro) noexcept;       // PDO mapping objects refuse writes (0x06010002)
   void force_status_bits(std::uint16_t set, std::uint16_t clear) noexcept;  // e.g. bit 13 set, bit 12 clear
   void set_short_tpdo(bool on) noexcept;              // sends its TPDO one byte short
+  // Homing going wrong (the master must cope): the switches never turn on; bit
+  // 12 never set (the motion ends, target reached only); a homing error (bit
+  // 13) `after` seconds into the homing; completion at once, where it stands.
+  void set_homing_no_switch(bool on) noexcept;
+  void set_homing_no_bit12(bool on) noexcept;
+  void set_homing_error_after(double seconds) noexcept;  // < 0: never
+  void set_homing_instant(bool on) noexcept;
+
+  // Homing observers: referenced (bit 12 in mode 6), the bus time it last
+  // completed, and the motor angle it latched as the home position.
+  bool homed() const noexcept;
+  can::Nanos homed_at() const noexcept;
+  double home_angle() const noexcept;
 
  private:
   struct Impl;

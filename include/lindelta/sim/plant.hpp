@@ -25,7 +25,8 @@
 namespace lindelta::sim {
 
 // The plant's own robot: PlantConfig's machine if it names one, else the
-// model, with PlantConfig's mismatch and friction applied.
+// model, with PlantConfig's mismatch and friction applied, and its travel
+// reaching the rails' hard stops (sim.rails).
 Robot plant_robot(const Robot& model, const PlantConfig& sim);
 
 // drive_params() for drives that move this robot: each CSP loop is tuned to the
@@ -81,10 +82,12 @@ class Plant {
 
  private:
   void feedback(std::array<SimDrive*, 3>& drives, const Vec3& torque) noexcept;
+  Vec3 stop_torque() const noexcept;  // the rails' hard stops (sim.rails), in motor torque
 
   std::array<canopen::AxisConfig, 3> axes_;
   Vec3 d_ = Vec3::Zero(), dd_ = Vec3::Zero(), tau_ = Vec3::Zero();
   Locks braked_ = {true, true, true};
+  std::array<std::array<double, 2>, 3> stops_{};  // [m] each rail's hard stops
   Status placed_ = Status::Ok;
   std::mt19937 rng_;
   std::normal_distribution<double> noise_{0.0, 1.0};

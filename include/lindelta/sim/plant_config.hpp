@@ -2,6 +2,7 @@
 // "measured" behaviour differs from the model's, and how its drives behave.
 #pragma once
 #include <array>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -14,6 +15,17 @@ namespace lindelta::sim {
 // Who integrates the simulated robot (sim.engine; sim/plant.hpp).
 enum class Engine { Lindelta, Pinocchio };
 std::string_view to_string(Engine e) noexcept;
+
+// One simulated rail (sim.rails), in slider positions d [m]; a NaN is the
+// default named. The top of a rail is its end with the higher z.
+struct RailConfig {
+  static constexpr double unset = std::numeric_limits<double>::quiet_NaN();
+  double home_switch = unset;  // the home switch's edge; on from it to the top (default: the configured home position)
+  std::array<double, 2> limit_switches{unset, unset};  // on below the first, above the second (default: 3 mm inside the travel)
+  std::array<double, 2> hard_stops{unset, unset};      // the rail's mechanical ends (default: 5 mm beyond the travel)
+  double index = unset;        // a position of the index pulse, one per motor revolution (default: the home position)
+  double bounce = 0;           // the switches chatter within this of their edges
+};
 
 struct PlantConfig {
   Engine engine = Engine::Lindelta;
@@ -34,6 +46,11 @@ struct PlantConfig {
   // The simulated drives, axis by axis (sim.drive): lenient until the master
   // copes with the strict profile.
   std::array<DriveProfile, 3> drives = {DriveProfile::lenient(), DriveProfile::lenient(), DriveProfile::lenient()};
+  // Where the sliders truly stand at power-up (sim.start_position): these d, a
+  // random pose (seeded by `seed`, inside the travel), or (neither) the start pose given.
+  std::optional<Vec3> start_position;
+  bool random_start = false;
+  std::array<RailConfig, 3> rails{};
 };
 
 // Throws std::invalid_argument naming the field.

@@ -21,9 +21,10 @@ namespace lindelta::sim {
 
 class Rig {
  public:
-  // The robot starts at rest with its platform at `start_pose`; drive i has
-  // axes[i]'s node id and units. Throws std::invalid_argument if the plant's
-  // robot cannot stand there.
+  // The robot starts at rest with its platform at `start_pose` (or where
+  // sim.start_position says); drive i has axes[i]'s node id, units and
+  // encoder, its homing inputs on sim.rails[i]. Throws std::invalid_argument
+  // if the plant's robot cannot stand there.
   Rig(const Robot& model, const PlantConfig& sim, const std::array<canopen::AxisConfig, kAxes>& axes,
       const Vec3& start_pose);
 
@@ -33,6 +34,9 @@ class Rig {
   can::Nanos now() const noexcept { return hub_.now(); }
   SimDrive& drive(int i) noexcept { return (*bank_)[static_cast<std::size_t>(i)]; }
   Plant& plant() noexcept { return *plant_; }
+  // The machine's true slider positions when the drives last sampled theirs
+  // (the SYNC of the last advance()): what the TPDOs read in the next cycle describe.
+  const Vec3& sampled_d() const noexcept { return sampled_; }
 
   // Puts the robot at rest at slider positions d (e.g. beyond a soft limit).
   void place(const Vec3& d) noexcept { plant_->reset(d, ptrs()); }
@@ -52,6 +56,7 @@ class Rig {
   can::InProcEndpoint* master_ = nullptr;
   std::unique_ptr<DriveBank> bank_;
   std::unique_ptr<Plant> plant_;
+  Vec3 sampled_ = Vec3::Zero();
 };
 
 }  // namespace lindelta::sim
