@@ -252,7 +252,11 @@ TEST(MasterFaults, DriveRebootWhileRunningIsNamedAndTheNextBringUpRecovers) {
 // after three periods, faults (0x6007 = 1) and goes pre-operational. Its
 // heartbeat says so; the master names it; a new bring-up recovers.
 TEST(MasterFaults, DriveGonePreOperationalIsNamedAndTheNextBringUpRecovers) {
-  Rig rig(rig_config(DriveMode::Csp));
+  // Bring-up sends NMT reset communication (a homing reference survives it),
+  // which leaves the drive's CiA 402 fault: the next bring-up resets it.
+  auto cfg = rig_config(DriveMode::Csp);
+  cfg.reset_faults = true;
+  Rig rig(cfg);
   rig.bring_up();
   ASSERT_GE(rig.enable_all(), 0);
   for (int k = 0; k < 100; ++k) rig.cycle();
@@ -286,7 +290,7 @@ TEST(MasterFaults, DriveGonePreOperationalIsNamedAndTheNextBringUpRecovers) {
   EXPECT_FALSE(rig.master->refresh_feedback(2));
   rig.drive(2).set_silent(false);
   EXPECT_TRUE(rig.master->release().ok());
-  rig.bring_up();  // NMT reset node clears what the communication error left
+  rig.bring_up();  // reset communication, then the fault reset, clear what the communication error left
   ASSERT_GE(rig.enable_all(), 0);
   for (int k = 0; k < 50; ++k) rig.cycle();
   EXPECT_TRUE(rig.master->healthy()) << rig.master->reason();
@@ -359,7 +363,9 @@ TEST(MasterFaults, FaultResetRequestedDuringTheFaultReactionWaitsForFault) {
 // that comes back sees it in the heartbeats and the EMCYs; only a new
 // bring-up (NMT reset) brings them back, with reset_faults if a fault stays.
 TEST(MasterFaults, DrivesFaultWhenTheMasterGoesSilent) {
-  Rig rig(rig_config(DriveMode::Csp));
+  auto cfg = rig_config(DriveMode::Csp);
+  cfg.reset_faults = true;  // reset communication leaves the fault: the next bring-up resets it
+  Rig rig(cfg);
   rig.bring_up();
   std::uint32_t v = 0;
   ASSERT_EQ(rig.drive(0).read(0x1016, 1, v), 0u);

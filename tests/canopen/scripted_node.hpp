@@ -1,6 +1,6 @@
 // A bare CANopen node for tests of what lindelta's simulated drive cannot be
 // made to do: an object dictionary of plain values, expedited SDO only,
-// boot-up after NMT reset node, and the heartbeat it is told to send.
+// boot-up after NMT reset node or communication, and the heartbeat it is told to send.
 #pragma once
 #include <cstdint>
 #include <map>
@@ -29,7 +29,8 @@ struct ScriptedNode {
 
   void handle(const can::Frame& f) {
     if (f.id == canopen::cob::nmt && f.len == 2 && (f.data[1] == node || f.data[1] == 0) &&
-        f.data[0] == static_cast<std::uint8_t>(canopen::NmtCommand::ResetNode))
+        (f.data[0] == static_cast<std::uint8_t>(canopen::NmtCommand::ResetNode) ||
+         f.data[0] == static_cast<std::uint8_t>(canopen::NmtCommand::ResetCommunication)))
       bus.send(can::make_frame(canopen::cob::heartbeat + node, 1, {0x00}));
     if (f.id != canopen::cob::sdo_rx + node || f.len != 8) return;
     const auto index = static_cast<std::uint16_t>(f.data[1] | f.data[2] << 8);

@@ -104,11 +104,11 @@ TEST_F(BusLogRun, EveryFrameOfTheRunOnRecord) {
     EXPECT_GT(per_id[0x700 + node], 2) << "boot-up and heartbeats of node " << node;
   }
   EXPECT_GT(per_id[0x77F], 2) << "the master's heartbeat (node 127)";
-  // NMT reset node first, enter pre-operational last for each drive.
+  // NMT reset communication first (a homing reference survives it), enter pre-operational last for each drive.
   ASSERT_GE(f.size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_EQ(f[i].id, 0u);
-    EXPECT_EQ(f[i].data[0], 0x81);
+    EXPECT_EQ(f[i].data[0], 0x82);
     EXPECT_EQ(f[i].data[1], i + 1);
   }
   int preop = 0;

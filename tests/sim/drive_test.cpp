@@ -107,14 +107,20 @@ TEST(SimDrive, ObjectDictionaryRules) {
   EXPECT_EQ(v & 0xFFFF, 402u);
   EXPECT_EQ(b.d.read(0x6076, 0, v), 0u);
   EXPECT_EQ(v, 1270u);
-  EXPECT_EQ(b.d.write(0x6076, 0, 5), ac::read_only);
+  EXPECT_EQ(b.d.write(0x6076, 0, 0), ac::value_too_low);  // rw, as CiA 402 declares it
+  EXPECT_EQ(b.d.write(0x6076, 0, 1270), 0u);
   EXPECT_EQ(b.d.write(0x6041, 0, 5), ac::read_only);
-  EXPECT_EQ(b.d.read(0x6099, 0, v), ac::no_object);
+  EXPECT_EQ(b.d.read(0x6099, 0, v), 0u);  // homing speeds: two sub-indices
+  EXPECT_EQ(v, 2u);
+  EXPECT_EQ(b.d.read(0x60FF, 0, v), ac::no_object);
+  EXPECT_EQ(b.d.write(0x6098, 0, 36), ac::bad_value);  // no method lindelta does not know
+  EXPECT_EQ(b.d.write(0x6098, 0, 0xFE), 0u);           // -2: hard stop
   EXPECT_EQ(b.d.read(0x1600, 9, v), ac::no_subindex);
   // 0x6502 advertises only the modes the drive moves in (issue 14 item 6).
   EXPECT_EQ(b.d.read(0x6502, 0, v), 0u);
-  EXPECT_EQ(v, supported_mode_bit(mode_csp) | supported_mode_bit(mode_cst));
-  for (std::uint32_t m : {1, 3, 4, 6, 9}) EXPECT_EQ(b.d.write(0x6060, 0, m), ac::bad_value) << "mode " << m;
+  EXPECT_EQ(v, supported_mode_bit(mode_homing) | supported_mode_bit(mode_csp) | supported_mode_bit(mode_cst));
+  EXPECT_EQ(b.d.write(0x6060, 0, 6), 0u);
+  for (std::uint32_t m : {1, 3, 4, 9}) EXPECT_EQ(b.d.write(0x6060, 0, m), ac::bad_value) << "mode " << m;
   EXPECT_EQ(b.d.write(0x6060, 0, 10), 0u);
   EXPECT_EQ(b.d.write(0x6060, 0, 8), 0u);
 }
