@@ -141,11 +141,13 @@ void SimDrive::Impl::homing_tick(double dt) noexcept {
   if (homing.phase != Phase::Moving) return;
   homing.t += dt;
   if (inj.homing_error_after >= 0 && homing.t >= inj.homing_error_after) return homing_error();
+  const HomingRun::Stage& st = homing.stages[static_cast<std::size_t>(homing.stage)];
+  // Blocked: pushing the way this stage moves, at the torque limit, not turning
+  // (the torque left over from the stage before pushes the other way).
   const double limit = o.max_tq->u32() * rated_torque() / 1000.0;
-  const bool blocked = std::fabs(motion.applied()) >= kBlockedTorque * limit &&
+  const bool blocked = motion.applied() * st.dir >= kBlockedTorque * limit &&
                        std::fabs(motion.velocity()) < 0.1 * rad_per_s(od::homing_speeds, 2) + 1e-3;
   homing.blocked_for = blocked ? homing.blocked_for + dt : 0;
-  const HomingRun::Stage& st = homing.stages[static_cast<std::size_t>(homing.stage)];
   const double a = motion.angle();
   double at = a;
   const bool event = homing_event(st, homing.prev_angle, a, at);

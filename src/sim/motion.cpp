@@ -60,6 +60,9 @@ void Motion::start_velocity(double w, double accel) noexcept {
   w_target_ = w;
   accel_v_ = accel;
   integral_ = applied_ - inertia_ * accel_;
+  // Leaving a hard stop: the torque wound up against it is released, not kept
+  // as a load (it would leave no reserve to turn away from the stop).
+  if (integral_ * (w - w_ref_) < 0) integral_ = 0;
 }
 
 void Motion::clamp_angle(double lo, double hi) noexcept {
