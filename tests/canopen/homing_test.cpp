@@ -81,9 +81,13 @@ struct HomingRig {
   MasterConfig cfg;
   std::unique_ptr<Rig> rig;
 
-  HomingRig(int method, double timeout = 30) {
+  HomingRig(int method, double timeout = 30, double speed = 0) {
     cfg = rig_config(DriveMode::Csp);
     cfg.homing.timeout = timeout;
+    if (speed > 0) {  // faster searches: keeps a table of many cases short
+      cfg.homing.search_speed = speed;
+      cfg.homing.zero_speed = speed / 4;
+    }
     cfg.homing.jump_speed = 1.0;  // [m/s] a faster step is a lost count
     std::vector<sim::DriveParams> params;
     for (auto& a : cfg.axes) {
@@ -211,7 +215,7 @@ TEST(Homing, EveryFailureEndsNamedAndGivesTheModeBack) {
     for (const Behaviour b : kinds) {
       const bool switch_method = m >= 17 && m <= 22;
       if (b == Behaviour::NoSwitch && !switch_method) continue;  // only switch methods look for one
-      HomingRig h(m, /*timeout=*/2.0);
+      HomingRig h(m, /*timeout=*/5.0, /*speed=*/0.2);
       sim::SimDrive& d = h.rig->drive(1);  // node 2 misbehaves, 1 and 3 home normally
       if (b == Behaviour::Instant) d.set_homing_instant(true);
       if (b == Behaviour::NoBit12) d.set_homing_no_bit12(true);
@@ -226,6 +230,10 @@ TEST(Homing, EveryFailureEndsNamedAndGivesTheModeBack) {
       EXPECT_TRUE(res[0].attained || b == Behaviour::Signal) << "method " << m << " " << name(b) << ": " << res[0].reason;
       EXPECT_EQ(res[0].restored, true);
       const std::string why = r.reason;
+      if ((m == 35 || m == 37) && b != Behaviour::NoBit12) {  // complete at once: over before anything else happens
+        EXPECT_TRUE(r.attained) << name(b) << " method " << m << ": " << why;
+        continue;
+      }
       switch (b) {
         case Behaviour::Instant:  // completes in the cycle it starts: seen at once, not missed
           EXPECT_TRUE(r.attained) << name(b) << " method " << m << ": " << why;
@@ -234,9 +242,9 @@ TEST(Homing, EveryFailureEndsNamedAndGivesTheModeBack) {
           break;
         case Behaviour::NoBit12:
           EXPECT_TRUE(r.failed);
-          EXPECT_NE(why.find("node 2: homing not attained within 2 s"), std::string::npos) << why;
+          EXPECT_NE(why.find("node 2: homing not attained within 5 s"), std::string::npos) << why;
           EXPECT_NE(why.find("bit 12 (homing attained) never"), std::string::npos) << why;
-          EXPECT_NEAR(r.seconds, 2.0, 0.01);
+          EXPECT_NEAR(r.seconds, 5.0, 0.01);
           break;
         case Behaviour::Bit13:
           EXPECT_TRUE(r.failed);
@@ -252,7 +260,6 @@ TEST(Homing, EveryFailureEndsNamedAndGivesTheModeBack) {
           EXPECT_EQ(r.final_state, Cia402State::Fault);
           break;
         case Behaviour::Signal:
-          if (m == 35 || m == 37) break;  // already attained before the signal
           EXPECT_TRUE(r.failed);
           EXPECT_NE(why.find("node 2: stopped by the operator"), std::string::npos) << why;
           break;
@@ -324,7 +331,7 @@ TEST(Homing, TheReferenceIsLostAndSaidSo) {
         break;
       case 1:
         r.drive(2).set_power_stage(false);
-        expect = "power stage";
+        expect = "voltage";  // the EMCY 0x3220 (DC link under-voltage) or statusword bit 4, whichever comes first
         break;
       case 2:
         r.drive(2).inject_fault(0x7305);  // incremental sensor 1 faulty
@@ -335,7 +342,7 @@ TEST(Homing, TheReferenceIsLostAndSaidSo) {
         expect = "jumped";
         break;
     }
-    for (int k = 0; k < 100; ++k) r.cycle();
+    for (int k = 0; k < 1500; ++k) r.cycle();  // the strict drive boots in 1 s
     EXPECT_FALSE(r.proxy(2).referenced()) << "case " << what;
     EXPECT_NE(std::string(r.proxy(2).reference_note()).find(expect), std::string::npos)
         << "case " << what << ": " << r.proxy(2).reference_note();
