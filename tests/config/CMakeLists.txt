@@ -1,6 +1,6 @@
 find_package(urdfdom REQUIRED)  # console_bridge, for the handler-restore test
 lindelta_add_test(test_config
-  SOURCES test_urdf.cpp test_setup.cpp test_bad_input.cpp test_number_text.cpp test_moves_file.cpp test_drive_limits.cpp test_fault_script.cpp
+  SOURCES test_urdf.cpp test_setup.cpp test_bad_input.cpp test_number_text.cpp test_moves_file.cpp test_drive_limits.cpp test_fault_script.cpp test_homing_config.cpp
   LIBS lindelta::config lindelta::model lindelta::trajectory lindelta_test_support urdfdom::urdfdom_model)
 
 # The usual URDF tool accepts the shipped file (liburdfdom-tools).
