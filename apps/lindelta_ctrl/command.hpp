@@ -23,6 +23,7 @@ using Action = std::function<int()>;
 
 void add_plan_command(CLI::App& app, Globals& g, Action& action);
 void add_run_command(CLI::App& app, Globals& g, Action& action);
+void add_home_command(CLI::App& app, Globals& g, Action& action);
 void add_plot_command(CLI::App& app, Globals& g, Action& action);
 void add_identify_command(CLI::App& app, Globals& g, Action& action);
 void add_check_rt_command(CLI::App& app, Globals& g, Action& action);

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   lindelta_ctrl::Action action;
   lindelta_ctrl::add_plan_command(app, g, action);
   lindelta_ctrl::add_run_command(app, g, action);
+  lindelta_ctrl::add_home_command(app, g, action);
   lindelta_ctrl::add_plot_command(app, g, action);
   lindelta_ctrl::add_identify_command(app, g, action);
   lindelta_ctrl::add_check_rt_command(app, g, action);

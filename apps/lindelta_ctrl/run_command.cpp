@@ -139,7 +139,52 @@ int run_cmd(const Globals& g, RunArgs a) {
   return run::code(r.status);
 }
 
+// lindelta_ctrl home: bring-up, CiA 402 homing, the positions checked, the
+// drives left referenced and powered off (over a real bus a later run finds
+// them referenced: bring-up resets their communication, not their application).
+struct HomeArgs {
+  run::RunOptions opt;
+  bool force = false, no_pace = false, no_rt = false;
+};
+
+int home_cmd(const Globals& g, HomeArgs a) {
+  install_signal_handlers();
+  run::RunOptions& opt = a.opt;
+  if (a.no_pace && opt.bus != "sim") throw run::StatusError(run::ExitStatus::Usage, "--no-pace is only for --bus sim");
+  opt.home_only = true;
+  opt.pace = !a.no_pace;
+  opt.realtime = !a.no_rt;
+  const Setup setup = load_setup(g.config_path);
+  run::prepare_output_dir(opt.out_dir, a.force);
+  opt.stop = &g_stop;
+  opt.info = print_line;
+  opt.hooks.on_step = [](const std::string& p) { print_line("state: " + p); };
+  const run::RunResult r = run::run(setup, opt);
+  print_line(run::format_report(r.report));
+  if (!r.completed) {
+    try {
+      fmt::print(stderr, "lindelta_ctrl home: {}\n", one_line(r.error));
+    } catch (...) {
+    }
+  }
+  return run::code(r.status);
+}
+
 }  // namespace
+
+void add_home_command(CLI::App& app, Globals& g, Action& action) {
+  auto* sub = app.add_subcommand("home", "find the drives' references (CiA 402 homing) and leave them referenced, powered off");
+  auto a = std::make_shared<HomeArgs>();
+  run::RunOptions& o = a->opt;
+  sub->add_option("--bus", o.bus, "sim, or a SocketCAN interface (vcan0, can0)")->capture_default_str();
+  sub->add_option("--out", o.out_dir, "output folder (run.csv, report.txt, report.json): new or empty, or --force")
+      ->capture_default_str();
+  sub->add_option("--config", g.config_path, "controller config (YAML)");
+  sub->add_flag("--force", a->force, "--out may hold an earlier run's files: remove them first");
+  sub->add_flag("--no-pace", a->no_pace, "sim only: run cycles back to back instead of at the cycle rate");
+  sub->add_flag("--no-realtime", a->no_rt, "skip mlockall and SCHED_FIFO");
+  sub->callback([&g, &action, a] { action = [&g, a] { return home_cmd(g, *a); }; });
+}
 
 void add_run_command(CLI::App& app, Globals& g, Action& action) {
   auto* sub = app.add_subcommand("run", "move the robot along a trajectory and record the load test");
@@ -171,6 +216,7 @@ void add_run_command(CLI::App& app, Globals& g, Action& action) {
   sub->add_option("--config", g.config_path, "controller config (YAML)");
   sub->add_flag("--force", a->force, "--out may hold an earlier run's files: remove them first");
   sub->add_flag("--no-plot", a->no_plot, "do not draw torque.png");
+  sub->add_flag("--home", o.home, "home the drives (CiA 402) after bring-up, before the motion (docs/homing.md)");
   sub->add_flag("--no-pace", a->no_pace, "sim only: run cycles back to back instead of at the cycle rate");
   sub->add_flag("--no-realtime", a->no_rt, "skip mlockall and SCHED_FIFO");
   sub->add_option("--sim-fault", a->sim_fault,

@@ -35,6 +35,7 @@ const char* to_string(RunStep s) noexcept {
     case RunStep::ReadingStart: return "reading the start position";
     case RunStep::Planning: return "planning";
     case RunStep::Lifecycle: return "lifecycle";
+    case RunStep::Homing: return "homing";
   }
   return "?";
 }
@@ -195,8 +196,7 @@ bool Runner::bring_up() {
 // to move from a state that is outside travel or where FK fails.
 bool Runner::read_start(Vec3& P0) {
   enter(RunStep::ReadingStart);
-  while (!ctl_->lifecycle().settled() && !ctl_->lifecycle().finished()) loop_->cycle(false);
-  if (ctl_->lifecycle().finished()) return false;
+  if (!settle() || !referenced()) return false;
   const Vec3 d0 = ctl_->measured_position();
   Data data;
   const Status fk = joint_state(robot_, data, d0, Vec3::Zero());
@@ -302,7 +302,8 @@ std::string Runner::seen_while() const {
 
 RunResult Runner::run() {
   Vec3 P0;
-  if (bring_up() && read_start(P0) && plan(P0)) move();
+  const bool homing = opt_.home || opt_.home_only;
+  if (bring_up() && (!homing || home_drives()) && !opt_.home_only && read_start(P0) && plan(P0)) move();
   // A few more cycles in the final state (the goals stay): the report gets
   // each drive's state as it settled, e.g. the Fault a drive entered as the run ended.
   if (loop_) {

@@ -50,6 +50,11 @@ class Runner {
   bool abort(Cause cause, int node, const std::string& text);
   bool bring_up();
   bool read_start(Vec3& P0);
+  // run_homing.cpp
+  bool settle();       // PDOs with the drives disabled until every position is fresh
+  bool referenced();   // every incremental axis referenced, else the run is refused
+  bool home_drives();  // --home / home: CiA 402 homing, the positions checked after it
+  void report_homing();
   bool plan(const Vec3& P0);
   bool await_plan(detail::BackgroundPlan& job);
   void announce_motion();

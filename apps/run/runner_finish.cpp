@@ -23,7 +23,9 @@ void Runner::outcome() {
   rep.lifecycle = make_lifecycle_report(lc, where, t0_);
   const bool before_motion = lc.state() == LifecycleState::Aborted;
   const std::string text = !detail_.empty() ? detail_ : std::string(o.text);
-  if (o.cause == Cause::Logger) {
+  if (opt_.home_only && o.cause == Cause::None && ctl_->homing_record().completed) {
+    res_.completed = true;  // lindelta_ctrl home: referenced, powered off, nothing else to do
+  } else if (o.cause == Cause::Logger) {
     res_.error = fmt::format("run.csv not written, motion stopped: {}", logger_ ? logger_->error() : "");
   } else if (o.cause == Cause::Completed && lc.state() == LifecycleState::Released) {
     res_.completed = true;

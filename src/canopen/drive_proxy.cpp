@@ -126,7 +126,8 @@ void DriveProxy::check(can::Nanos now, bool running) noexcept {
   const bool pdo_late = running && syncs_since_tpdo_ >= pdo_timeout_limit_;
   if (pdo_late && !health_.pdo_timeout) detail::set_first(reason_, "node {}: no TPDO for {} SYNC cycles", node_, syncs_since_tpdo_);
   health_.pdo_timeout = pdo_late;
-  const bool on = enabled() && running;
+  // In homing mode bits 12 and 13 mean homing attained / homing error (the master's homing watches them).
+  const bool on = enabled() && running && mode_shown_ != mode_homing;
   const bool ferr = on && mode_ == DriveMode::Csp && (fb_.statusword & sw::following_error);
   if (ferr && !health_.following_error) detail::set_first(reason_, "node {}: following error (statusword bit 13)", node_);
   health_.following_error = ferr;

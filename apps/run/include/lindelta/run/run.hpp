@@ -30,7 +30,7 @@ using controller::Segment;
 using controller::to_string;
 
 // The run's own steps before the controller's lifecycle takes over.
-enum class RunStep : std::uint8_t { BringUp, Start, ReadingStart, Planning, Lifecycle };
+enum class RunStep : std::uint8_t { BringUp, Start, ReadingStart, Planning, Lifecycle, Homing };
 const char* to_string(RunStep s) noexcept;
 
 // What on_cycle sees.
@@ -85,6 +85,12 @@ struct RunOptions {
   RecordChoice record;              // which rows go to run.csv (the report sees every row)
   bool pace = true;                 // absolute-time sleeps at the cycle rate (sim may run unpaced)
   bool realtime = true;             // mlockall + SCHED_FIFO when permitted
+  // CiA 402 homing after bring-up (docs/homing.md): `home` before the motion
+  // (run --home); `home_only`: home, leave the drives referenced and powered
+  // off, no motion (lindelta_ctrl home). Without either, an axis with an
+  // incremental encoder that is not referenced refuses the run (exit 5).
+  bool home = false;
+  bool home_only = false;
   const StopRequest* stop = nullptr;  // set (e.g. by a signal handler) to stop the run in any step
   std::function<void(const std::string&)> info;  // progress lines (default: none)
   SimOptions sim;
