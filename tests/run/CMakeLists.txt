@@ -44,3 +44,6 @@ if(TARGET lindelta_ctrl)
     add_dependencies(test_run_${t} lindelta_ctrl)
   endforeach()
 endif()
+lindelta_add_test(test_run_homing
+  SOURCES test_run_homing.cpp
+  LIBS lindelta_run)

@@ -1,0 +1,106 @@
+// Whole runs on the simulated machine with incremental encoders and a hidden
+// random start (sim.start_position: random): refused before homing; with
+// --home every cycle's reported position is the true slider position within
+// one count and the load test agrees as with absolute encoders; a drive
+// rebooted after homing makes the next motion refuse, naming it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "lindelta/canopen/units.hpp"
+#include "lindelta/sim/rig.hpp"
+#include "run_fixture.hpp"
+
+using namespace lindelta;
+
+namespace {
+
+Setup incremental_setup(unsigned seed) {
+  Setup s = test::shipped_setup();
+  for (auto& a : s.config.axis) a.encoder = canopen::EncoderKind::Incremental;
+  s.config.sim.random_start = true;
+  s.config.sim.seed = seed;
+  return s;
+}
+
+// The slider position drive i's reported count means, against the machine's truth [counts].
+double count_error(const Setup& s, sim::Rig& rig, int i) {
+  const canopen::AxisConfig& a = s.config.axis[static_cast<std::size_t>(i)];
+  const canopen::AxisScaling sc{a.counts_per_rev, a.pulley_radius, a.polarity, a.home_offset, a.rated_torque};
+  const double d_reported = sc.to_metres(rig.drive(i).position_counts());
+  return (d_reported - rig.plant().d()[i]) * sc.counts_per_metre();
+}
+
+}  // namespace
+
+TEST(RunHoming, RefusedWithoutHomingNamingTheNode) {
+  const lindelta::Setup s = incremental_setup(3);
+  run::RunOptions o = test::fast_options("load-x", DriveMode::Csp, "homing-refused");
+  const run::RunResult r = run::run(s, o);
+  EXPECT_FALSE(r.completed);
+  EXPECT_FALSE(r.moved);
+  EXPECT_EQ(r.status, run::ExitStatus::Refused);
+  EXPECT_NE(r.error.find("node 1 not homed (incremental encoder): run `lindelta_ctrl home` or `run --home`"),
+            std::string::npos) << r.error;
+  std::filesystem::remove_all(o.out_dir);
+}
+
+TEST(RunHoming, HomedRunReadsTheTruePositionOnEveryCycle) {
+  for (const unsigned seed : {1u, 2u}) {
+    const lindelta::Setup s = incremental_setup(seed);
+    run::RunOptions o = test::fast_options("load-x", DriveMode::Csp, "homing-run");
+    o.home = true;
+    bool homed = false, seen_homing = false;
+    double before = 0, after = 0;
+    long checked = 0;
+    o.hooks.on_cycle = [&](const run::CycleView& v) {
+      if (!v.rig) return;
+      if (v.state == controller::LifecycleState::Homing) seen_homing = true;
+      if (seen_homing && v.state != controller::LifecycleState::Homing) homed = true;
+      for (int i = 0; i < 3; ++i) {
+        const double e = std::fabs(count_error(s, *v.rig, i));
+        if (!seen_homing) before = std::max(before, e);
+        if (homed) after = std::max(after, e), ++checked;
+      }
+    };
+    const run::RunResult r = run::run(s, o);
+    ASSERT_TRUE(r.completed) << r.error;
+    const double cpm = 1048576 / (2 * M_PI * 0.031);
+    std::printf("seed %u: before homing the counts were %.1f mm off; after, %.3f counts at most over %ld axis-cycles; "
+                "correlation %.5f %.5f %.5f\n", seed, before / cpm * 1e3, after, checked, r.report.path.correlation[0],
+                r.report.path.correlation[1], r.report.path.correlation[2]);
+    EXPECT_GT(before / cpm, 0.005) << "the random start is not where count 0 says";
+    EXPECT_LE(after, 1.0);
+    EXPECT_GT(checked, 30000);
+    for (int i = 0; i < 3; ++i) {  // the load-x torque agreement as with absolute encoders (test_run_moves)
+      EXPECT_GT(r.report.path.correlation[i], 0.999) << "motor " << i + 1;
+      EXPECT_LT(r.report.path.rms_diff[i], 0.05 * r.report.path.rms_model[i]) << "motor " << i + 1;
+    }
+    std::filesystem::remove_all(o.out_dir);
+  }
+}
+
+TEST(RunHoming, ADriveRebootedAfterHomingRefusesTheMotionNamingIt) {
+  const lindelta::Setup s = incremental_setup(5);
+  run::RunOptions o = test::fast_options("load-x", DriveMode::Csp, "homing-reboot");
+  o.home = true;
+  bool seen_homing = false, rebooted = false;
+  o.hooks.on_cycle = [&](const run::CycleView& v) {
+    if (!v.rig) return;
+    if (v.state == controller::LifecycleState::Homing) seen_homing = true;
+    if (seen_homing && !rebooted && v.state == controller::LifecycleState::Configured) {
+      v.rig->drive(1).reboot(v.rig->now());
+      rebooted = true;
+    }
+  };
+  const run::RunResult r = run::run(s, o);
+  std::printf("after a reboot of node 2: %s (exit %d)\n", r.error.c_str(), run::code(r.status));
+  EXPECT_TRUE(rebooted);
+  EXPECT_FALSE(r.completed);
+  EXPECT_EQ(r.status, run::ExitStatus::Refused) << r.error;
+  EXPECT_NE(r.error.find("node 2"), std::string::npos) << r.error;
+  std::filesystem::remove_all(o.out_dir);
+}
