@@ -104,3 +104,23 @@ TEST(RunHoming, ADriveRebootedAfterHomingRefusesTheMotionNamingIt) {
   EXPECT_NE(r.error.find("node 2"), std::string::npos) << r.error;
   std::filesystem::remove_all(o.out_dir);
 }
+
+// A drive that never reports "homing attained" ends the homing with its
+// node and the bits it showed; the drives are stopped, nothing else moves.
+TEST(RunHoming, ADriveThatNeverAttainsEndsTheHomingNamingIt) {
+  lindelta::Setup s = incremental_setup(4);
+  s.config.homing.timeout = 3;
+  run::RunOptions o = test::fast_options("load-x", DriveMode::Csp, "homing-nobit12");
+  o.home_only = true;
+  bool injected = false;
+  o.hooks.on_cycle = [&](const run::CycleView& v) {
+    if (v.rig && !injected) v.rig->drive(1).set_homing_no_bit12(true), injected = true;
+  };
+  const run::RunResult r = run::run(s, o);
+  std::printf("no bit 12 on node 2: %s (exit %d)\n", r.error.c_str(), run::code(r.status));
+  EXPECT_FALSE(r.completed);
+  EXPECT_NE(r.error.find("node 2: homing not attained within 3 s"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("bit 12 (homing attained) never"), std::string::npos) << r.error;
+  EXPECT_NE(r.status, run::ExitStatus::Ok);
+  std::filesystem::remove_all(o.out_dir);
+}
