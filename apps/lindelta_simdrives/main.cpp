@@ -38,6 +38,7 @@
 #include "lindelta/sim/drive.hpp"
 #include "lindelta/sim/drive_bank.hpp"
 #include "lindelta/sim/drive_runner.hpp"
+#include "lindelta/sim/rail.hpp"
 #include "lindelta/sim/make_plant.hpp"
 
 namespace {
@@ -108,16 +109,15 @@ int main(int argc, char** argv) {
     std::unique_ptr<lindelta::sim::Plant> plant;
     lindelta::Vec3 d0 = lindelta::Vec3::Zero();
     if (robot) {
-      lindelta::Data data;
-      const lindelta::Vec3 start(0.0, 0.0, -0.85);
-      if (lindelta::inverse_kinematics(setup.robot, data, start) != lindelta::Status::Ok)
-        throw std::runtime_error("the simulated robot's start pose (0, 0, -0.85) m is not reachable for this robot");
-      d0 = data.d;
+      // Where the sliders truly stand: sim.start_position, else IK of (0, 0, -0.85) m.
+      d0 = lindelta::sim::start_positions(setup.robot, setup.config.sim, lindelta::Vec3(0.0, 0.0, -0.85));
       plant = lindelta::sim::make_plant(setup.robot, setup.config.sim, setup.config.axis, setup.config.urdf_path);
     }
     const auto& profiles = setup.config.sim.drives;
-    const auto params = robot ? lindelta::sim::robot_drive_params(setup.config.axis, setup.robot, d0, profiles)
-                              : lindelta::sim::drive_params(setup.config.axis, setup.robot, profiles);
+    auto params = robot ? lindelta::sim::robot_drive_params(setup.config.axis, setup.robot, d0, profiles)
+                        : lindelta::sim::drive_params(setup.config.axis, setup.robot, profiles);
+    // Encoders and switches as configured; the hard stops only where a plant has them (the built-in motors have none).
+    lindelta::sim::fit_rails(params, setup.robot, setup.config.sim, setup.config.axis, true);
     for (const lindelta::sim::DriveParams& p : params) {
       drives.push_back(std::make_unique<lindelta::sim::SimDrive>(bus, p));
       ptrs.push_back(drives.back().get());

@@ -26,7 +26,7 @@ sim::ScriptedFault read_fault(const Map& m, std::span<const int> nodes) {
   if (!sim::parse_fault_kind(name, f.kind))
     m.fail("fault", "unknown fault '" + name +
                         "'; known: emcy, warning, following_error, heartbeat_stop, silence, short_tpdo, "
-                        "power_stage_loss, reboot");
+                        "power_stage_loss, reboot, homing_no_switch, homing_no_bit12, homing_error");
   f.node = static_cast<int>(m.integer("node", 1, 127));
   if (!nodes.empty() && std::find(nodes.begin(), nodes.end(), f.node) == nodes.end()) {
     std::string known;

@@ -20,6 +20,9 @@ constexpr Name kNames[] = {
     {ScriptedFaultKind::ShortTpdo, "short_tpdo"},
     {ScriptedFaultKind::PowerStageLoss, "power_stage_loss"},
     {ScriptedFaultKind::Reboot, "reboot"},
+    {ScriptedFaultKind::HomingNoSwitch, "homing_no_switch"},
+    {ScriptedFaultKind::HomingNoBit12, "homing_no_bit12"},
+    {ScriptedFaultKind::HomingError, "homing_error"},
 };
 }  // namespace
 
@@ -75,6 +78,9 @@ void FaultSchedule::apply(Item& it, can::Nanos now) noexcept {
     case ScriptedFaultKind::ShortTpdo: d.set_short_tpdo(true); break;
     case ScriptedFaultKind::PowerStageLoss: d.set_power_stage(false); break;
     case ScriptedFaultKind::Reboot: d.reboot(now); break;
+    case ScriptedFaultKind::HomingNoSwitch: d.set_homing_no_switch(true); break;
+    case ScriptedFaultKind::HomingNoBit12: d.set_homing_no_bit12(true); break;
+    case ScriptedFaultKind::HomingError: d.set_homing_error_after(0); break;
   }
 }
 
@@ -87,6 +93,9 @@ void FaultSchedule::undo(Item& it) noexcept {
     case ScriptedFaultKind::Silence: d.set_silent(false); break;
     case ScriptedFaultKind::ShortTpdo: d.set_short_tpdo(false); break;
     case ScriptedFaultKind::PowerStageLoss: d.set_power_stage(true); break;
+    case ScriptedFaultKind::HomingNoSwitch: d.set_homing_no_switch(false); break;
+    case ScriptedFaultKind::HomingNoBit12: d.set_homing_no_bit12(false); break;
+    case ScriptedFaultKind::HomingError: d.set_homing_error_after(-1); break;
     default: break;
   }
 }

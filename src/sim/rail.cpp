@@ -55,6 +55,16 @@ RailSensors rail_sensors(const Rail& rail, const canopen::AxisConfig& ax) {
   return s;
 }
 
+void fit_rails(std::vector<DriveParams>& params, const Robot& machine, const PlantConfig& sim,
+               const std::array<canopen::AxisConfig, 3>& axes, bool plant_stops) {
+  const std::array<Rail, 3> rails = resolve_rails(machine, sim, axes);
+  for (std::size_t i = 0; i < params.size() && i < 3; ++i) {
+    params[i].encoder = axes[i].encoder;
+    params[i].rail = rail_sensors(rails[i], axes[i]);
+    if (plant_stops) params[i].rail.hard_low = params[i].rail.hard_high = 0;
+  }
+}
+
 Vec3 start_positions(const Robot& machine, const PlantConfig& sim, const Vec3& start_pose) {
   Data data;
   if (sim.start_position) {

@@ -22,12 +22,7 @@ Rig::Rig(const Robot& model, const PlantConfig& sim, const std::array<canopen::A
   // The bank answers while the master waits during set-up; the robot stands
   // still (brakes on) until the cycle runs.
   std::vector<DriveParams> params = robot_drive_params(axes, machine, d, sim.drives);
-  const std::array<Rail, 3> rails = resolve_rails(geometry, sim, axes);
-  for (std::size_t i = 0; i < params.size(); ++i) {
-    params[i].encoder = axes[i].encoder;
-    params[i].rail = rail_sensors(rails[i], axes[i]);
-    params[i].rail.hard_low = params[i].rail.hard_high = 0;  // the plant has the hard stops
-  }
+  fit_rails(params, geometry, sim, axes, /*plant_stops=*/true);
   bank_ = std::make_unique<DriveBank>(hub_, params);
   plant_ = make_plant(model, sim, axes, sim.machine_urdf);  // sim.engine
   plant_->reset(d, ptrs());

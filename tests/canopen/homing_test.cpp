@@ -11,6 +11,7 @@
 #include <string>
 
 #include "lindelta/canopen/pdo.hpp"
+#include "lindelta/sim/fault_script.hpp"
 #include "rig.hpp"
 
 using namespace lindelta;
@@ -380,5 +381,28 @@ TEST(Homing, ABringUpKeepsAReferenceUnlessToldToResetTheNode) {
     if (reset == NmtReset::Communication) {
       EXPECT_EQ(r.drive(0).position_counts(), counts);
     }
+  }
+}
+
+// lindelta_simdrives --faults: the homing entries of a fault script make
+// node 2's homing fail (the others home), each as the master reports it.
+TEST(Homing, FaultScriptEntriesMakeTheHomingFail) {
+  const std::pair<sim::ScriptedFaultKind, const char*> kinds[] = {
+      {sim::ScriptedFaultKind::HomingNoSwitch, "homing error"},
+      {sim::ScriptedFaultKind::HomingNoBit12, "homing not attained within 5 s"},
+      {sim::ScriptedFaultKind::HomingError, "homing error (statusword bit 13"}};
+  for (const auto& [kind, expect] : kinds) {
+    HomingRig h(21, 5.0, 0.2);
+    sim::SimDrive* drives[] = {&h.rig->drive(0), &h.rig->drive(1), &h.rig->drive(2)};
+    sim::ScriptedFault f;
+    f.kind = kind;
+    f.node = 2;
+    f.at = 0;
+    sim::FaultSchedule script({f}, drives);
+    script.tick(0, h.rig->hub.now(), [](const std::string&) {});
+    const auto res = h.home();
+    EXPECT_TRUE(res[0].attained && res[2].attained) << to_string(kind);
+    EXPECT_TRUE(res[1].failed) << to_string(kind);
+    EXPECT_NE(res[1].reason.find(std::string("node 2: ") + expect), std::string::npos) << res[1].reason;
   }
 }

@@ -29,7 +29,10 @@
 namespace lindelta::sim {
 
 enum class ScriptedFaultKind : std::uint8_t {
-  Emcy, Warning, FollowingError, HeartbeatStop, Silence, ShortTpdo, PowerStageLoss, Reboot
+  Emcy, Warning, FollowingError, HeartbeatStop, Silence, ShortTpdo, PowerStageLoss, Reboot,
+  HomingNoSwitch,  // the home and limit switches never turn on
+  HomingNoBit12,   // homing never reports "attained" (statusword bit 12)
+  HomingError,     // the next homing fails at once (statusword bit 13)
 };
 const char* to_string(ScriptedFaultKind k) noexcept;
 // From the file's name ("emcy", "following_error", ...); false if unknown.

@@ -5,6 +5,7 @@
 // motor angle θ = polarity·(d − home_offset)/r.
 #pragma once
 #include <array>
+#include <vector>
 
 #include "lindelta/canopen/master_config.hpp"
 #include "lindelta/model/robot.hpp"
@@ -26,6 +27,11 @@ struct Rail {
 std::array<Rail, 3> resolve_rails(const Robot& machine, const PlantConfig& sim,
                                   const std::array<canopen::AxisConfig, 3>& axes);
 RailSensors rail_sensors(const Rail& rail, const canopen::AxisConfig& axis);
+
+// Each drive's encoder kind (axes[i].encoder) and homing inputs (sim.rails[i]);
+// `plant_stops`: a plant has the hard stops, else the drive's built-in motor.
+void fit_rails(std::vector<DriveParams>& params, const Robot& machine, const PlantConfig& sim,
+               const std::array<canopen::AxisConfig, 3>& axes, bool plant_stops);
 
 // The simulated machine's slider positions at power-up (PlantConfig's
 // start_position, a random pose, else IK of `start_pose`); throws
