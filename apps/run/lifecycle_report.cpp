@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "homing_report.hpp"
 #include "lindelta/io/json_escape.hpp"
 
 namespace lindelta::run {
@@ -91,7 +92,7 @@ std::string format_lifecycle(const LifecycleReport& r) {
     s += "\n";
   }
   for (const std::string& n : r.notes) s += "  note: " + n + "\n";
-  return s;
+  return s + format_homing(r.homing);
 }
 
 std::string lifecycle_json(const LifecycleReport& r) {
@@ -110,9 +111,9 @@ std::string lifecycle_json(const LifecycleReport& r) {
   return fmt::format(
       "{{\"final_state\": \"{}\", \"cause\": \"{}\", \"node\": {}, \"seen_while\": \"{}\", \"signal\": \"{}\", "
       "\"later_signals\": {}, \"seen_cycle\": {}, \"stop_cycle\": {}, \"transitions\": [{}], \"drives\": [{}], "
-      "\"notes\": [{}]}}",
+      "\"notes\": [{}], \"homing\": {}}}",
       r.final_state, io::json_escape(r.cause), r.node, io::json_escape(r.seen_while), r.signal, r.later_signals, r.seen_cycle, r.stop_cycle,
-      tr, dr, notes);
+      tr, dr, notes, homing_json(r.homing));
 }
 
 }  // namespace lindelta::run

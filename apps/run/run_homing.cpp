@@ -48,18 +48,13 @@ bool Runner::home_drives() {
   return !ctl_->lifecycle().finished();
 }
 
+// The steps and references go to the report (lifecycle: homing); here, one line per axis.
 void Runner::report_homing() {
   const controller::HomingRecord& rec = ctl_->homing_record();
-  for (int k = 0; k < rec.count; ++k) {
-    const controller::HomingEvent& e = rec.events[static_cast<std::size_t>(k)];
-    say(fmt::format("homing step: cycle {} t {:.3f} s {}{}", e.cycle, (e.at - t0_).count() * 1e-9, controller::to_string(e.kind),
-                    e.node ? fmt::format(" (node {})", e.node) : std::string()));
-  }
   for (const controller::AxisReference& a : rec.axes)
     if (a.homed)
-      say(fmt::format("homing node {}: referenced {} -> {}, d {:.6f} -> {:.6f} m, counts {} -> {}", a.node,
-                      a.before ? "yes" : "no", a.after ? "yes" : "no", a.d_before, a.d_after, a.counts_before,
-                      a.counts_after));
+      say(fmt::format("homing node {}: referenced {} -> {}, d {:.6f} -> {:.6f} m", a.node, a.before ? "yes" : "no",
+                      a.after ? "yes" : "no", a.d_before, a.d_after));
   if (rec.completed)
     say(fmt::format("homed: platform at ({:.4f}, {:.4f}, {:.4f}) m, in the workspace", rec.platform.x(), rec.platform.y(),
                     rec.platform.z()));

@@ -21,6 +21,7 @@ void Runner::outcome() {
   res_.signal = o.signal;
   const std::string where = seen_while();
   rep.lifecycle = make_lifecycle_report(lc, where, t0_);
+  rep.lifecycle.homing = make_homing_report(ctl_->homing_record(), t0_);
   const bool before_motion = lc.state() == LifecycleState::Aborted;
   const std::string text = !detail_.empty() ? detail_ : std::string(o.text);
   if (opt_.home_only && o.cause == Cause::None && ctl_->homing_record().completed) {

@@ -11,6 +11,7 @@
 #include <filesystem>
 
 #include "lindelta/canopen/units.hpp"
+#include "lindelta/run/report.hpp"
 #include "lindelta/sim/rig.hpp"
 #include "run_fixture.hpp"
 
@@ -68,6 +69,13 @@ TEST(RunHoming, HomedRunReadsTheTruePositionOnEveryCycle) {
     };
     const run::RunResult r = run::run(s, o);
     ASSERT_TRUE(r.completed) << r.error;
+    // The report's lifecycle section: the steps with cycle and time, each axis' reference before and after.
+    const run::HomingReport& h = r.report.lifecycle.homing;
+    EXPECT_TRUE(h.requested && h.completed);
+    EXPECT_GE(h.steps.size(), 13u);  // requested, 3 configured, enabled, 3 started, 3 attained, standstill, ...
+    ASSERT_EQ(h.axes.size(), 3u);
+    for (const run::AxisReferenceReport& a : h.axes) EXPECT_TRUE(a.homed && !a.before && a.after) << a.node;
+    EXPECT_NE(run::format_report(r.report).find("homing: completed"), std::string::npos);
     const double cpm = 1048576 / (2 * M_PI * 0.031);
     std::printf("seed %u: before homing the counts were %.1f mm off; after, %.3f counts at most over %ld axis-cycles; "
                 "correlation %.5f %.5f %.5f\n", seed, before / cpm * 1e3, after, checked, r.report.path.correlation[0],

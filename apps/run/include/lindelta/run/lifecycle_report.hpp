@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "lindelta/controller/homing_record.hpp"
 #include "lindelta/controller/lifecycle.hpp"
 #include "lindelta/run/stop_request.hpp"
 
@@ -34,6 +35,29 @@ struct TransitionReport {
   bool timed_out = false;
 };
 
+// A homing (run --home, lindelta_ctrl home): each step with its cycle and
+// time, and per axis the method and the reference before and after.
+struct HomingStepReport {
+  std::string step;
+  int node = 0;  // 0: every drive
+  std::uint64_t cycle = 0;
+  double t = 0;  // [s] bus time since the run began
+};
+struct AxisReferenceReport {
+  int node = 0;
+  std::string encoder;  // "absolute", "incremental"
+  bool homed = false;   // took part
+  int method = 0;
+  bool before = false, after = false;  // referenced
+  double d_before = 0, d_after = 0;    // [m]
+};
+struct HomingReport {
+  bool requested = false, completed = false;
+  std::vector<HomingStepReport> steps;
+  std::vector<AxisReferenceReport> axes;
+  std::array<double, 3> platform{};  // [m] FK after homing (completed)
+};
+
 struct LifecycleReport {
   std::string final_state;  // "released", "faulted", "aborted"
   std::string cause;        // "completed", "operator stop", "EMCY", ...
@@ -45,11 +69,13 @@ struct LifecycleReport {
   std::vector<TransitionReport> transitions;
   std::array<DriveStopReport, kAxes> drives;
   std::vector<std::string> notes;  // every timeout and anything else that went wrong, in words
+  HomingReport homing;
 };
 
 // `seen_while`: where the cause was seen in words (the run knows its set-up
 // steps); `t0`: bus time at the start of the run.
 LifecycleReport make_lifecycle_report(const Lifecycle& lc, const std::string& seen_while, can::Nanos t0);
+HomingReport make_homing_report(const controller::HomingRecord& rec, can::Nanos t0);
 std::string format_lifecycle(const LifecycleReport& r);  // text lines
 std::string lifecycle_json(const LifecycleReport& r);    // one JSON object
 
