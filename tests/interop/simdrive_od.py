@@ -49,11 +49,14 @@ def drive_od():
         (0x606C, "Velocity actual value", I32, "ro", True),
         (0x6071, "Target torque", I16, "rw", True),
         (0x6072, "Max torque", U16, "rw", True),
-        (0x6076, "Motor rated torque", U32, "const", False),
+        (0x6076, "Motor rated torque", U32, "rw", False),  # rw, as CiA 402 declares it
         (0x6077, "Torque actual value", I16, "ro", True),
         (0x607A, "Target position", I32, "rw", True),
+        (0x607C, "Home offset", I32, "rw", True),
         (0x6084, "Profile deceleration", U32, "rw", True),
         (0x6085, "Quick stop deceleration", U32, "rw", True),
+        (0x6098, "Homing method", I8, "rw", True),
+        (0x609A, "Homing acceleration", U32, "rw", True),
         (0x60B2, "Torque offset", I16, "rw", True),
         (0x6502, "Supported drive modes", U32, "ro", False),
     ]
@@ -68,6 +71,9 @@ def drive_od():
                              ("Revision number", U32, "const"), ("Serial number", U32, "const")]))
     od.add_object(_compound(ODArray, "Error behaviour", 0x1029,
                             [("Number of entries", U8, "const"), ("Communication error", U8, "rw")]))
+    od.add_object(_compound(ODArray, "Homing speeds", 0x6099,
+                            [("Number of entries", U8, "const"), ("Speed during search for switch", U32, "rw"),
+                             ("Speed during search for zero", U32, "rw")]))
     od.add_object(_compound(ODRecord, "Interpolation time period", 0x60C2,
                             [("Number of entries", U8, "const"), ("Interpolation time period value", U8, "rw"),
                              ("Interpolation time index", I8, "rw")]))
