@@ -17,7 +17,8 @@ namespace lindelta::run {
 
 const char* const run_csv_header =
     "cycle,t,segment,x_ref,y_ref,z_ref,d_ref1,d_ref2,d_ref3,d1,d2,d3,tau_cmd1,tau_cmd2,tau_cmd3,"
-    "tau_model1,tau_model2,tau_model3,tau_meas1,tau_meas2,tau_meas3,status1,status2,status3,latency_us";
+    "tau_model1,tau_model2,tau_model3,tau_meas1,tau_meas2,tau_meas3,status1,status2,status3,latency_us,"
+    "true_d1,true_d2,true_d3";
 
 void append_csv_row(std::string& out, const CycleRecord& r) {
   auto it = std::back_inserter(out);
@@ -27,7 +28,12 @@ void append_csv_row(std::string& out, const CycleRecord& r) {
       *it++ = ',';
       if (std::isfinite((*v)[i])) it = fmt::format_to(it, "{:.9g}", (*v)[i]);  // none: an empty field
     }
-  fmt::format_to(it, ",{},{},{},{:.3f}\n", r.statusword[0], r.statusword[1], r.statusword[2], r.latency_ns * 1e-3);
+  it = fmt::format_to(it, ",{},{},{},{:.3f}", r.statusword[0], r.statusword[1], r.statusword[2], r.latency_ns * 1e-3);
+  for (int i = 0; i < kAxes; ++i) {  // the simulated machine's truth (--bus sim), empty on a real bus
+    *it++ = ',';
+    if (std::isfinite(r.true_d[i])) it = fmt::format_to(it, "{:.9g}", r.true_d[i]);
+  }
+  *it++ = '\n';
 }
 
 bool RecordChoice::wants(const CycleRecord& r) const noexcept {

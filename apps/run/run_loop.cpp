@@ -33,9 +33,11 @@ void Loop::pass_on_requests(bool done) noexcept {
 // Rows from the moment anything may be enabled to the end of the stop.
 void Loop::record(std::int64_t latency_ns) noexcept {
   const LifecycleState s = ctl_.state();
-  if (!logger_ || s < LifecycleState::Enabling || s == LifecycleState::Aborted) return;
+  // Not while homing: the positions change their reference on the way (the report lists the homing).
+  if (!logger_ || s < LifecycleState::Enabling || s == LifecycleState::Aborted || s == LifecycleState::Homing) return;
   CycleRecord r = ctl_.record();
   r.latency_ns = latency_ns;
+  if (rig_) r.true_d = rig_->sampled_d();  // where the sliders were when the drives sampled this row's d
   logger_->push(r);
 }
 

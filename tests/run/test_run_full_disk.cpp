@@ -48,7 +48,7 @@ TEST(RunOnAFullDisk, StopsTheMotionAndKeepsWholeRows) {
   std::size_t lines = 0;
   std::istringstream in(text);
   for (std::string line; std::getline(in, line); ++lines)
-    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 24) << "line " << lines + 1 << ": " << line;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 27) << "line " << lines + 1 << ": " << line;
   EXPECT_GT(lines, 100u);
   EXPECT_EQ(r.report.rows_written, lines - 1);
   EXPECT_LT(r.report.rows_written, r.report.rows_seen);  // the statistics went on after the disk filled

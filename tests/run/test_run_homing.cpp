@@ -80,6 +80,15 @@ TEST(RunHoming, HomedRunReadsTheTruePositionOnEveryCycle) {
     std::printf("seed %u: before homing the counts were %.1f mm off; after, %.3f counts at most over %ld axis-cycles; "
                 "correlation %.5f %.5f %.5f\n", seed, before / cpm * 1e3, after, checked, r.report.path.correlation[0],
                 r.report.path.correlation[1], r.report.path.correlation[2]);
+    // run.csv's rows: the measured d against true_d, the machine's at the instant d was sampled.
+    double row_err = 0;
+    for (const controller::CycleRecord& row : r.rows) {
+      EXPECT_NE(row.segment, controller::Segment::Homing) << "run.csv starts after the homing";
+      for (int i = 0; i < 3; ++i) row_err = std::max(row_err, std::fabs(row.d[i] - row.true_d[i]) * cpm);
+    }
+    std::printf("seed %u: run.csv |d - true_d| <= %.3f counts over %zu rows\n", seed, row_err, r.rows.size());
+    EXPECT_GT(r.rows.size(), 10000u);
+    EXPECT_LE(row_err, 1.0);
     EXPECT_GT(before / cpm, 0.005) << "the random start is not where count 0 says";
     EXPECT_LE(after, 1.0);
     EXPECT_GT(checked, 30000);
