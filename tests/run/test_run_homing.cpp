@@ -7,11 +7,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 
 #include "lindelta/canopen/units.hpp"
 #include "lindelta/run/report.hpp"
+#include "lindelta/run/stop_request.hpp"
 #include "lindelta/sim/rig.hpp"
 #include "run_fixture.hpp"
 
@@ -140,4 +142,40 @@ TEST(RunHoming, ADriveThatNeverAttainsEndsTheHomingNamingIt) {
   EXPECT_NE(r.error.find("bit 12 (homing attained) never"), std::string::npos) << r.error;
   EXPECT_NE(r.status, run::ExitStatus::Ok);
   std::filesystem::remove_all(o.out_dir);
+}
+
+// A drive fault and an operator's signal in the middle of the search: the
+// same stop as a run's (quick stop, standstill, power off), the cause named,
+// the exit status a run would have (6, 7), and no axis left referenced by it.
+TEST(RunHoming, AFaultOrASignalMidHomingIsTheStopOfARun) {
+  for (const bool signal : {false, true}) {
+    const lindelta::Setup s = incremental_setup(6);
+    run::RunOptions o = test::fast_options("load-x", DriveMode::Csp, signal ? "homing-signal" : "homing-fault");
+    o.home_only = true;
+    run::StopRequest stop;
+    o.stop = &stop;
+    long homing_cycles = 0;
+    o.hooks.on_cycle = [&](const run::CycleView& v) {
+      if (v.state != controller::LifecycleState::Homing || ++homing_cycles != 300) return;
+      if (signal) stop.request(SIGINT);
+      else v.rig->drive(2).inject_fault(0x2310);  // over-current on node 3, mid-search
+    };
+    const run::RunResult r = run::run(s, o);
+    std::printf("%s mid-homing: %s (exit %d), final state %s\n", signal ? "SIGINT" : "fault on node 3", r.error.c_str(),
+                run::code(r.status), controller::to_string(r.final_state));
+    EXPECT_FALSE(r.completed);
+    EXPECT_TRUE(r.moved);
+    EXPECT_EQ(r.status, signal ? run::ExitStatus::OperatorStop : run::ExitStatus::FaultStop) << r.error;
+    if (!signal) {
+      EXPECT_NE(r.error.find("node 3"), std::string::npos) << r.error;
+    }
+    const run::HomingReport& h = r.report.lifecycle.homing;
+    EXPECT_TRUE(h.requested && !h.completed);
+    for (const run::DriveStopReport& d : r.report.lifecycle.drives) {
+      if (!(d.node == 3 && !signal)) {
+        EXPECT_TRUE(d.standstill) << "node " << d.node;
+      }
+    }
+    std::filesystem::remove_all(o.out_dir);
+  }
 }
