@@ -179,3 +179,24 @@ TEST(RunHoming, AFaultOrASignalMidHomingIsTheStopOfARun) {
     std::filesystem::remove_all(o.out_dir);
   }
 }
+
+// A wrong homing offset (node 2's home read 80 mm off, below the rail's travel):
+// the measured platform position after homing is checked before anything
+// moves, and the run is refused naming the reference.
+TEST(RunHoming, AWrongReferenceIsRefusedBeforeAnythingMoves) {
+  lindelta::Setup s = incremental_setup(8);
+  const canopen::AxisConfig& a = s.config.axis[1];
+  s.config.sim.rails[1].home_switch = a.home_offset + a.homing_offset;  // the switch where it truly is ...
+  s.config.axis[1].homing_offset -= 0.08;                            // ... the offset 80 mm wrong
+  run::RunOptions o = test::fast_options("load-x", DriveMode::Csp, "homing-wrong");
+  o.home = true;
+  const run::RunResult r = run::run(s, o);
+  std::printf("wrong offset on node 2: %s (exit %d)\n", r.error.c_str(), run::code(r.status));
+  EXPECT_FALSE(r.completed);
+  EXPECT_EQ(r.status, run::ExitStatus::Refused) << r.error;
+  EXPECT_NE(r.error.find("after homing the slider positions"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("the reference is wrong"), std::string::npos) << r.error;
+  EXPECT_TRUE(r.report.lifecycle.homing.requested);
+  EXPECT_FALSE(r.report.lifecycle.homing.completed);
+  std::filesystem::remove_all(o.out_dir);
+}
