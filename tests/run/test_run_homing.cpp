@@ -200,3 +200,28 @@ TEST(RunHoming, AWrongReferenceIsRefusedBeforeAnythingMoves) {
   EXPECT_FALSE(r.report.lifecycle.homing.completed);
   std::filesystem::remove_all(o.out_dir);
 }
+
+// homing.order [3, 1, 2]: one rail after the other, each started once the
+// one before it has attained its home.
+TEST(RunHoming, OneAfterTheOtherInTheOrderGiven) {
+  lindelta::Setup s = incremental_setup(9);
+  s.config.lifecycle.home_together = false;
+  s.config.lifecycle.home_order = {2, 0, 1};
+  run::RunOptions o = test::fast_options("load-x", DriveMode::Csp, "homing-order");
+  o.home_only = true;
+  const run::RunResult r = run::run(s, o);
+  ASSERT_TRUE(r.completed) << r.error;
+  std::vector<int> started, attained;
+  std::vector<std::uint64_t> start_cycle, attain_cycle;
+  for (const run::HomingStepReport& e : r.report.lifecycle.homing.steps) {
+    if (e.step.rfind("start", 0) == 0) started.push_back(e.node), start_cycle.push_back(e.cycle);
+    if (e.step.rfind("homing attained", 0) == 0) attained.push_back(e.node), attain_cycle.push_back(e.cycle);
+  }
+  EXPECT_EQ(started, (std::vector<int>{3, 1, 2}));
+  EXPECT_EQ(attained, (std::vector<int>{3, 1, 2}));
+  ASSERT_EQ(start_cycle.size(), 3u);
+  ASSERT_EQ(attain_cycle.size(), 3u);
+  EXPECT_GT(start_cycle[1], attain_cycle[0]);
+  EXPECT_GT(start_cycle[2], attain_cycle[1]);
+  std::filesystem::remove_all(o.out_dir);
+}
