@@ -406,3 +406,30 @@ TEST(Homing, FaultScriptEntriesMakeTheHomingFail) {
     EXPECT_NE(res[1].reason.find(std::string("node 2: ") + expect), std::string::npos) << res[1].reason;
   }
 }
+
+// A bouncing switch (chatter within 0.01 rad of its edge): still one homing
+// per drive, the home where the first chatter was read, within the bounce.
+TEST(Homing, ABouncingSwitchHomesWithinTheBounce) {
+  for (const int m : {19, 21, 22}) {
+    auto cfg = rig_config(DriveMode::Csp);
+    std::vector<sim::DriveParams> params;
+    for (auto& a : cfg.axes) {
+      a.encoder = EncoderKind::Incremental;
+      a.homing_method = static_cast<std::int8_t>(m);
+      sim::DriveParams p = homing_drive(a.node_id, m);
+      p.rail.bounce = 0.01;
+      params.push_back(p);
+    }
+    HomingRig h(m);
+    h.cfg = cfg;
+    h.rig = std::make_unique<Rig>(cfg, params);
+    for (int i = 0; i < 3; ++i) h.rig->drive(i).set_feedback(kStart, 0, 0);
+    h.rig->bring_up();
+    const auto res = h.home();
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_TRUE(res[static_cast<std::size_t>(i)].attained) << "method " << m << ": " << res[static_cast<std::size_t>(i)].reason;
+      EXPECT_NEAR(h.rig->drive(i).home_angle(), kHome, 0.01) << "method " << m;
+      EXPECT_NE(h.rig->drive(i).home_angle(), kHome) << "a bouncing switch is not latched at its exact edge";
+    }
+  }
+}
