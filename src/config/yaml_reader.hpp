@@ -33,6 +33,7 @@ class Map {
 
   bool has(const char* key) const;
   const std::string& file_name() const noexcept { return file_; }
+  bool is_list(const char* key) const;  // present and a YAML sequence
   int line(const char* key) const;  // 1-based line of the key, the map's own if absent
   std::string where(const char* key) const;  // "axes[1].pulley_radius"
   [[noreturn]] void fail(const char* key, const std::string& what) const;
