@@ -47,7 +47,7 @@ function(lindelta_add_layer name)
 endfunction()
 
 # Layers, in dependency order; a layer's folder holds its own CMakeLists.txt.
-foreach(layer io model trajectory control can canopen sim config identify rt run)
+foreach(layer io model trajectory control can canopen sim config identify calibrate rt run)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${layer}/CMakeLists.txt)
     add_subdirectory(src/${layer})
   endif()

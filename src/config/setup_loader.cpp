@@ -149,11 +149,35 @@ void read_plant(const Map& s, const std::string& file, sim::PlantConfig& sim) {
     fail_at(path, e.mark, "YAML", "malformed: " + e.msg);
   }
   try {
-    sim.machine = parse(root, path, true).robot;
+    const Setup machine = parse(root, path, true);
+    sim.machine = machine.robot;
+    std::array<double, 3> home{};
+    for (std::size_t i = 0; i < 3; ++i) home[i] = machine.config.axis[i].home_offset;
+    sim.machine_home_offset = home;  // where the machine's encoders really count from
   } catch (const YAML::Exception& e) {
     fail_at(path, e.mark, "YAML", e.msg);
   }
   sim.machine_setup = path;
+}
+
+// sim.tracker: a simulated measuring device (sim/tracker.hpp) for calibration runs.
+void read_tracker(const Map& s, sim::PlantConfig& sim) {
+  const Map t = s.map("tracker", {"noise", "frame", "settle"});
+  sim::TrackerConfig tc;
+  tc.noise = t.number_or("noise", non_negative(0.1), tc.noise);
+  tc.settle = t.number_or("settle", positive(60), tc.settle);
+  if (t.has("frame")) {
+    const Map f = t.map("frame", {"xyz", "rpy"});
+    if (f.has("xyz")) {
+      const std::vector<double> v = f.numbers("xyz", 3, Range{-100, 100});
+      tc.xyz = Vec3(v[0], v[1], v[2]);
+    }
+    if (f.has("rpy")) {
+      const std::vector<double> v = f.numbers("rpy", 3, Range{-10, 10});
+      tc.rpy = Vec3(v[0], v[1], v[2]);
+    }
+  }
+  sim.tracker = tc;
 }
 
 // controller.following_error: the CST supervision window (CSP: the drive's own).
@@ -288,7 +312,7 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
 
   if (top.has("sim")) {
     const Map s = top.map("sim", {"mass_mismatch", "friction", "friction_coulomb", "friction_viscous",
-                                  "torque_noise", "substeps", "seed", "plant", "drive"});
+                                  "torque_noise", "substeps", "seed", "plant", "drive", "tracker"});
     sim::PlantConfig& sim = cfg.sim;
     sim.mass_mismatch = s.number_or("mass_mismatch", Range{-1, 1, true, false}, sim.mass_mismatch);
     sim.friction = s.boolean_or("friction", sim.friction);
@@ -302,6 +326,7 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
       read_plant(s, file, sim);
     }
     if (s.has("drive")) config_detail::read_drive_profiles(s, sim.drives);
+    if (s.has("tracker")) read_tracker(s, sim);
   }
 
   // The geometry, then the checks that need both files.

@@ -44,9 +44,11 @@ void RobotPlant::feedback(std::array<SimDrive*, 3>& drives, const Vec3& torque) 
   for (int i = 0; i < 3; ++i) {
     const canopen::AxisConfig& ax = axes_[i];
     const double r = robot_.drive[i].r;
-    // Motor side: θ = polarity·(d − home)/r; torque in the motor's own sign.
+    // Motor side: θ = polarity·(d − home)/r, with the machine's own encoder
+    // zero; torque in the motor's own sign.
+    const double home = sim_.machine_home_offset ? (*sim_.machine_home_offset)[static_cast<std::size_t>(i)] : ax.home_offset;
     const double measured = ax.polarity * torque[i] + (sim_.torque_noise > 0 ? sim_.torque_noise * noise_(rng_) : 0.0);
-    drives[i]->set_feedback(ax.polarity * (d_[i] - ax.home_offset) / r, ax.polarity * dd_[i] / r, measured);
+    drives[i]->set_feedback(ax.polarity * (d_[i] - home) / r, ax.polarity * dd_[i] / r, measured);
   }
 }
 

@@ -18,6 +18,10 @@ void validate(const PlantConfig& c) {
   if (!(c.torque_noise >= 0 && std::isfinite(c.torque_noise)))
     bad(fmt::format("torque_noise {} must be finite and >= 0", c.torque_noise));
   if (c.substeps < 1 || c.substeps > 1000) bad(fmt::format("substeps {} must be 1..1000", c.substeps));
+  if (c.machine_home_offset)
+    for (const double h : *c.machine_home_offset)
+      if (!std::isfinite(h)) bad("the machine's home offsets must be finite");
+  if (c.tracker) validate(*c.tracker);
 }
 
 }  // namespace lindelta::sim

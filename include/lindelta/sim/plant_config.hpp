@@ -7,6 +7,7 @@
 
 #include "lindelta/model/robot.hpp"
 #include "lindelta/sim/drive_profile.hpp"
+#include "lindelta/sim/tracker.hpp"
 
 namespace lindelta::sim {
 
@@ -24,6 +25,12 @@ struct PlantConfig {
   // is its own setup's unless the trajectory names one (then both carry that).
   std::optional<Robot> machine;
   std::string machine_setup;  // the YAML it came from, for messages
+  // The machine's own encoder zeros (its setup's axes[i].home_offset): where
+  // the drives' count 0 really is on each rail. Absent: the model's.
+  std::optional<std::array<double, 3>> machine_home_offset;
+  // A simulated measuring device watching the platform (sim.tracker), for
+  // calibration campaigns on the simulated machine.
+  std::optional<TrackerConfig> tracker;
   // The simulated drives, axis by axis (sim.drive): lenient until the master
   // copes with the strict profile.
   std::array<DriveProfile, 3> drives = {DriveProfile::lenient(), DriveProfile::lenient(), DriveProfile::lenient()};
