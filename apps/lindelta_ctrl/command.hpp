@@ -25,6 +25,7 @@ void add_plan_command(CLI::App& app, Globals& g, Action& action);
 void add_run_command(CLI::App& app, Globals& g, Action& action);
 void add_plot_command(CLI::App& app, Globals& g, Action& action);
 void add_identify_command(CLI::App& app, Globals& g, Action& action);
+void add_calibrate_command(CLI::App& app, Globals& g, Action& action);
 void add_check_rt_command(CLI::App& app, Globals& g, Action& action);
 
 // `--trajectory excitation` of plan and run: designed for the setup's model and

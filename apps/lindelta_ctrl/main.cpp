@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   lindelta_ctrl::add_run_command(app, g, action);
   lindelta_ctrl::add_plot_command(app, g, action);
   lindelta_ctrl::add_identify_command(app, g, action);
+  lindelta_ctrl::add_calibrate_command(app, g, action);
   lindelta_ctrl::add_check_rt_command(app, g, action);
   try {
     app.parse(argc, argv);
@@ -40,7 +41,7 @@ int main(int argc, char** argv) {
     return code(e.status());
   }
   if (!action) {
-    fmt::print(stderr, "lindelta_ctrl: a subcommand is required: plan, run, plot, identify or check-rt (see lindelta_ctrl --help)\n");
+    fmt::print(stderr, "lindelta_ctrl: a subcommand is required: plan, run, plot, identify, calibrate or check-rt (see lindelta_ctrl --help)\n");
     return code(ExitStatus::Usage);
   }
   try {

@@ -6,6 +6,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "calibration_run.hpp"
 #include "command.hpp"
 #include "job_options.hpp"
 #include "lindelta/config/load.hpp"
@@ -54,6 +55,7 @@ struct RunArgs {
   double sim_sdo_delay = 0;
   bool force = false, no_plot = false, no_pace = false, no_rt = false;
   JobArgs job;
+  CalibrationRunArgs calibration;
 };
 
 // A job planned for CST keeps this share of every limit free: the computed-
@@ -62,10 +64,12 @@ constexpr double kCstTorqueHeadroom = 0.05;
 
 int run_cmd(const Globals& g, RunArgs a) {
   check_job_flags(a.job);
-  if (!wants_job(a.job) && a.opt.trajectory != "excitation" && !paper_trajectory(a.opt.trajectory))
+  if (!wants_job(a.job) && a.opt.trajectory != "excitation" && a.opt.trajectory != "calibration" &&
+      !paper_trajectory(a.opt.trajectory))
     throw run::StatusError(run::ExitStatus::Usage,
-                           fmt::format("--trajectory: unknown trajectory {} (known: spiral, load-x, load-y, excitation)",
+                           fmt::format("--trajectory: unknown trajectory {} (known: spiral, load-x, load-y, excitation, calibration)",
                                        quote_input(a.opt.trajectory)));
+  check_calibration_flags(a.calibration, !wants_job(a.job) && a.opt.trajectory == "calibration", a.opt.duration);
   install_signal_handlers();
   run::RunOptions& opt = a.opt;
   std::string why;
@@ -103,15 +107,21 @@ int run_cmd(const Globals& g, RunArgs a) {
     if (opt.payload) model.robot.m_load = *opt.payload;
     opt.path = excitation_trajectory(model, opt.duration >= 0 ? std::optional<double>(opt.duration) : std::nullopt);
     opt.duration = -1;  // whole periods: the designed length
+  } else if (opt.trajectory == "calibration") {
+    opt.path = calibration_trajectory(setup, a.calibration);
   }
+  const std::unique_ptr<sim::Tracker> tracker = simulated_tracker(setup, opt, opt.path.get());
   run::prepare_output_dir(opt.out_dir, a.force);
   if (injector) {
     const int axis = injector->fault().axis;
     const auto k = static_cast<std::size_t>(axis);
     *injector = run::FaultInjector(injector->fault(), 1.0 / setup.config.cycle_rate, setup.robot.chain[k].d_max,
                                    setup.config.axis[k]);
-    opt.on_cycle = [&injector](const run::CycleView& v) {
-      if (v.rig && injector->tick(*v.rig, v.cycle, v.state, v.part)) {
+  }
+  if (injector || tracker) {
+    opt.on_cycle = [&injector, &tracker](const run::CycleView& v) {
+      if (tracker) observe(*tracker, v);
+      if (injector && v.rig && injector->tick(*v.rig, v.cycle, v.state, v.part)) {
         print_line(fmt::format("sim-fault: {} on axis {} in cycle {}", run::to_string(injector->fault().what),
                                injector->fault().axis + 1, v.cycle));
         // An operator stop is a real signal, through the kernel, to this process.
@@ -139,6 +149,8 @@ int run_cmd(const Globals& g, RunArgs a) {
   print_line(run::format_report(r.report));
   print_line(fmt::format("record: {}/run.csv ({} rows), {}/report.txt, {}/report.json", opt.out_dir,
                          r.report.rows_written, opt.out_dir, opt.out_dir));
+  if (tracker)
+    print_line(fmt::format("tracker: {} poses measured -> {}", tracker->rows().size(), write_measurements(*tracker, opt.out_dir)));
   if (injector && injector->injected_cycle() == 0)  // e.g. @approach of a job, which starts where the robot stands
     print_line(fmt::format("warning: --sim-fault {} was never injected: the run had no such phase, or not for that long",
                            a.sim_fault));
@@ -160,8 +172,11 @@ void add_run_command(CLI::App& app, Globals& g, Action& action) {
   auto a = std::make_shared<RunArgs>();
   run::RunOptions& o = a->opt;
   a->job.not_with_a_job.push_back(
-      sub->add_option("--trajectory", o.trajectory, "spiral | load-x | load-y | excitation (for identify)")->capture_default_str());
+      sub->add_option("--trajectory", o.trajectory,
+                      "spiral | load-x | load-y | excitation (for identify) | calibration (for calibrate)")
+          ->capture_default_str());
   add_job_options(sub, a->job);
+  add_calibration_run_options(sub, a->calibration);
   sub->add_option("--mode", a->mode, "csp | cst (default: the config's)")->check(CLI::IsMember({"csp", "cst"}));
   sub->add_option("--bus", o.bus, "sim, or a SocketCAN interface (vcan0, can0)")->capture_default_str();
   sub->add_option("--bus-log", o.bus_log,

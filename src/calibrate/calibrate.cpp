@@ -303,10 +303,18 @@ Calibration fit(const Setup& setup, const std::vector<MeasurementFile>& files, c
   const ErrorModel model = drawing(robot, c.nominal, files, rows, opt.frame);
   c.frame_nominal = model.frame0;
   Eigen::VectorXd r0;
-  Eigen::MatrixXd J0;
-  residuals(model, Eigen::VectorXd::Zero(n), rows, r0, &J0);
+  residuals(model, Eigen::VectorXd::Zero(n), rows, r0);
   c.before = stats(r0);
-  c.ident = analyse(model, J0, ext, opt.tolerance);
+  // Identifiability is the poses' own: the Jacobian where the drawing puts
+  // them (at the measurements the rigid motions would turn the residuals, not
+  // leave them be, and blur which directions are unseen).
+  std::vector<Vec3> at;
+  for (const Measurement& m : rows) {
+    Vec3 P;
+    platform(robot, c.nominal, m.rho, P);
+    at.push_back(P);
+  }
+  c.ident = analyse(model, design_jacobian(model, at, ext), ext, opt.tolerance);
 
   const Eigen::MatrixXd B = c.ident.basis.topRows(n);
   const detail::Solution sol = detail::least_squares(model, rows, B);

@@ -11,6 +11,8 @@
 
 #include "lindelta/calibrate/error.hpp"
 #include "lindelta/identify/write_setup.hpp"
+#include "lindelta/io/line_writer.hpp"
+#include "lindelta/io/write_error.hpp"
 #include "lindelta/sim/tracker.hpp"
 
 namespace lindelta::calibrate {
@@ -97,12 +99,25 @@ void write_chain(TiXmlElement* root, int i, const Chain& old, const Geometry& g,
   child(inertial, "origin")->SetAttribute("xyz", xyz_text(0.5 * p_new));  // the centre of mass stays at mid-length
 }
 
+// platform_joint_i's origin (in the platform's frame) gives b_i.
+void write_platform_joint(TiXmlElement* root, int i, const Vec3& b, const Failure& fail) {
+  const std::string n = std::to_string(i + 1);
+  TiXmlElement* fl = joint_to(root, "platform");
+  TiXmlElement* pj = joint_to(root, "platform_joint_" + n);
+  if (!fl || !pj) fail("no joint carries platform or platform_joint_" + n);
+  const Mat3 R = sim::rpy_matrix(triple(fl->FirstChildElement("origin"), "rpy"));
+  child(pj, "origin")->SetAttribute("xyz", xyz_text(R.transpose() * b));
+}
+
 void write_urdf(const std::string& path, const Setup& model, const Geometry& nominal, const Geometry& g) {
   const Failure fail{path};
   TiXmlDocument doc;
   if (!doc.LoadFile(path.c_str())) fail(std::string("cannot read the URDF (") + doc.ErrorDesc() + ")");
-  for (int i = 0; i < 3; ++i)
+  for (int i = 0; i < 3; ++i) {
     write_chain(doc.RootElement(), i, model.robot.chain[static_cast<std::size_t>(i)], g, g.home[i] - nominal.home[i], fail);
+    if ((g.b[static_cast<std::size_t>(i)] - nominal.b[static_cast<std::size_t>(i)]).norm() > 0)
+      write_platform_joint(doc.RootElement(), i, g.b[static_cast<std::size_t>(i)], fail);
+  }
   if (!doc.SaveFile(path.c_str())) fail("cannot write the URDF");
 }
 
@@ -153,8 +168,11 @@ std::vector<std::string> changes(const Setup& model, const Geometry& a, const Ge
     const auto k = static_cast<std::size_t>(i);
     const int n = i + 1;
     if ((b.f0[k] - a.f0[k]).norm() > 1e-12)
-      out.push_back(fmt::format("rail_{} <origin> (f0_{}): {} → {} m, {:.3f} mm across the rail", n, n, v(a.f0[k]),
-                                v(b.f0[k]), (b.f0[k] - a.f0[k]).norm() * 1e3));
+      out.push_back(fmt::format("rail_{} <origin> (f0_{}): {} → {} m, moved {:.3f} mm ({:.3f} mm along the rail)", n, n,
+                                v(a.f0[k]), v(b.f0[k]), (b.f0[k] - a.f0[k]).norm() * 1e3, (b.f0[k] - a.f0[k]).dot(b.s[k]) * 1e3));
+    if ((b.b[k] - a.b[k]).norm() > 1e-12)
+      out.push_back(fmt::format("platform_joint_{} (b_{}): {} → {} m, moved {:.3f} mm", n, n, v(a.b[k]), v(b.b[k]),
+                                (b.b[k] - a.b[k]).norm() * 1e3));
     if ((b.s[k] - a.s[k]).norm() > 1e-12)
       out.push_back(fmt::format("rail_{} <axis> (s_{}): inclination {:.4f}° → {:.4f}°, azimuth {:.4f}° → {:.4f}° ({:.4f}° turned)",
                                 n, n, inclination(a.s[k]) * deg, inclination(b.s[k]) * deg, azimuth(a.s[k]) * deg,
@@ -185,6 +203,13 @@ WrittenCalibration write_calibration(const std::string& model_yaml, const Geomet
   WrittenCalibration w;
   w.yaml = out_yaml;
   w.urdf = fs::path(out_yaml).replace_extension(".urdf").string();
+  // A folder or file that cannot be written fails here, with the system's reason.
+  if (const fs::path dir = fs::path(out_yaml).parent_path(); !dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw io::WriteError(dir.string(), ec.value());
+  }
+  io::write_file(out_yaml, "");
   try {
     // A copy of the model's setup (masses unchanged), then its geometry replaced.
     identify::write_setup(model_yaml, model.robot, out_yaml, header);

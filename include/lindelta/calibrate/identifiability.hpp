@@ -39,7 +39,7 @@ struct Identifiability {
   Eigen::MatrixXd basis;  // θ-directions (36 rows, scaled back) the fit may move along: `rank` columns
 };
 
-// J: the identification Jacobian of the measured poses (unscaled, 30 columns,
+// J: the identification Jacobian of the poses (design_jacobian; unscaled, 30 columns,
 // or 36 with the frame), at the nominal geometry.
 Identifiability analyse(const ErrorModel& model, const Eigen::MatrixXd& J, bool with_frame, double tolerance = 1e-3);
 

@@ -5,6 +5,7 @@
 //         are the calibration's; link_i_tip's origin scaled to l_i (and
 //         link_i's centre of mass kept at mid-length); each rail's <limit>
 //         moved with its home offset, so the travel stays where it physically was;
+//         platform_joint_i's origin if b_i differs (calibration keeps it as drawn);
 //   YAML  axes[i].home_offset; limits.position removed (the rails' travel now
 //         differs per axis and lives in the URDF).
 // The result is read back with load_setup (every check the loader makes) and
