@@ -49,9 +49,9 @@ double Table::number(const Row& row, int c, const char* name) const {
   double v = 0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (s.empty() || ec != std::errc() || end != s.data() + s.size())
-    throw CalibrateError(fmt::format("{}:{}: {} is not a number ('{}')", path, row.line, name, quote_input(s)));
+    throw CalibrateError(fmt::format("{}:{}: {} is not a number ({})", path, row.line, name, quote_input(s)));
   if (!std::isfinite(v))
-    throw CalibrateError(fmt::format("{}:{}: {} is not a finite number ('{}')", path, row.line, name, quote_input(s)));
+    throw CalibrateError(fmt::format("{}:{}: {} is not a finite number ({})", path, row.line, name, quote_input(s)));
   return v;
 }
 

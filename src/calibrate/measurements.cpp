@@ -35,7 +35,7 @@ MeasurementFile parse_measurements(std::string_view text, const std::string& pat
   for (int k = 0; k < 6; ++k)
     if ((col[k] = t.column(kRequired[k])) < 0) missing.emplace_back(kRequired[k]);
   if (!missing.empty())
-    throw CalibrateError(fmt::format("{}:1: no column{} {}: the header must name d1,d2,d3,x,y,z (got '{}')", path,
+    throw CalibrateError(fmt::format("{}:1: no column{} {}: the header must name d1,d2,d3,x,y,z (got {})", path,
                                      missing.size() > 1 ? "s" : "", fmt::join(missing, ", "),
                                      quote_input(fmt::format("{}", fmt::join(t.header, ",")), 60)));
   int exact[3], home[3];

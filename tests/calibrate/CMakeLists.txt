@@ -8,3 +8,26 @@ lindelta_add_test(test_calibrate_error_model
 # Not a test: writes a simulated machine as built (config/calib/machine.yaml).
 add_executable(calibrate_make_machine make_machine.cpp)
 target_link_libraries(calibrate_make_machine PRIVATE lindelta::calibrate fmt::fmt lindelta_warnings)
+lindelta_add_test(test_calibrate_oracle
+  SOURCES test_scipy_oracle.cpp
+  LIBS lindelta::calibrate fmt::fmt
+  LABELS oracle)
+lindelta_add_test(test_calibrate_measurements
+  SOURCES test_measurements.cpp
+  LIBS lindelta::calibrate fmt::fmt)
+lindelta_add_test(test_calibrate_write
+  SOURCES test_write.cpp
+  LIBS lindelta::calibrate fmt::fmt)
+lindelta_add_test(test_calibrate_trajectory
+  SOURCES test_trajectory.cpp
+  LIBS lindelta::calibrate fmt::fmt)
+lindelta_add_test(test_calibrate_tracker
+  SOURCES test_tracker.cpp
+  LIBS lindelta::calibrate lindelta::run fmt::fmt)
+# Replacing malloc does not mix with the sanitizers' allocator: not built there.
+if(NOT LINDELTA_SANITIZE)
+  lindelta_add_test(test_calibrate_cycle_alloc
+    SOURCES test_cycle_alloc.cpp
+    LIBS lindelta::calibrate lindelta_count_allocations
+    LABELS nosan)
+endif()
