@@ -115,6 +115,12 @@ sim:
   #                          # file's folder) for the machine the simulated drives move, while
   #                          # the controller uses this one; the keys above apply on top. Its
   #                          # robot.payload is carried unless the trajectory names a payload.
+  # tracker:                 # optional: a simulated measuring device (a laser tracker) watching the
+  #                          # platform centre; run --trajectory calibration writes its OUT/meas.csv
+  #   noise: 1.0e-5          # [m] standard deviation of each coordinate of a measurement, 0..0.1
+  #   settle: 0.2            # [s] the platform still this long before each measurement
+  #   frame: {xyz: [1.5, -0.8, 0.35], rpy: [0, 0, 2.4]}  # its frame in the machine's base frame [m, rad]
+  #                          # (URDF's rpy); absent: the base frame itself (docs/calibration.md)
   # How the simulated drives behave (--bus sim and lindelta_simdrives), described
   # in docs/simulated-drives.md. Optional; absent, all three are `lenient`.
   drive:

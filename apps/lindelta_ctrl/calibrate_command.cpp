@@ -38,13 +38,13 @@ struct CalibrateArgs {
   const CLI::Option *frame_opt = nullptr, *validate_opt = nullptr, *uniform_opt = nullptr, *seed_opt = nullptr;
 };
 
-std::string rows_of(const std::vector<MeasurementFile>& files, const Calibration& c, const Residuals& r) {
+// The file and line of row `r.worst` of all files together.
+std::string worst_row(const std::vector<MeasurementFile>& files, const Residuals& r) {
   std::size_t k = static_cast<std::size_t>(std::max(0, r.worst));
   for (const MeasurementFile& f : files) {
     if (k < f.rows.size()) return fmt::format("{}:{}", f.path, f.rows[k].line);
     k -= f.rows.size();
   }
-  (void)c;
   return "?";
 }
 
@@ -93,7 +93,7 @@ void print_fit(const Calibration& c, const std::vector<MeasurementFile>& files) 
   fmt::print("|measured − model| over {} poses: drawing{} RMS {:.4f} mm, max {:.4f} mm ({}) → calibrated RMS {:.4f} mm, "
              "max {:.4f} mm ({}); σ per coordinate {:.4f} mm\n", c.poses,
              c.mode == FrameMode::External ? " (device frame fitted alone)" : "", c.before.rms * 1e3, c.before.max * 1e3,
-             rows_of(files, c, c.before), c.after.rms * 1e3, c.after.max * 1e3, rows_of(files, c, c.after), c.sigma * 1e3);
+             worst_row(files, c.before), c.after.rms * 1e3, c.after.max * 1e3, worst_row(files, c.after), c.sigma * 1e3);
   fmt::print("{:<12} {:<46} {:>14} {:>14} {:>10} {:>10}\n", "", "", "drawing", "calibrated", "σ", "change");
   for (const Estimate& e : c.estimates) {
     const bool frame = e.name.rfind("frame", 0) == 0;
@@ -117,14 +117,15 @@ void print_validation(const Setup& model, const Calibration& c, const std::strin
 }
 
 std::string header(const Globals& g, const CalibrateArgs& a, const Calibration& c) {
-  std::string h = fmt::format("Calibrated by lindelta_ctrl calibrate from {} ({} poses, --frame {}), model {}.\n"
-                              "Residual RMS {:.4f} mm (drawing) -> {:.4f} mm. Everything but each chain's f0, s, l, each "
-                              "axis' home_offset and the rails' travel is {}'s.",
+  std::string h = fmt::format("Calibrated by lindelta_ctrl calibrate from {} ({} poses, --frame {}),\n"
+                              "model {}: residual RMS {:.4f} mm (drawing) -> {:.4f} mm.\n"
+                              "Everything but each chain's f0, s, l, each axis' home_offset and the rails' travel\n"
+                              "is the model's (docs/calibration.md).",
                               fmt::join(a.meas, ", "), c.poses, a.frame, g.config_path, c.before.rms * 1e3,
-                              c.after.rms * 1e3, g.config_path);
+                              c.after.rms * 1e3);
   if (c.mode == FrameMode::External) {
     const Vec3 rpy = rpy_of(c.frame.R) * (180 / M_PI);
-    h += fmt::format("\nThe device frame in this base frame: xyz ({:.6f}, {:.6f}, {:.6f}) m, rpy ({:.5f}, {:.5f}, {:.5f}) deg.",
+    h += fmt::format("\nThe device frame in this base frame: xyz ({:.6f}, {:.6f}, {:.6f}) m,\nrpy ({:.5f}, {:.5f}, {:.5f}) deg.",
                      c.frame.t.x(), c.frame.t.y(), c.frame.t.z(), rpy.x(), rpy.y(), rpy.z());
   }
   return h;

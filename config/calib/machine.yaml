@@ -1,7 +1,8 @@
-# A simulated machine as built (docs/calibration.md): config/lindelta.yaml with every joint centre (f0_i, b_i) and
-# encoder zero (home_offset) up to ±1 mm off, every rail direction up to ±0.5° about two axes across
-# it, every link up to ±0.5 mm: calibrate::as_built(seed 8), written by
-# calibrate_make_machine config/lindelta.yaml 8 config/calib/machine.yaml. A model names it as sim.plant; the controller never sees it.
+# A simulated machine as built (docs/calibration.md): config/lindelta.yaml with every joint
+# centre (f0_i, b_i) and encoder zero (home_offset) up to ±1 mm off, every rail direction
+# up to ±0.5° about two axes across it, every link up to ±0.5 mm: calibrate::as_built,
+# seed 8, written by calibrate_make_machine config/lindelta.yaml 8 config/calib/machine.yaml.
+# A model names it as sim.plant; the controller never sees it.
 robot:
   urdf: machine.urdf
   payload: 0

@@ -31,3 +31,7 @@ if(NOT LINDELTA_SANITIZE)
     LIBS lindelta::calibrate lindelta_count_allocations
     LABELS nosan)
 endif()
+if(TARGET lindelta_ctrl)
+  add_test(NAME calibrate.cli_campaign COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_campaign.sh $<TARGET_FILE:lindelta_ctrl> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(calibrate.cli_campaign PROPERTIES LABELS "cli" TIMEOUT 300)
+endif()

@@ -23,10 +23,11 @@ int main(int argc, char** argv) {
   const calibrate::Geometry g = calibrate::as_built(calibrate::geometry_of(model), {}, seed);
   const calibrate::WrittenCalibration w = calibrate::write_calibration(
       argv[1], g, argv[3],
-      fmt::format("A simulated machine as built (docs/calibration.md): {} with every joint centre (f0_i, b_i) and\n"
-                  "encoder zero (home_offset) up to ±1 mm off, every rail direction up to ±0.5° about two axes across\n"
-                  "it, every link up to ±0.5 mm: calibrate::as_built(seed {}), written by\n"
-                  "calibrate_make_machine {} {} {}. A model names it as sim.plant; the controller never sees it.",
+      fmt::format("A simulated machine as built (docs/calibration.md): {} with every joint\n"
+                  "centre (f0_i, b_i) and encoder zero (home_offset) up to ±1 mm off, every rail direction\n"
+                  "up to ±0.5° about two axes across it, every link up to ±0.5 mm: calibrate::as_built,\n"
+                  "seed {}, written by calibrate_make_machine {} {} {}.\n"
+                  "A model names it as sim.plant; the controller never sees it.",
                   argv[1], seed, argv[1], seed, argv[3]));
   for (const std::string& c : w.changes) fmt::print("{}\n", c);
   return 0;

@@ -103,4 +103,26 @@ INSTANTIATE_TEST_SUITE_P(Noise, Hidden,
                                               info.param.external ? "external" : "base");
                          });
 
+TEST(Hidden, PosesThatDoNotExciteAreWarnedAndHeld) {
+  // 27 poses in a 2 cm cube: they fit, but tell little of the machine.
+  std::vector<Vec3> cluster;
+  for (int a = -1; a <= 1; ++a)
+    for (int b = -1; b <= 1; ++b)
+      for (int c = -1; c <= 1; ++c) cluster.emplace_back(0.01 * a, 0.01 * b, -0.9 + 0.01 * c);
+  const test::HiddenMachine m = machine(false, 23);
+  const MeasurementFile f = test::measure(model().robot, geometry_of(model()), m, cluster, 10e-6, 5);
+  CalibrateOptions opt;
+  opt.frame = FrameMode::Base;
+  const Calibration cal = fit(model(), {f}, opt);
+  int held = 0;
+  for (const std::string& w : cal.warnings) held += w.rfind("the poses do not excite", 0) == 0;
+  EXPECT_EQ(held, 18 - cal.ident.rank);
+  EXPECT_GE(held, 6);
+  EXPECT_LT(cal.after.rms, 30e-6);  // the cluster itself is fitted ...
+  const test::WorkspaceError after = test::workspace_error(model().robot, cal.geometry, cal.frame, m, held_out());
+  fmt::print("27 poses in a 2 cm cube: rank {}, {} directions held; workspace error after {:.3f} mm RMS\n", cal.ident.rank,
+             held, after.rms * 1e3);
+  EXPECT_GT(after.rms, 0.3e-3);  // ... but not the workspace
+}
+
 }  // namespace

@@ -12,7 +12,8 @@ never a signal, a hang (per-invocation timeout), exit 0 or a run reporting
 "completed". A value the flag accepts must then fail for the base command's
 own reason, chosen to fail fast and late: run on the simulated bus with a
 heartbeat loss injected on the path (after bring-up, planning and the approach), plan to
-/dev/full, identify and plot on folders without run.csv.
+/dev/full, identify and plot on folders without run.csv, calibrate on a missing
+MEAS.csv (its --poses flags: poses to /dev/full).
 """
 import argparse
 import os
@@ -34,6 +35,7 @@ BASE = {
             ("--no-realtime", None), ("--sim-fault", "heartbeat:1@path"), ("--out", "{dir}/out")],
     "plan": [("--config", "{config}"), ("--trajectory", "load-x"), ("--out", "/dev/full")],
     "identify": [("--config", "{config}"), ("{dir}/no-run", None), ("--out", "{dir}/id/ID.yaml")],
+    "calibrate": [("--config", "{config}"), ("{dir}/no-meas.csv", None), ("--out", "{dir}/cal/CAL.yaml")],
     "plot": [],
 }
 # A flag that only means something with a pick-and-place job is fuzzed with
@@ -44,6 +46,12 @@ NOT_WITH_A_JOB = {"--trajectory", "--duration"}
 # And once each with a good value but no job: a usage error naming it, never ignored.
 GOOD = {"--pick": "0.1,0,-0.98", "--place": "-0.1,0.05,-0.98", "--lift": "0.02", "--blend": "0.01",
         "--cycles": "2", "--profile": "jerk-limited", "--jerk": "1000", "--scaling": "s.csv"}
+# calibrate's pose flags are fuzzed writing poses (to /dev/full: it fails late),
+# run's calibration flags with --trajectory calibration.
+POSES_BASE = [("--config", "{config}"), ("--poses", "8"), ("--out", "/dev/full")]
+POSES_FLAGS = {"--poses", "--uniform", "--seed"}
+CALIBRATION_FLAGS = {"--poses", "--hold", "--poses-file"}
+GOOD.update({"--poses": "20", "--hold": "0.5", "--poses-file": "poses.csv"})
 # Flags left out of the fuzz and why.
 SKIP = {"-h": "prints the help, exit 0", "--help": "prints the help, exit 0"}
 # `run --bus X` for X not "sim" is refused with the sim-only base flags: fuzz it without them.
@@ -132,6 +140,10 @@ def command(exe, sub, name, takes_value, positional, value, folder):
     base = BASE.get(sub, [])
     if name in JOB_FLAGS and sub in ("plan", "run") and value != "<no job>":
         base = [(f, v) for f, v in base if f not in NOT_WITH_A_JOB] + JOB
+    if sub == "calibrate" and name in POSES_FLAGS:
+        base = POSES_BASE
+    if sub == "run" and name in CALIBRATION_FLAGS and value != "<no job>":
+        base = base + [("--trajectory", "calibration")]
     if value == "<no job>":
         value = GOOD[name]
     base = [(f, v) for f, v in base if f != name]
@@ -217,7 +229,8 @@ def main():
         sys.exit("cli_fuzz: no exit-status table in --help")
     root = tempfile.mkdtemp(prefix="lindelta-cli-fuzz-")
     work = [(c, v) for c in all_cases for v in VALUES]
-    work += [(c, "<no job>") for c in all_cases if c[0] in ("plan", "run") and c[1] in GOOD]
+    work += [(c, "<no job>") for c in all_cases if c[0] in ("plan", "run") and c[1] in GOOD
+             and (c[1] not in CALIBRATION_FLAGS or c[0] == "run")]
     with ThreadPoolExecutor(max_workers=a.jobs) as pool:
         results = list(pool.map(lambda cv: run_one(exe, cv[0], cv[1], root, a.timeout, set(documented)), work))
     shutil.rmtree(root, ignore_errors=True)
