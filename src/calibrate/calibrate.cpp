@@ -287,6 +287,27 @@ ErrorModel drawing(const Robot& robot, const Geometry& nominal, const std::vecto
 
 }  // namespace
 
+namespace {
+
+// A pose far off alone is named (re-measure it); a fit far off everywhere is
+// the measurements or the machine beyond the model.
+void check_residuals(const Calibration& c, const std::vector<MeasurementFile>& files, const std::vector<Measurement>& rows,
+                     const CalibrateOptions& opt) {
+  const std::string worst = where(files, rows[static_cast<std::size_t>(c.after.worst)]);
+  const bool isolated = c.after.max > 4 * c.after.rms;
+  if (c.after.max > opt.max_outlier && (isolated || c.after.rms <= opt.max_residual))
+    throw CalibrateError(fmt::format("{}: the fit leaves this pose {:.3f} mm off ({:.1f} times the RMS of {:.3f} mm), more "
+                                     "than the {:.3f} mm a measurement may: re-measure or remove the row",
+                                     worst, c.after.max * 1e3, c.after.max / c.after.rms, c.after.rms * 1e3,
+                                     opt.max_outlier * 1e3));
+  if (c.after.rms > opt.max_residual)
+    throw CalibrateError(fmt::format("{}: the fit leaves {:.3f} mm RMS (worst {:.3f} mm, {}), more than the {:.3f} mm a "
+                                     "measurement may: outliers, a loose platform or device, or errors beyond the model",
+                                     names(files), c.after.rms * 1e3, c.after.max * 1e3, worst, opt.max_residual * 1e3));
+}
+
+}  // namespace
+
 Calibration fit(const Setup& setup, const std::vector<MeasurementFile>& files, const CalibrateOptions& opt) {
   if (files.empty()) throw CalibrateError("no measurement file given");
   const Robot& robot = setup.robot;
@@ -328,11 +349,7 @@ Calibration fit(const Setup& setup, const std::vector<MeasurementFile>& files, c
   c.after = stats(r);
   const double dof = std::max(1.0, static_cast<double>(r.size() - c.ident.rank));
   c.sigma = std::sqrt(r.squaredNorm() / dof);
-  if (c.after.rms > opt.max_residual)
-    throw CalibrateError(fmt::format("{}: the fit leaves {:.3f} mm RMS (worst {:.3f} mm, {}), more than the {:.3f} mm a "
-                                     "measurement may: outliers, a loose platform or device, or errors beyond the model",
-                                     names(files), c.after.rms * 1e3, c.after.max * 1e3,
-                                     where(files, rows[static_cast<std::size_t>(c.after.worst)]), opt.max_residual * 1e3));
+  check_residuals(c, files, rows, opt);
   std::tie(c.geometry, c.frame) = finalize(model, sol.theta, opt.frame);
   check_conventions(robot, c, files, rows, r);
   c.estimates = identified_numbers(c.nominal, c.geometry, ext ? std::optional<RigidFrame>(c.frame) : std::nullopt);

@@ -101,6 +101,7 @@ TEST(MeasurementFile, RefusesOnePoseAndPosesOnALine) {
   std::vector<Vec3> P;
   for (int k = 0; k < 20; ++k) P.emplace_back(-0.1 + 0.01 * k, 0.02, -0.9 + 0.002 * k);
   line = test::measure(model().robot, geometry_of(model()), m, P, 1e-5, 2, "meas.csv");
+  fmt::print("{}\n", fit_text(csv(line)));
   EXPECT_NE(fit_text(csv(line)).find("meas.csv: rows meas.csv:2 to meas.csv:21: the 20 poses lie on one line"), std::string::npos)
       << fit_text(csv(line));
 }
@@ -142,12 +143,17 @@ TEST(MeasurementFile, RefusesAFrameThatDoesNotFit) {
 }
 
 TEST(MeasurementFile, RefusesResidualsBeyondTheModel) {
-  // A loose platform: three poses 3 mm off.
+  // A device whose scale is 1 % off: no geometry of this model fits it.
+  const std::string why = fit_text(csv(good(30), 1.01));
+  EXPECT_NE(why.find("meas.csv: the fit leaves"), std::string::npos) << why;
+  EXPECT_NE(why.find("more than the 0.300 mm a measurement may: outliers, a loose platform or device, or errors beyond the "
+                     "model"), std::string::npos) << why;
+  // One pose 2.5 mm off: named, to re-measure or remove.
   MeasurementFile f = good(30);
-  for (int k : {4, 11, 20}) f.rows[static_cast<std::size_t>(k)].m.z() += 3e-3;
-  const std::string why = fit_text(csv(f));
-  EXPECT_NE(why.find("the fit leaves"), std::string::npos) << why;
-  EXPECT_NE(why.find("outliers, a loose platform or device, or errors beyond the model"), std::string::npos) << why;
+  f.rows[11].m.z() += 2.5e-3;
+  const std::string row = fit_text(csv(f));
+  EXPECT_EQ(row.rfind("meas.csv:13: the fit leaves this pose", 0), 0u) << row;
+  EXPECT_NE(row.find("re-measure or remove the row"), std::string::npos) << row;
 }
 
 TEST(MeasurementFile, WarnsOfAnOutlierWithinTheLimit) {

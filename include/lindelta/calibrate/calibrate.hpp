@@ -27,7 +27,8 @@ enum class FrameMode { External, Base };
 struct CalibrateOptions {
   FrameMode frame = FrameMode::External;
   double tolerance = 1e-3;   // relative singular value below which a direction is not from these poses
-  double max_residual = 5e-4;  // [m] RMS after the fit beyond which the measurements are refused
+  double max_residual = 3e-4;  // [m] RMS after the fit beyond which the measurements are refused
+  double max_outlier = 1e-3;   // [m] a pose this far from the fit is refused (beyond any device's noise)
 };
 
 // One identified number: a combination the measurements determine.
