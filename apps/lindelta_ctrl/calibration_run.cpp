@@ -4,6 +4,8 @@
 
 #include "lindelta/calibrate/calibration_trajectory.hpp"
 #include "lindelta/calibrate/error.hpp"
+#include "lindelta/calibrate/geometry.hpp"
+#include "lindelta/calibrate/holds.hpp"
 #include "lindelta/calibrate/poses.hpp"
 #include "lindelta/io/line_writer.hpp"
 #include "lindelta/run/exit_status.hpp"
@@ -67,10 +69,25 @@ void observe(sim::Tracker& tracker, const run::CycleView& v) noexcept {
   tracker.observe(v.rig->plant().platform(), counts, v.part == run::Phase::Path);
 }
 
-std::string write_measurements(const sim::Tracker& tracker, const std::string& dir) {
-  const std::string path = dir + "/meas.csv";
-  io::write_file(path, tracker.csv());
-  return path;
+std::vector<std::string> calibration_outputs(const sim::Tracker* tracker, const Setup& setup, const run::RunOptions& opt) {
+  const auto* cal = dynamic_cast<const calibrate::CalibrationTrajectory*>(opt.path.get());
+  if (!cal) return {};
+  std::vector<std::string> lines;
+  const std::string run_csv = opt.out_dir + "/run.csv", holds = opt.out_dir + "/holds.csv";
+  try {
+    const std::vector<calibrate::Hold> h = calibrate::read_holds(run_csv, 0.8 * cal->hold());
+    io::write_file(holds, calibrate::holds_csv(h, calibrate::geometry_of(setup).home));
+    lines.push_back(fmt::format("holds: {} of {} poses held -> {} (the sliders read at each; add the measured x,y,z for "
+                                "calibrate)", h.size(), cal->poses().size(), holds));
+  } catch (const calibrate::CalibrateError& e) {
+    lines.push_back(fmt::format("warning: {} not written: {}", holds, e.what()));
+  }
+  if (tracker) {
+    const std::string meas = opt.out_dir + "/meas.csv";
+    io::write_file(meas, tracker->csv());
+    lines.push_back(fmt::format("tracker: {} poses measured -> {}", tracker->rows().size(), meas));
+  }
+  return lines;
 }
 
 }  // namespace lindelta_ctrl

@@ -34,7 +34,10 @@ std::unique_ptr<lindelta::sim::Tracker> simulated_tracker(const lindelta::Setup&
                                                           const lindelta::Trajectory* path);
 // Each cycle (on_cycle): the machine's true platform and the drives' counts, measured on the path's holds.
 void observe(lindelta::sim::Tracker& tracker, const lindelta::run::CycleView& v) noexcept;
-// OUT/meas.csv; returns its path.
-std::string write_measurements(const lindelta::sim::Tracker& tracker, const std::string& dir);
+// After a calibration run: OUT/holds.csv (what the controller read at each
+// pose, from run.csv) and, with the simulated tracker, OUT/meas.csv; the lines
+// to print. Nothing for another trajectory.
+std::vector<std::string> calibration_outputs(const lindelta::sim::Tracker* tracker, const lindelta::Setup& setup,
+                                             const lindelta::run::RunOptions& opt);
 
 }  // namespace lindelta_ctrl

@@ -149,8 +149,7 @@ int run_cmd(const Globals& g, RunArgs a) {
   print_line(run::format_report(r.report));
   print_line(fmt::format("record: {}/run.csv ({} rows), {}/report.txt, {}/report.json", opt.out_dir,
                          r.report.rows_written, opt.out_dir, opt.out_dir));
-  if (tracker)
-    print_line(fmt::format("tracker: {} poses measured -> {}", tracker->rows().size(), write_measurements(*tracker, opt.out_dir)));
+  for (const std::string& line : calibration_outputs(tracker.get(), setup, opt)) print_line(line);
   if (injector && injector->injected_cycle() == 0)  // e.g. @approach of a job, which starts where the robot stands
     print_line(fmt::format("warning: --sim-fault {} was never injected: the run had no such phase, or not for that long",
                            a.sim_fault));

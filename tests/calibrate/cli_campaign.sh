@@ -20,6 +20,11 @@ grep -qF "poses: 24 designed for identifiability" <<<"$out" || fail "calibrate -
 "$ctrl" run --config "$M" --trajectory calibration --poses-file "$tmp/poses.csv" --hold 0.4 "${sim[@]}" --out "$tmp/cal" >"$tmp/out" 2>&1 \
   || fail "calibration run: $(tail -3 "$tmp/out")"
 grep -qF "tracker: 24 poses measured -> $tmp/cal/meas.csv" "$tmp/out" || fail "calibration run: $(grep tracker "$tmp/out")"
+# holds.csv: what the controller read at each pose (a real campaign adds its measured x,y,z): the tracker's readings.
+grep -qF "holds: 24 of 24 poses held -> $tmp/cal/holds.csv" "$tmp/out" || fail "calibration run: $(grep holds "$tmp/out")"
+paste -d, <(cut -d, -f5-7 "$tmp/cal/holds.csv") <(cut -d, -f1-3 "$tmp/cal/meas.csv") | awk -F, 'NR > 1 {
+  for (i = 1; i <= 3; ++i) { e = $i - $(i + 3); if (e < 0) e = -e; if (e > 1e-8) bad = 1 } } END { exit bad }' \
+  || fail "holds.csv and meas.csv read other slider positions"
 "$ctrl" run --config "$M" --trajectory calibration --poses-file "$tmp/held.csv" --hold 0.4 "${sim[@]}" --out "$tmp/held" >"$tmp/out" 2>&1 \
   || fail "held-out run: $(tail -3 "$tmp/out")"
 

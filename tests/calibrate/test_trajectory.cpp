@@ -10,6 +10,7 @@
 
 #include "lindelta/calibrate/calibration_trajectory.hpp"
 #include "lindelta/calibrate/error.hpp"
+#include "lindelta/calibrate/holds.hpp"
 #include "lindelta/calibrate/poses.hpp"
 #include "lindelta/config/load.hpp"
 #include "lindelta/control/motion_check.hpp"
@@ -104,6 +105,29 @@ TEST(CalibrationTrajectory, RefusesAPoseTheRobotCannotReach) {
   } catch (const CalibrateError& e) {
     EXPECT_EQ(std::string(e.what()).rfind("pose 2 (0.0000, 0.0000, -2.0000) m: unreachable", 0), 0u) << e.what();
   }
+}
+
+TEST(Holds, TheSlidersReadWhileTheReferenceStoodStill) {
+  // A run.csv of two holds (0.5 s) and a move between, with a settling slider.
+  std::string text = "cycle,t,phase,x_ref,y_ref,z_ref,d1,d2,d3\n";
+  int cycle = 0;
+  for (double t = 0; t < 1.6; t += 0.001) {
+    const bool first = t < 0.5, second = t > 1.1;
+    const double x = first ? 0.0 : second ? 0.1 : 0.1 * (t - 0.5) / 0.6;
+    const double settle = first ? 1e-4 * std::exp(-t / 0.02) : 0.0;
+    text += fmt::format("{},{},path,{},0,-0.9,{},0.5,0.6\n", cycle++, t, x, 0.4 + x + settle);
+  }
+  const std::string path = testing::TempDir() + "/run.csv";
+  { std::ofstream(path) << "cycle,t,phase,x_ref,y_ref,z_ref,d1,d2,d3\n0,-0.1,hold,0,0,0,0.4,0.5,0.6\n" + text.substr(text.find('\n') + 1); }
+  const std::vector<Hold> h = read_holds(path, 0.4);
+  ASSERT_EQ(h.size(), 2u);
+  EXPECT_EQ(h[0].ref, Vec3(0, 0, -0.9));
+  EXPECT_NEAR(h[0].d.x(), 0.4, 1e-9);  // the second half: settled
+  EXPECT_NEAR(h[1].d.x(), 0.5, 1e-12);
+  EXPECT_NEAR(h[1].ref.x(), 0.1, 1e-12);
+  EXPECT_EQ(holds_csv(h, Vec3::Constant(0.3)).substr(0, 45), "pose,x_ref,y_ref,z_ref,d1,d2,d3,home1,home2,h");
+  // A run without holds that long.
+  EXPECT_THROW(read_holds(path, 2.0), CalibrateError);
 }
 
 }  // namespace
