@@ -32,6 +32,8 @@ void check_calibration_flags(const CalibrationRunArgs& a, bool calibration, doub
       throw run::StatusError(run::ExitStatus::Usage, fmt::format("{} is for --trajectory calibration", o->get_name()));
   if (calibration && duration >= 0)
     throw run::StatusError(run::ExitStatus::Usage, "--duration: a calibration run lasts as long as its poses and holds");
+  if (a.flags[0]->count() && a.flags[2]->count())
+    throw run::StatusError(run::ExitStatus::Usage, "--poses and --poses-file: give one (a file says how many)");
 }
 
 std::shared_ptr<const Trajectory> calibration_trajectory(const Setup& setup, const CalibrationRunArgs& a) {

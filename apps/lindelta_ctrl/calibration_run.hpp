@@ -20,7 +20,7 @@ struct CalibrationRunArgs {
   int poses = 60;
   double hold = 2.0;
   std::string poses_file;
-  std::vector<const CLI::Option*> flags;  // given without --trajectory calibration: an error
+  std::vector<const CLI::Option*> flags;  // --poses, --hold, --poses-file: without --trajectory calibration an error
 };
 
 void add_calibration_run_options(CLI::App* sub, CalibrationRunArgs& a);

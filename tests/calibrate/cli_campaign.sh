@@ -69,6 +69,7 @@ refuse 9 "calibrate: no such file '$tmp/nowhere.csv'" calibrate "$tmp/nowhere.cs
 refuse 2 "calibrate --poses writes poses to measure" calibrate "$tmp/cal/meas.csv" --poses 10 --config "$M" --out "$tmp/x/CAL.yaml"
 refuse 2 "--uniform is for --poses" calibrate "$tmp/cal/meas.csv" --uniform --config "$M" --out "$tmp/x/CAL.yaml"
 refuse 2 "--poses is for --trajectory calibration" run --config "$M" --trajectory load-x --poses 10 --out "$tmp/r"
+refuse 2 "--poses and --poses-file: give one" run --config "$M" --trajectory calibration --poses 10 --poses-file "$tmp/poses.csv" --out "$tmp/r"
 refuse 5 "--trajectory calibration: $tmp/nan.csv:8: x is not a finite number" \
   run --config "$M" --trajectory calibration --poses-file "$tmp/nan.csv" "${sim[@]}" --out "$tmp/r2"
 "$ctrl" plan --config "$tmp/c/CAL.yaml" --trajectory load-x --out "$tmp/plan.csv" >/dev/null || fail "CAL.yaml is not usable as --config"
