@@ -99,7 +99,8 @@ void print_fit(const Calibration& c, const std::vector<MeasurementFile>& files) 
     const bool frame = e.name.rfind("frame", 0) == 0;
     fmt::print("{:<12} {:<46} {:>14} {:>14.6f} {:>10.6f} {:>10}\n", e.name, fmt::format("{} [{}]", e.what, e.unit),
                frame ? std::string("-") : fmt::format("{:.6f}", e.nominal), e.value, e.stddev,
-               frame ? std::string("-") : fmt::format("{:+.6f}", e.value - e.nominal));
+               frame ? std::string("-")
+                     : fmt::format("{:+.6f}", e.unit == "°" ? std::remainder(e.value - e.nominal, 360.0) : e.value - e.nominal));
   }
   for (const std::string& w : c.warnings) fmt::print("warning: {}\n", w);
 }

@@ -226,7 +226,11 @@ void standard_deviations(const ErrorModel& model, const std::vector<Measurement>
     zp[j] += h;
     zm[j] -= h;
     const std::vector<Estimate> p = numbers_at(model, B, zp, mode), m = numbers_at(model, B, zm, mode);
-    for (std::size_t q = 0; q < est.size(); ++q) G(static_cast<Eigen::Index>(q), j) = (p[q].value - m[q].value) / (2 * h);
+    for (std::size_t q = 0; q < est.size(); ++q) {
+      // An azimuth near ±180° wraps: differences of angles are taken on the circle.
+      const double diff = p[q].unit == "°" ? std::remainder(p[q].value - m[q].value, 360.0) : p[q].value - m[q].value;
+      G(static_cast<Eigen::Index>(q), j) = diff / (2 * h);
+    }
   }
   const Eigen::VectorXd var = (G * cov * G.transpose()).diagonal();
   for (std::size_t q = 0; q < est.size(); ++q) est[q].stddev = std::sqrt(std::max(0.0, var[static_cast<Eigen::Index>(q)]));
