@@ -67,7 +67,7 @@ endfunction()
 include(${PROJECT_SOURCE_DIR}/cmake/ruckig.cmake)
 
 # Layers, in dependency order; a layer's folder holds its own CMakeLists.txt.
-foreach(layer io model trajectory control can canopen sim rt controller config identify serve)
+foreach(layer io model trajectory control can canopen sim rt controller config identify calibrate serve)
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${layer}/CMakeLists.txt)
     add_subdirectory(src/${layer})
   endif()

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   lindelta_ctrl::add_home_command(app, g, action);
   lindelta_ctrl::add_plot_command(app, g, action);
   lindelta_ctrl::add_identify_command(app, g, action);
+  lindelta_ctrl::add_calibrate_command(app, g, action);
   lindelta_ctrl::add_check_rt_command(app, g, action);
   lindelta_ctrl::add_serve_command(app, g, action);
   try {
@@ -50,7 +51,7 @@ int main(int argc, char** argv) {
     return code(e.status());
   }
   if (!action) {
-    fmt::print(stderr, "lindelta_ctrl: a subcommand is required: plan, run, plot, identify, check-rt or serve (see lindelta_ctrl --help)\n");
+    fmt::print(stderr, "lindelta_ctrl: a subcommand is required: plan, run, plot, identify, calibrate, check-rt, home or serve (see lindelta_ctrl --help)\n");
     return code(ExitStatus::Usage);
   }
   try {

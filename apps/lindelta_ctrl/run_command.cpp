@@ -6,6 +6,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "calibration_run.hpp"
 #include "command.hpp"
 #include "job_options.hpp"
 #include "lindelta/config/load.hpp"
@@ -40,14 +41,17 @@ struct RunArgs {
   double sim_sdo_delay = 0;
   bool force = false, no_plot = false, no_pace = false, no_rt = false;
   JobArgs job;
+  CalibrationRunArgs calibration;
 };
 
 int run_cmd(const Globals& g, RunArgs a) {
   check_job_flags(a.job);
-  if (!wants_job(a.job) && a.opt.trajectory != "excitation" && !paper_trajectory(a.opt.trajectory))
+  if (!wants_job(a.job) && a.opt.trajectory != "excitation" && a.opt.trajectory != "calibration" &&
+      !paper_trajectory(a.opt.trajectory))
     throw run::StatusError(run::ExitStatus::Usage,
-                           fmt::format("--trajectory: unknown trajectory {} (known: spiral, load-x, load-y, excitation)",
+                           fmt::format("--trajectory: unknown trajectory {} (known: spiral, load-x, load-y, excitation, calibration)",
                                        quote_input(a.opt.trajectory)));
+  check_calibration_flags(a.calibration, !wants_job(a.job) && a.opt.trajectory == "calibration", a.opt.duration);
   run::RunOptions& opt = a.opt;
   std::string why;
   opt.record = *run::parse_record_choice(a.record, why);  // checked when parsed
@@ -84,7 +88,10 @@ int run_cmd(const Globals& g, RunArgs a) {
     if (opt.payload) model.robot.m_load = *opt.payload;
     opt.path = excitation_trajectory(model, opt.duration >= 0 ? std::optional<double>(opt.duration) : std::nullopt);
     opt.duration = -1;  // whole periods: the designed length
+  } else if (opt.trajectory == "calibration") {
+    opt.path = calibration_trajectory(setup, a.calibration);
   }
+  const std::unique_ptr<sim::Tracker> tracker = simulated_tracker(setup, opt, opt.path.get());
   check_run_files(opt.out_dir, opt.bus_log, setup, a.job.moves);
   const io::DirLock out_lock = run::prepare_output_dir(opt.out_dir, a.force);  // one run per folder, for the run's life
   if (!out_lock.warning().empty()) print_line("warning: --out " + out_lock.warning());
@@ -93,8 +100,11 @@ int run_cmd(const Globals& g, RunArgs a) {
     const auto k = static_cast<std::size_t>(axis);
     *injector = run::FaultInjector(injector->fault(), 1.0 / setup.config.cycle_rate, setup.robot.chain[k].d_max,
                                    setup.config.axis[k]);
-    opt.hooks.on_cycle = [&injector](const run::CycleView& v) {
-      if (v.rig && injector->tick(*v.rig, v.cycle, v.state, v.segment)) {
+  }
+  if (injector || tracker) {
+    opt.hooks.on_cycle = [&injector, &tracker](const run::CycleView& v) {
+      if (tracker) observe(*tracker, v);
+      if (injector && v.rig && injector->tick(*v.rig, v.cycle, v.state, v.segment)) {
         print_line(fmt::format("sim-fault: {} on axis {} in cycle {}", run::to_string(injector->fault().what),
                                injector->fault().axis + 1, v.cycle));
         // An operator stop is a real signal, through the kernel, to this process.
@@ -110,6 +120,7 @@ int run_cmd(const Globals& g, RunArgs a) {
   const run::RunResult r = run::run(setup, opt);
   print_line(run::format_report(r.report));
   print_line(record_line(opt.out_dir, r.report.rows_written));
+  for (const std::string& line : calibration_outputs(tracker.get(), setup, opt)) print_line(line);
   if (injector && injector->injected_cycle() == 0)  // e.g. @approach of a job, which starts where the robot stands
     print_line(fmt::format("warning: --sim-fault {} was never injected: the run had no such phase, or not for that long",
                            a.sim_fault));
@@ -133,15 +144,15 @@ struct HomeArgs {
 };
 
 int home_cmd(const Globals& g, HomeArgs a) {
-  install_signal_handlers();
   run::RunOptions& opt = a.opt;
   if (a.no_pace && opt.bus != "sim") throw run::StatusError(run::ExitStatus::Usage, "--no-pace is only for --bus sim");
   opt.home_only = true;
   opt.pace = !a.no_pace;
   opt.realtime = !a.no_rt;
   const Setup setup = load_setup(g.config_path);
-  run::prepare_output_dir(opt.out_dir, a.force);
-  opt.stop = &g_stop;
+  const io::DirLock out_lock = run::prepare_output_dir(opt.out_dir, a.force);  // one run per folder
+  if (!out_lock.warning().empty()) print_line("warning: --out " + out_lock.warning());
+  opt.stop = &stop_request();
   opt.info = print_line;
   opt.hooks.on_step = [](const std::string& p) { print_line("state: " + p); };
   const run::RunResult r = run::run(setup, opt);
@@ -176,8 +187,11 @@ void add_run_command(CLI::App& app, Globals& g, Action& action) {
   auto a = std::make_shared<RunArgs>();
   run::RunOptions& o = a->opt;
   a->job.not_with_a_job.push_back(
-      sub->add_option("--trajectory", o.trajectory, "spiral | load-x | load-y | excitation (for identify)")->capture_default_str());
+      sub->add_option("--trajectory", o.trajectory,
+                      "spiral | load-x | load-y | excitation (for identify) | calibration (for calibrate)")
+          ->capture_default_str());
   add_job_options(sub, a->job);
+  add_calibration_run_options(sub, a->calibration);
   sub->add_option("--mode", a->mode, "csp | cst (default: the config's)")->check(CLI::IsMember({"csp", "cst"}));
   sub->add_option("--bus", o.bus, "sim, or a SocketCAN interface (vcan0, can0)")->capture_default_str();
   sub->add_option("--bus-log", o.bus_log,

@@ -28,6 +28,10 @@ void validate(const PlantConfig& c) {
       if (!std::isnan(pair[0]) && !std::isnan(pair[1]) && !(pair[0] < pair[1]))
         bad(fmt::format("rails[{}]: the lower end of a pair must be below the upper ({} .. {})", i, pair[0], pair[1]));
   }
+  if (c.machine_home_offset)
+    for (const double h : *c.machine_home_offset)
+      if (!std::isfinite(h)) bad("the machine's home offsets must be finite");
+  if (c.tracker) validate(*c.tracker);
 }
 
 }  // namespace lindelta::sim

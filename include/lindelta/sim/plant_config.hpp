@@ -9,6 +9,7 @@
 
 #include "lindelta/model/robot.hpp"
 #include "lindelta/sim/drive_profile.hpp"
+#include "lindelta/sim/tracker.hpp"
 
 namespace lindelta::sim {
 
@@ -43,6 +44,12 @@ struct PlantConfig {
   std::optional<Robot> machine;
   std::string machine_setup;  // the YAML it came from, for messages
   std::string machine_urdf;   // the plant's URDF: the machine's, else the model's (the pinocchio engine builds its tree from it)
+  // The machine's own encoder zeros (its setup's axes[i].home_offset): where
+  // the drives' count 0 really is on each rail. Absent: the model's.
+  std::optional<std::array<double, 3>> machine_home_offset;
+  // A simulated measuring device watching the platform (sim.tracker), for
+  // calibration campaigns on the simulated machine.
+  std::optional<TrackerConfig> tracker;
   // The simulated drives, axis by axis (sim.drive): lenient until the master
   // copes with the strict profile.
   std::array<DriveProfile, 3> drives = {DriveProfile::lenient(), DriveProfile::lenient(), DriveProfile::lenient()};
