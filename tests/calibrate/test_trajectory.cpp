@@ -25,7 +25,6 @@ const Setup& model() {
   return s;
 }
 
-Vec3 torque_limit() { return Vec3::Constant(model().config.limits.max_torque); }
 
 TEST(PoseDesign, SpreadInsideTheWorkspaceAndBetterThanUniform) {
   const PoseDesign d = design_poses(model(), 40);
@@ -93,8 +92,8 @@ TEST(CalibrationTrajectory, HoldsEachPoseAndMovesRestToRest) {
   }
   EXPECT_LT(worst, 1e-6);
   // The run's check at every cycle, and a motion planned to it from elsewhere.
-  EXPECT_FALSE(check_motion(model().robot, t, 1000, model().config.limits, torque_limit()).has_value());
-  EXPECT_NO_THROW(plan_motion(model().robot, Vec3(0, 0, -0.85), t, -1, 1000, model().config.limits, torque_limit()));
+  EXPECT_FALSE(check_motion(model().robot, t, 1000, motion_limits(model().config)).has_value());
+  EXPECT_NO_THROW(plan_motion(model().robot, Vec3(0, 0, -0.85), t, -1, 1000, motion_limits(model().config)));
   EXPECT_NE(t.part(t.hold_start(3) + 0.1).find("pose 4 of 12"), std::string::npos);
 }
 

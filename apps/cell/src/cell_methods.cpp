@@ -41,8 +41,25 @@ void Cell::Impl::add_methods() {
   });
   server->add_method("home", Access::motion, [this](Call& c) {
     c.params().only({});
-    on_cell(*this, c, [this](serve::Responder&) {
-      throw refused("home", err::not_available, "homing is not available in this build");
+    on_cell(*this, c, [this](serve::Responder& r) {
+      if (shutting_down) throw refused("home", err::shutting_down, "the controller is shutting down");
+      bool any = false;
+      for (const canopen::AxisConfig& a : setup.config.axis) any = any || a.encoder == canopen::EncoderKind::Incremental;
+      if (!any) throw refused("home", err::not_available, "nothing to home: every axis has an absolute encoder (axes[].encoder)");
+      if (state() == GroupState::ErrorStop) throw refused("home", err::faulted, "reset first");
+      if (state() != GroupState::Disabled) throw refused("home", err::wrong_state, "homing is for a disabled group");
+      Command h;
+      h.kind = CommandKind::Home;
+      send(h);
+      // The group goes through homing and back to disabled (referenced), or to error_stop.
+      auto seen = std::make_shared<bool>(false);
+      const double timeout = setup.config.homing.timeout * 3 + 10.0;  // the drives may home one after another
+      wait_for([this, r, seen](GroupState st) {
+        if (st == GroupState::Homing) *seen = true;
+        if (st == GroupState::ErrorStop) return r.fail(err::faulted, "homing failed: the group is in error_stop", R"({"state":"error_stop","last_fault":)" + last_fault + "}"), true;
+        if (*seen && st == GroupState::Disabled) return r.reply(R"({"state":"disabled","homed":true})"), true;
+        return false;
+      }, timeout, [r] { r.fail(err::timeout, "home: the homing did not start or did not end", R"({"state":"disabled"})"); });
     });
   });
   add_power_methods();

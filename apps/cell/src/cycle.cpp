@@ -72,6 +72,7 @@ void Cycle::apply(const Command& c) noexcept {
       target_.stop(epoch_);
       break;
     case CommandKind::Reset: reset_req_ = true; break;
+    case CommandKind::Home: home_req_ = true; break;
     case CommandKind::Override: target_.set_override(c.value); break;
     case CommandKind::Jog:
       if (state_ == GroupState::Standby || state_ == GroupState::Moving) target_.jog(c.velocity, c.until_ns);
@@ -95,6 +96,10 @@ void Cycle::requests() noexcept {
     } else if (lc != LifecycleState::Configured || rt::monotonic_ns() > enable_deadline_ns_) {
       enable_req_ = false;  // already enabled, or never settled (the cell's reply times out)
     }
+  }
+  if (home_req_) {  // disabled and settled: the controller's homing (its refusal ends the request too)
+    if (!faulted_ && lc == LifecycleState::Configured && ctl_.lifecycle().settled()) static_cast<void>(ctl_.home());
+    if (faulted_ || lc != LifecycleState::Configured || ctl_.lifecycle().settled()) home_req_ = false;
   }
   if (disable_req_ && lc == LifecycleState::Moving && target_.idle()) ctl_.disable();
   if (lc == LifecycleState::Released || (lc == LifecycleState::Aborted && !faulted_)) {

@@ -19,6 +19,7 @@ GroupState Cycle::derive() const noexcept {
       return target_.running() || target_.jogging() ? GroupState::Moving : GroupState::Standby;
     case LifecycleState::Stopping:
     case LifecycleState::Disabling: return GroupState::Stopping;
+    case LifecycleState::Homing: return GroupState::Homing;
     default: return GroupState::Disabled;
   }
 }

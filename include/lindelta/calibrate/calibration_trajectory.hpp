@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "lindelta/control/limits.hpp"
+#include "lindelta/trajectory/limits.hpp"
 #include "lindelta/model/robot.hpp"
 #include "lindelta/trajectory/trajectory.hpp"
 

@@ -86,7 +86,7 @@ class Cycle {
   Data fk_;
   GroupState state_ = GroupState::Disabled;
   const char* cause_ = "start";
-  bool enable_req_ = false, disable_req_ = false, reset_req_ = false, following_ = false;
+  bool enable_req_ = false, disable_req_ = false, reset_req_ = false, home_req_ = false, following_ = false;
   bool faulted_ = false, plant_failed_ = false, logger_seen_ = false;
   std::uint64_t epoch_ = 0;
   double payload_ = -1;

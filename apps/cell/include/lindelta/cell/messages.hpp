@@ -31,7 +31,7 @@ struct Part {
   bool first = true, last = true;
 };
 
-enum class CommandKind : std::uint8_t { Enable, Disable, Stop, Reset, Override, Jog, JogStop, QuickStop };
+enum class CommandKind : std::uint8_t { Enable, Disable, Stop, Reset, Override, Jog, JogStop, QuickStop, Home };
 
 struct Command {
   CommandKind kind = CommandKind::Stop;
@@ -57,7 +57,7 @@ struct CellEvent {
   double t_start = -1;          // Done: when the job started (−1: never)
   int node = 0;                 // Fault
   std::uint16_t code = 0;       // Fault: the node's last EMCY code
-  char text[192] = {};          // Fault
+  char text[256] = {};          // Fault (the lifecycle outcome's text, whole)
 };
 
 struct DriveSnapshot {
