@@ -262,7 +262,7 @@ async def hostile():
         await expect(c, "move", {"to": [0.0, 0.0, -0.9]}, 1, ["state disabled", "enable"])
         await expect(c, "jog", {"velocity": [0.1, 0, 0]}, 1, ["state disabled"])
         await expect(c, "reset", {}, 6, ["state disabled"])
-        await expect(c, "home", {}, 10, ["homing is not available in this build", "state disabled"])
+        await expect(c, "home", {}, 10, ["nothing to home: every axis has an absolute encoder", "state disabled"])
         await c.result("enable")
         print("hostile input, standby:")
         await asyncio.sleep(0.2)  # the hold settled
