@@ -272,7 +272,7 @@ async def hostile():
         sing = await expect(c, "move", {"to": [0.0, 0.0, -1.6]}, 3, ["state standby"])
         await expect(c, "pick_place", {"pick": [0.0, 0.0, -0.9], "place": [0.5, 0.5, -0.9]}, 3, ["pick_place refused"])
         await expect(c, "reset", {}, 6, ["state standby"])
-        await expect(c, "home", {}, 10, ["homing is not available in this build"])
+        await expect(c, "home", {}, 10, ["nothing to home: every axis has an absolute encoder", "state standby"])
         await asyncio.sleep(0.2)
         st1 = await c.result("status")
         assert st1["state"] == "standby" and st1["queue"] == 0, st1
