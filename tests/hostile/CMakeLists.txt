@@ -8,3 +8,9 @@ if(TARGET lindelta_ctrl)
   target_compile_definitions(test_hostile PRIVATE LINDELTA_CTRL="$<TARGET_FILE:lindelta_ctrl>")
   add_dependencies(test_hostile lindelta_ctrl)
 endif()
+# GCC 12 at -O1 with the sanitizers (tools/test.sh's sanitizer build) warns
+# inside libstdc++'s regex compiler (-Wmaybe-uninitialized on a std::function
+# in _Compiler::_M_disjunction), not in these tests' code.
+if(TARGET test_hostile AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(test_hostile PRIVATE -Wno-maybe-uninitialized)
+endif()
