@@ -10,31 +10,16 @@
 #include <string>
 
 #include "lindelta/config/load.hpp"
+#include "shipped_yaml.hpp"
 
 using namespace lindelta;
 
 namespace {
 
-const std::string kYaml = std::string(LINDELTA_SOURCE_DIR) + "/config/lindelta.yaml";
-
-std::string shipped() {
-  std::ifstream in(kYaml);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// The shipped YAML with the first `from` after `anchor` replaced.
-std::string with(const std::string& anchor, const std::string& from, const std::string& to, std::string y = shipped()) {
-  const std::size_t f = y.find(from, y.find(anchor));
-  EXPECT_NE(f, std::string::npos) << from;
-  return y.replace(f, from.size(), to);
-}
-
-int line_of(const std::string& y, const std::string& anchor, const std::string& text) {
-  const std::size_t f = y.find(text, y.find(anchor));
-  return 1 + static_cast<int>(std::count(y.begin(), y.begin() + static_cast<long>(f), '\n'));
-}
+const std::string& kYaml = test::kShippedYaml;
+using test::line_of;
+using test::shipped;
+using test::with;
 
 void expect_refused(const std::string& y, int line, const std::string& where, const std::vector<std::string>& what) {
   try {

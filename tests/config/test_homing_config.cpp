@@ -11,19 +11,14 @@
 #include "lindelta/config/controller_config.hpp"
 #include "lindelta/config/error.hpp"
 #include "lindelta/config/load.hpp"
+#include "shipped_yaml.hpp"
 
 using namespace lindelta;
 
 namespace {
 
-const std::string kYaml = std::string(LINDELTA_SOURCE_DIR) + "/config/lindelta.yaml";
-
-std::string shipped() {
-  std::ifstream in(kYaml);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+const std::string& kYaml = test::kShippedYaml;
+using test::shipped;
 
 // The shipped file with `extra` appended (a top-level section) and every
 // axis's home_offset line followed by `axis_line` (if any).

@@ -7,8 +7,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "cli.hpp"
 
@@ -46,13 +44,6 @@ const std::vector<Case> kCases = {
     {"urdf_dev_zero", {{"urdf: lindelta.urdf", "urdf: /dev/zero"}}, "urdf: /dev/zero", "robot.urdf", "'/dev/zero' is a character device"},
 };
 
-std::string slurp(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 class ConfigCli : public ::testing::TestWithParam<Case> {};
@@ -61,7 +52,7 @@ TEST_P(ConfigCli, PlanAndRunExit3WithFileLineKeyAndWriteNothing) {
   const Case& c = GetParam();
   TestDir d(std::string("cfg_") + c.name);
   const std::string config = edited_config(d, "bad.yaml", c.edits);
-  const std::string text = slurp(config);
+  const std::string text = read_all(config);
   const std::size_t at = text.find(c.anchor);
   ASSERT_NE(at, std::string::npos) << c.anchor;
   const long line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n');
