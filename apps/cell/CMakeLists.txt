@@ -6,7 +6,7 @@ find_package(fmt REQUIRED)
 add_library(lindelta_cell STATIC
   src/warp.cpp src/jog.cpp src/cell_target.cpp src/messages.cpp src/cycle.cpp src/cycle_publish.cpp
   src/record_files.cpp src/cell.cpp src/cell_publish.cpp src/cell_methods.cpp src/cell_power.cpp src/cell_motion.cpp
-  src/cell_jobs.cpp)
+  src/cell_jobs.cpp src/cell_robot.cpp)
 target_include_directories(lindelta_cell PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(lindelta_cell PUBLIC lindelta::controller lindelta::serve lindelta::config lindelta::sim
   lindelta::trajectory lindelta::rt lindelta::can

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "command.hpp"
+#include "data_path.hpp"
 #include "lindelta/config/number_text.hpp"
 #include "lindelta/io/file_kind.hpp"
 #include "lindelta/io/spawn.hpp"
@@ -26,16 +27,11 @@ std::string one_line(std::string s) {
   return s;
 }
 
-// The plot script: $LINDELTA_PLOT_SCRIPT, else for the binary in the build
-// tree tools/plot_torque.py of its source, else (installed) the data folder
-// beside the binary's bin/ (LINDELTA_DATA_FROM_BIN, set at configure time).
+// The plot script: $LINDELTA_PLOT_SCRIPT, else tools/plot_torque.py of the
+// source tree or the installed data folder (data_path.hpp).
 fs::path plot_script() {
   if (const char* env = std::getenv("LINDELTA_PLOT_SCRIPT"); env && *env) return env;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec && fs::equivalent(exe.parent_path(), LINDELTA_BUILD_EXE_DIR, ec))
-    return fs::path(LINDELTA_SOURCE_DIR) / "tools" / "plot_torque.py";
-  return (exe.parent_path() / LINDELTA_DATA_FROM_BIN / "plot_torque.py").lexically_normal();
+  return data_path("tools/plot_torque.py", "plot_torque.py");
 }
 
 int draw_scaling_plot(const std::string& csv) {

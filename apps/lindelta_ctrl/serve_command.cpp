@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "command.hpp"
+#include "data_path.hpp"
 #include "lindelta/canopen/bring_up_error.hpp"
 #include "lindelta/cell/cell.hpp"
 #include "lindelta/run/exit_status.hpp"
@@ -42,7 +43,8 @@ int serve_cmd(const Globals& g, const ServeArgs& a) {
   o.realtime = !a.no_rt;
   o.server.listen = a.listen;
   o.server.token_file = a.token_file;
-  o.server.static_dir = a.static_dir;
+  // The operator page (apps/cell/www, installed in DATADIR/lindelta/www) unless --static names another folder.
+  o.server.static_dir = a.static_dir.empty() ? data_path("apps/cell/www", "www").string() : a.static_dir;
   std::unique_ptr<cell::Cell> c;
   try {
     c = std::make_unique<cell::Cell>(setup, o);
@@ -68,7 +70,7 @@ void add_serve_command(CLI::App& app, Globals& g, Action& action) {
       ->capture_default_str();
   sub->add_option("--out", a->out, "folder of the record (run.csv, rotated) and events.log")->capture_default_str();
   sub->add_option("--token-file", a->token_file, "the clients' token (one line, mode 600)")->type_name("FILE");
-  sub->add_option("--static", a->static_dir, "serve the operator page's files from DIR")->type_name("DIR");
+  sub->add_option("--static", a->static_dir, "serve the operator page from DIR (default: the installed page)")->type_name("DIR");
   sub->add_flag("--no-pace", a->no_pace, "sim only: run cycles back to back instead of at the cycle rate");
   sub->add_flag("--no-realtime", a->no_rt, "skip mlockall and SCHED_FIFO");
   sub->callback([&g, &action, a] { action = [&g, a] { return serve_cmd(g, *a); }; });

@@ -25,4 +25,12 @@ std::int64_t LatencyHistogram::quantile_ns(double q) const noexcept {
   return max_;
 }
 
+std::uint64_t LatencyHistogram::count_between(std::int64_t lo_ns, std::int64_t hi_ns) const noexcept {
+  const std::int64_t lo = std::clamp<std::int64_t>(lo_ns / 1000, 0, kBins + 1);
+  const std::int64_t hi = std::clamp<std::int64_t>(hi_ns / 1000, 0, kBins + 1);
+  std::uint64_t n = 0;
+  for (std::int64_t b = lo; b < hi; ++b) n += bins_[static_cast<std::size_t>(b)];
+  return n;
+}
+
 }  // namespace lindelta::rt

@@ -3,7 +3,7 @@
 // count is read after every cycle. A line "mark" on stdin takes the count
 // as the baseline; at exit it prints "cycle allocations since mark: N
 // (cycles C)". Same options as the subcommand (--config, --listen, --out,
-// --token-file, --no-pace).
+// --token-file, --static, --no-pace).
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
     else if (a == "--listen") o.server.listen = argv[++i];
     else if (a == "--out") o.out_dir = argv[++i];
     else if (a == "--token-file") o.server.token_file = argv[++i];
+    else if (a == "--static") o.server.static_dir = argv[++i];
     else return std::fprintf(stderr, "unknown option %s\n", a.c_str()), 2;
   }
   for (int s : {SIGINT, SIGTERM, SIGHUP}) std::signal(s, on_signal);

@@ -89,6 +89,9 @@ struct Cell::Impl {
   void begin_shutdown(std::optional<serve::Responder> r);
   bool send(const Command& c);
   std::string status_json() const;
+  std::string latency_hist_json() const;
+  std::string robot_json();  // the `robot` method's result, computed at the first call
+  std::string robot_cache;
   std::string motion_json(const Snapshot& s) const;
   void log_event(const std::string& json);
   // --- the planner thread ---

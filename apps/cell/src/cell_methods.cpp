@@ -39,6 +39,10 @@ void Cell::Impl::add_methods() {
     c.params().only({});
     on_cell(*this, c, [this](serve::Responder& r) { r.reply(status_json()); });
   });
+  server->add_method("robot", Access::read, [this](Call& c) {
+    c.params().only({});
+    on_cell(*this, c, [this](serve::Responder& r) { r.reply(robot_json()); });
+  });
   server->add_method("home", Access::motion, [this](Call& c) {
     c.params().only({});
     on_cell(*this, c, [this](serve::Responder& r) {

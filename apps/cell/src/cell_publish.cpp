@@ -2,6 +2,9 @@
 // log, the status object, the waiting replies.
 #include <fmt/format.h>
 
+#include <cstdint>
+#include <iterator>
+
 #include "cell_impl.hpp"
 #include "lindelta/canopen/cia402.hpp"
 #include "lindelta/io/json_escape.hpp"
@@ -80,10 +83,28 @@ std::string Cell::Impl::motion_json(const Snapshot& s) const {
   return out;
 }
 
+// The wake-up latency histogram in bins an operator reads (1-2-5 µs steps):
+// counts[k] woke in [edges[k], edges[k+1]); the last bin is open-ended.
+std::string Cell::Impl::latency_hist_json() const {
+  static constexpr int kEdgesUs[] = {0, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000, 20000};
+  std::string edges, counts;
+  constexpr int n = static_cast<int>(std::size(kEdgesUs));
+  for (int k = 0; k < n; ++k) {
+    const std::int64_t lo = kEdgesUs[k] * 1000LL, hi = k + 1 < n ? kEdgesUs[k + 1] * 1000LL : INT64_MAX / 2;
+    fmt::format_to(std::back_inserter(edges), "{}{}", k ? "," : "", kEdgesUs[k]);
+    fmt::format_to(std::back_inserter(counts), "{}{}", k ? "," : "", latency.count_between(lo, hi));
+  }
+  return fmt::format(R"({{"edges_us":[{}],"counts":[{}]}})", edges, counts);
+}
+
 std::string Cell::Impl::status_json() const {
   const Snapshot& s = snap;
   std::string job = "null";
-  if (s.job) job = fmt::format(R"({{"id":{},"kind":"{}","target":{}}})", s.job, to_string(s.job_kind), vec_json(s.job_target));
+  if (s.job) {
+    const bool two = s.job_kind == JobKind::PickPlace;
+    job = fmt::format(R"({{"id":{},"kind":"{}","target":{},"part":{},"parts":{},"progress":{}}})", s.job, to_string(s.job_kind),
+                      vec_json(s.job_target), two && !s.job_first_part ? 2 : 1, two ? 2 : 1, num(s.job_progress));
+  }
   std::string out = fmt::format(
       R"({{"state":"{}","mode":{},"override":{},"override_now":{},"queue":{},"job":{},"platform":{},"payload":{},"drives":[)",
       to_string(state()), mode_of(s), num(override_factor), num(s.override_now), std::max(0, outstanding - (s.job ? 1 : 0)),
@@ -98,9 +119,9 @@ std::string Cell::Impl::status_json() const {
                    num(d.position), num(d.velocity), num(d.torque), d.fault ? "true" : "false");
   }
   fmt::format_to(std::back_inserter(out),
-                 R"(],"last_fault":{},"cycle":{},"t":{},"latency_us":{{"p50":{},"p99":{},"max":{},"count":{}}},"holder":{}}})",
+                 R"(],"last_fault":{},"cycle":{},"t":{},"latency_us":{{"p50":{},"p99":{},"max":{},"count":{},"hist":{}}},"holder":{}}})",
                  last_fault, s.cycle, num(s.t), num(latency.quantile_ns(0.5) * 1e-3), num(latency.quantile_ns(0.99) * 1e-3),
-                 num(static_cast<double>(latency.max_ns()) * 1e-3), latency.count(),
+                 num(static_cast<double>(latency.max_ns()) * 1e-3), latency.count(), latency_hist_json(),
                  server->control_holder() ? std::to_string(*server->control_holder()) : "null");
   return out;
 }

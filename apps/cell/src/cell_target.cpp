@@ -240,4 +240,10 @@ TrajectoryPoint CellTarget::sample(double t) const noexcept {
 
 double CellTarget::duration() const noexcept { return std::numeric_limits<double>::infinity(); }
 
+double CellTarget::progress() const noexcept {
+  if (!running_ || !cur_.motion || !std::isfinite(last_h_)) return 0.0;
+  const double d = cur_.motion->duration();
+  return d > 0 ? std::clamp((warp_.sigma(last_h_) - cur_s0_) / d, 0.0, 1.0) : 1.0;
+}
+
 }  // namespace lindelta::cell

@@ -104,6 +104,8 @@ void Cycle::publish(std::int64_t latency_ns) noexcept {
   s.job = target_.job();
   s.job_kind = target_.current().kind;
   s.job_target = target_.current().target;
+  s.job_progress = target_.progress();
+  s.job_first_part = target_.current().first;
   bool ok = false;
   s.platform = measured_pose(ok);
   s.platform_ok = ok;

@@ -15,6 +15,8 @@ class LatencyHistogram {
   double mean_ns() const noexcept { return count_ ? static_cast<double>(sum_) / count_ : 0.0; }
   // Upper edge of the bin holding quantile q (0..1), in ns; max for the overflow.
   std::int64_t quantile_ns(double q) const noexcept;
+  // How many wake-ups took [lo_ns, hi_ns) (rounded to the 1 µs bins); hi past 20 ms includes the overflow.
+  std::uint64_t count_between(std::int64_t lo_ns, std::int64_t hi_ns) const noexcept;
 
  private:
   std::array<std::uint32_t, kBins + 1> bins_{};

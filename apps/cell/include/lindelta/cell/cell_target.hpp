@@ -80,6 +80,8 @@ class CellTarget final : public controller::Target {
   double part_payload() const noexcept { return payload_; }  // [kg] the running part's
   std::uint64_t job() const noexcept { return running_ ? cur_.job : 0; }
   const Part& current() const noexcept { return cur_; }
+  // How far along its path the running part is, [0, 1] (its warp-clock time over its duration); 0 when none.
+  double progress() const noexcept;
   const Vec3& rest() const noexcept { return rest_; }
   std::uint64_t rest_seq() const noexcept { return rest_seq_; }
 

@@ -79,6 +79,8 @@ struct Snapshot {
   std::uint64_t job = 0;         // under way, 0 if none
   JobKind job_kind = JobKind::Move;
   Vec3 job_target = Vec3::Zero();
+  double job_progress = 0;        // of the running part, [0, 1]
+  bool job_first_part = true;    // a pick-and-place's first part (to the pick) runs
   Vec3 platform = Vec3::Zero();  // FK of the measured sliders
   bool platform_ok = false;
   Vec3 ref = Vec3::Zero();       // the record's reference; NaN when none
