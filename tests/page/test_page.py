@@ -361,34 +361,14 @@ def case_page(a):
             srv.wait()
 
 
-def latency_window(url, seconds):
-    a = ctl(url, "status")["latency_us"]
-    time.sleep(seconds)
-    b = ctl(url, "status")["latency_us"]
-    return a, b
-
-
-def hist_quantile(a, b, q):
-    """Upper edge of the bin of quantile q of the counts added between two readings."""
-    counts = [cb - ca for ca, cb in zip(a["hist"]["counts"], b["hist"]["counts"])]
-    n = sum(counts)
-    seen = 0
-    for k, c in enumerate(counts):
-        seen += c
-        if seen >= q * n:
-            edges = b["hist"]["edges_us"]
-            return edges[k + 1] if k + 1 < len(edges) else float("inf"), n
-    return float("nan"), n
-
-
 def case_latency(a):
     www = os.path.join(a.source, "apps", "cell", "www")
-    figures = {}
     for pages in (0, 3):
         srv = CellServer(a.ctrl, a.source, "--static", www)
         drivers = []
         try:
-            ctl(srv.url, "enable")
+            # The pages first: the cell counts wake-ups only in standby and moving, so
+            # enabling after they are up makes its figures those of this window alone.
             for _ in range(pages):
                 d = browser()
                 load(d, srv.port)
@@ -397,18 +377,14 @@ def case_latency(a):
             for d in drivers:
                 r = js(d, "window.lindelta.rates")
                 assert r["samples"] >= 200 and r["frames"] >= 20, r
-            before = ctl(srv.url, "status")["latency_us"]
+            ctl(srv.url, "enable")
             time.sleep(a.seconds)
-            st = ctl(srv.url, "status")
-            after = st["latency_us"]
-            n = after["count"] - before["count"]
-            p50, _ = hist_quantile(before, after, 0.5)
-            p99, _ = hist_quantile(before, after, 0.99)
+            after = ctl(srv.url, "status")["latency_us"]
             rates = [js(d, "window.lindelta.rates") for d in drivers]
-            figures[pages] = (after, n, p50, p99, rates)
-            print(f"  {pages} pages: {n} cycles in {a.seconds} s; since start p50 {after['p50']} µs, p99 {after['p99']} µs, "
-                  f"max {after['max']} µs; this window's p50 ≤ {p50} µs, p99 ≤ {p99} µs (bin edges); pages' rates {rates}")
-            assert n >= 0.5 * a.seconds * 1000, n
+            print(f"  {pages} pages open and subscribed: {after['count']} cycles in standby over {a.seconds} s, wake-up latency "
+                  f"p50 {after['p50']} µs, p99 {after['p99']} µs, max {after['max']} µs; "
+                  f"the pages drew {[round(r['frames']) for r in rates]} frames/s from {[round(r['samples']) for r in rates]} samples/s")
+            assert after["count"] >= 0.5 * a.seconds * 1000, after["count"]
         finally:
             for d in drivers:
                 d.quit()
