@@ -353,6 +353,8 @@ def case_page(a):
         d.save_screenshot(os.path.join(shots, "phone.png"))
         stop = d.find_element(By.ID, "btn-stop")
         assert stop.is_displayed() and stop.rect["x"] + stop.rect["width"] <= 390, stop.rect
+        wide = js(d, "[document.documentElement.scrollWidth, window.innerWidth]")
+        assert wide[0] <= wide[1], f"on a phone the page is {wide[0]} px wide in a {wide[1]} px window"
         print("timings:", json.dumps([{"step": n, "s": round(s, 3), "limit": lim} for n, s, lim in TIMINGS]))
     finally:
         d.quit()
