@@ -140,6 +140,18 @@ def load(d, port):
     return time.monotonic() - t0
 
 
+def diagnose(d, srv, shots):
+    """What a failure needs to be understood: the page's view, its console, the server's log."""
+    try:
+        d.save_screenshot(os.path.join(shots, "failure.png"))
+        print("page state:", js(d, "JSON.stringify({state: window.lindelta.state, connected: window.lindelta.connected, "
+                                   "messages: window.lindelta.messages.slice(-5), rates: window.lindelta.rates})"))
+        print("console:", d.get_log("browser")[-20:])
+    except Exception as e:  # the browser itself may be what failed
+        print(f"(no page diagnostics: {e})")
+    print("server log (last 30 lines):\n  " + "\n  ".join(srv.read_log().splitlines()[-30:]))
+
+
 def case_page(a):
     shots = a.shots
     os.makedirs(shots, exist_ok=True)
@@ -356,6 +368,9 @@ def case_page(a):
         wide = js(d, "[document.documentElement.scrollWidth, window.innerWidth]")
         assert wide[0] <= wide[1], f"on a phone the page is {wide[0]} px wide in a {wide[1]} px window"
         print("timings:", json.dumps([{"step": n, "s": round(s, 3), "limit": lim} for n, s, lim in TIMINGS]))
+    except BaseException:
+        diagnose(d, srv, shots)
+        raise
     finally:
         d.quit()
         if srv.proc.poll() is None:
