@@ -17,7 +17,18 @@ export LINDELTA_VCAN_REQUIRE=1  # no vcan bus and no guest: a failure, not a ski
 export LINDELTA_NO_SKIP=1       # tests that could skip (e.g. the tmpfs mount) fail instead
 strict=(-DLINDELTA_WERROR=ON)
 
-stage() { echo; echo "=== $* ==="; }
+# Each stage's wall time, printed as it ends and summed up at the end (the
+# suite's budget is 15 minutes: these say where it goes).
+t_suite=$SECONDS t_stage=$SECONDS name_stage="set-up" times=()
+stage_done() {
+  times+=("$(printf '%5d s  %s' $((SECONDS - t_stage)) "$name_stage")")
+  echo "tools/test.sh: ${times[-1]}"
+}
+stage() {
+  stage_done
+  t_stage=$SECONDS name_stage="$*"
+  echo; echo "=== $* ==="
+}
 
 # Runs a test command, showing its output; fails if it fails or if any test
 # in it was skipped (ctest lists those as "(Skipped)").
@@ -73,6 +84,10 @@ CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWit
 cmake --build build-fuzz -j"$jobs" --target lindelta_fuzzers
 no_skips ctest --test-dir build-fuzz -L fuzz --output-on-failure --no-tests=error -j"$jobs" || status=1
 
+stage_done
 echo
+echo "tools/test.sh: stage times (wall)"
+printf '  %s\n' "${times[@]}"
+printf '  %5d s  in all\n' $((SECONDS - t_suite))
 if [ "$status" -eq 0 ]; then echo "tools/test.sh: all stages passed"; else echo "tools/test.sh: FAILED"; fi
 exit "$status"
