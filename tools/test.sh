@@ -64,15 +64,25 @@ cmake --build build -j"$jobs"
 stage "tests (Release, host)"
 no_skips ctest --test-dir build -LE 'vcan|fuzz' --output-on-failure -j"$jobs" || status=1
 
-stage "tests on a kernel vcan bus"
-no_skips tools/vcan/run-tests.sh build || status=1
+# The vcan guest runs beside the sanitizer build: it has one vCPU (a core of
+# its own) and keeps its own clock (qemu -icount), so host load slows it down
+# but cannot make its timeouts fire; its output is shown once both are done.
+stage "tests on a kernel vcan bus (in the background) and the sanitizer build"
+vcan_log=$(mktemp)
+no_skips tools/vcan/run-tests.sh build > "$vcan_log" 2>&1 &
+vcan_pid=$!
 
-stage "build (AddressSanitizer + UndefinedBehaviorSanitizer)"
+echo "=== build (AddressSanitizer + UndefinedBehaviorSanitizer) ==="
 # -O1 -g1, as the sanitizers' own docs advise: half the build time of -O2 -g
 # here (7.5 vs 13.5 min on 2 cores), stack traces still with file:line.
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
   -DLINDELTA_SANITIZE=ON -DLINDELTA_BUILD_BENCH=OFF "${motion_libs[@]}" "${strict[@]}" >/dev/null
-cmake --build build-asan -j"$jobs"
+cmake --build build-asan -j"$jobs" || { echo "tools/test.sh: the sanitizer build failed"; wait "$vcan_pid"; cat "$vcan_log"; exit 1; }
+stage "tests on a kernel vcan bus (the rest of it, then its output)"
+wait "$vcan_pid" || status=1
+cat "$vcan_log"
+rm -f "$vcan_log"
+
 stage "tests (ASan + UBSan)"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   no_skips ctest --test-dir build-asan -LE 'vcan|fuzz|nosan' --output-on-failure -j"$jobs" || status=1
