@@ -19,7 +19,7 @@ endif()
 
 set(_dir ${CMAKE_CURRENT_SOURCE_DIR})
 if(NOT _py)
-  foreach(t canopen_master_vs_simdrives lindelta_master_vs_canopen)
+  foreach(t canopen_master_vs_simdrives canopen_homing_vs_simdrives lindelta_master_vs_canopen)
     add_test(NAME interop.${t} COMMAND sh -c "echo 'FAILED: python-canopen is required (tools/canopen/setup.sh ${CMAKE_BINARY_DIR} failed)'; exit 1")
     set_tests_properties(interop.${t} PROPERTIES LABELS "vcan;interop")
   endforeach()
@@ -32,6 +32,11 @@ if(TARGET lindelta_simdrives)
     COMMAND ${_py} ${_dir}/canopen_master_vs_simdrives.py --simdrives $<TARGET_FILE:lindelta_simdrives>
             --config ${PROJECT_SOURCE_DIR}/config/lindelta.yaml --interface vcan0)
   set_tests_properties(interop.canopen_master_vs_simdrives PROPERTIES LABELS "vcan;interop" RESOURCE_LOCK vcan0 TIMEOUT 300)
+  # python-canopen's BaseNode402.homing() homes the simulated drives, method by method.
+  add_test(NAME interop.canopen_homing_vs_simdrives
+    COMMAND ${_py} ${_dir}/canopen_homing_vs_simdrives.py --simdrives $<TARGET_FILE:lindelta_simdrives>
+            --config ${PROJECT_SOURCE_DIR}/config/lindelta.yaml --interface vcan0)
+  set_tests_properties(interop.canopen_homing_vs_simdrives PROPERTIES LABELS "vcan;interop" RESOURCE_LOCK vcan0 TIMEOUT 300)
 endif()
 
 # lindelta's master (its SDO client, NMT) against a python-canopen LocalNode.
