@@ -42,7 +42,7 @@ SEARCH_SPEED = 0.2        # [m/s] 0x6099:01
 ZERO_SPEED = 0.002        # [m/s] 0x6099:02, the final approach
 ACCEL = 20.0              # [m/s²] 0x609A
 STEP = 0.02               # [s] the longest step lindelta_simdrives integrates (DriveRunner clamps to it)
-HOMING_TIMEOUT = 30.0     # [s] for homing(); time in the qemu guest runs slow
+HOMING_TIMEOUT = 60.0     # [s] for homing(); the longest search here takes 5 s, the qemu guest runs slow
 NO_BIT12_TIMEOUT = 1.5    # [s] the negative case: the search is 10 mm at 2 mm/s, 5 s, so it times out first
 
 # (node, method): node 1 has polarity 1, so its home switch (on between the
@@ -59,12 +59,13 @@ def counts(metres):
 
 def tolerance(method):
     """[counts] how far past its home the drive may stand: it latches 0x607C at
-    the event, then stops at 0x609A from the final approach's speed, and sees the
-    event up to one integration step late. 35/37 do not move."""
+    the event, then stops at 0x609A from the final approach's speed; it sees the
+    event up to one integration step late and its stop takes effect up to one
+    step later (two steps at 0x6099:02). 35/37 do not move."""
     if method in (35, 37):
         return 5
     v, a = counts(ZERO_SPEED), counts(ACCEL)
-    return int(v * STEP + v * v / (2 * a)) + 10
+    return int(2 * v * STEP + v * v / (2 * a)) + 10
 
 
 def home_offset(method):
