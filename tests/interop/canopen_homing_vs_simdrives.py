@@ -5,7 +5,9 @@ the method (0x6098), speeds (0x6099:01/02), acceleration (0x609A) and home
 offset (0x607C) written by SDO, then homing(); it must return True, the
 statusword show bit 12 (homing attained), and the position (0x6064) read the
 home offset there, give or take the drive's stop after the home event
-(docs/homing.md). A drive scripted never to set bit 12
+(docs/homing.md). The index methods 33/34 search at a faster zero speed: the
+index comes once per motor revolution, about 195 mm of slider, so a search
+may have to travel that far. A drive scripted never to set bit 12
 (tests/interop/homing_faults.yaml, homing_no_bit12) must make homing() time
 out. Each check passes or fails with a message; the exit status is 1 if any
 failed.
@@ -24,6 +26,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -37,24 +40,35 @@ NODES = (1, 2, 3)
 HERE = os.path.dirname(os.path.abspath(__file__))
 # config/lindelta.yaml's axes: 2^20 counts per motor revolution, 31 mm pulley radius.
 COUNTS_PER_M = 1048576 / (2 * math.pi * 0.031)
-HOME_SWITCH = 0.31        # [m] the home switches' edge and the index in the test's config (sim.rails)
+HOME_SWITCH = 0.31        # [m] the home switches' edge in the test's config (sim.rails)
+INDEX = 0.36              # [m] an index position (sim.rails): 50 mm above the edge, so no search starts on it
 SEARCH_SPEED = 0.2        # [m/s] 0x6099:01
-ZERO_SPEED = 0.002        # [m/s] 0x6099:02, the final approach
+ZERO_SPEED = 0.002        # [m/s] 0x6099:02, the final approach to a switch's edge
+# [m/s] 0x6099:02 for 33/34, which search the index at that speed alone: one
+# revolution (2π · 31 mm ≈ 195 mm) at 2 mm/s would take 97 s; at 50 mm/s 3.9 s.
+INDEX_ZERO_SPEED = 0.05
 ACCEL = 20.0              # [m/s²] 0x609A
 STEP = 0.02               # [s] the longest step lindelta_simdrives integrates (DriveRunner clamps to it)
 HOMING_TIMEOUT = 60.0     # [s] for homing(); the longest search here takes 5 s, the qemu guest runs slow
-NO_BIT12_TIMEOUT = 1.5    # [s] the negative case: the search is 10 mm at 2 mm/s, 5 s, so it times out first
+NO_BIT12_TIMEOUT = 1.5    # [s] the negative case: the search is 60 mm at 2 mm/s, 30 s, so it times out first
+BOOT_TIMEOUT = 10.0       # [s] from starting lindelta_simdrives to every drive's boot-up and first SDO answer
+SDO_TRY = 0.5             # [s] one try of that first SDO; retried until BOOT_TIMEOUT
 
 # (node, method): node 1 has polarity 1, so its home switch (on between the
 # edge and the rail's top, the low-d end) is a negative one (21/22); node 2's
 # polarity is -1 in the test's config, making it a positive one (19/20). The
-# order keeps every search short: 22 ends just below the index (the home
-# switch's edge), so 34 and 33 find it at once.
+# order keeps every search short: 22 ends at the home
+# switch's edge), 34 moves up to the index 50 mm above it, 33 back onto it.
 PLAN = [(1, 35), (1, 37), (1, 17), (1, 18), (1, 21), (1, 22), (1, 34), (1, 33), (2, 19), (2, 20)]
 
 
 def counts(metres):
     return int(round(metres * COUNTS_PER_M))
+
+
+def zero_speed(method):
+    """[m/s] 0x6099:02 for a method."""
+    return INDEX_ZERO_SPEED if method in (33, 34) else ZERO_SPEED
 
 
 def tolerance(method):
@@ -64,14 +78,15 @@ def tolerance(method):
     step later (two steps at 0x6099:02). 35/37 do not move."""
     if method in (35, 37):
         return 5
-    v, a = counts(ZERO_SPEED), counts(ACCEL)
+    v, a = counts(zero_speed(method)), counts(ACCEL)
     return int(2 * v * STEP + v * v / (2 * a)) + 10
 
 
 def home_offset(method):
-    """A 0x607C per method, none equal to another's, so that a homing that did
-    not happen (the position still the last one's offset) is seen."""
-    return 1000 * method + 123
+    """A 0x607C per method, each more than twice the largest tolerance (11,000
+    counts for 33/34) from every other's, so that a homing that did not happen
+    (the position still the last one's offset) is seen."""
+    return 100000 * method + 123
 
 
 def test_config(path):
@@ -92,10 +107,10 @@ def test_config(path):
             line = re.sub(r"polarity:\s*1", "polarity: -1", line, count=1)
         out.append(line)
         if line.rstrip() == "sim:" and not done_sim:
-            out.append(f"  rails: {{home_switch: {HOME_SWITCH}, index: {HOME_SWITCH}}}\n")
+            out.append(f"  rails: {{home_switch: {HOME_SWITCH}, index: {INDEX}}}\n")
             done_sim = True
     if not done_sim:
-        out.append(f"sim:\n  rails: {{home_switch: {HOME_SWITCH}, index: {HOME_SWITCH}}}\n")
+        out.append(f"sim:\n  rails: {{home_switch: {HOME_SWITCH}, index: {INDEX}}}\n")
     f = tempfile.NamedTemporaryFile("w", prefix="homing-", suffix=".yaml", delete=False)
     f.write("".join(out))
     f.close()
@@ -127,10 +142,10 @@ def setup_node(node):
     node.setup_402_state_machine(read_pdos=False)
 
 
-def configure(node, method, offset):
+def configure(node, method, offset, zero=None):
     node.sdo[0x6098].raw = method
     node.sdo[0x6099][1].raw = counts(SEARCH_SPEED)
-    node.sdo[0x6099][2].raw = counts(ZERO_SPEED)
+    node.sdo[0x6099][2].raw = counts(zero_speed(method) if zero is None else zero)
     node.sdo[0x609A].raw = counts(ACCEL)
     node.sdo[0x607C].raw = offset
 
@@ -162,7 +177,7 @@ def home_one(c, node, method, reasons):
 
 def negative_case(c, node, reasons):
     offset = home_offset(34)
-    configure(node, 34, offset)
+    configure(node, 34, offset, zero=ZERO_SPEED)  # slow: the search outlasts homing()'s timeout
     reasons.messages.clear()
     t0 = time.monotonic()
     ok = node.homing(timeout=NO_BIT12_TIMEOUT)
@@ -181,11 +196,44 @@ def negative_case(c, node, reasons):
             f"0x{sw:04X}")
 
 
-def run(c, net, nodes, reasons):
-    with c.section("set-up: PDOs, operational, SYNC from python-canopen"):
+class BootUps:
+    """The boot-up frames (0x700 + node, one byte 0x00) heard since it was made:
+    made before lindelta_simdrives starts, so none is missed."""
+
+    def __init__(self, net):
+        self.heard = {n: threading.Event() for n in NODES}
         for n in NODES:
-            c.check(f"node {n}: answers SDO (0x1000 names CiA 402)",
-                    wait_for(lambda n=n: _device_type(nodes[n]) & 0xFFFF == 402), "no answer")
+            net.subscribe(0x700 + n, self._on)
+
+    def _on(self, can_id, data, timestamp):
+        if len(data) == 1 and data[0] == 0x00:
+            self.heard[can_id - 0x700].set()
+
+
+def first_answer(node, deadline):
+    """0x1000 read until the drive answers or the deadline passes, each try
+    SDO_TRY long: the drives' process may still be starting when the first
+    request goes out, and a request nobody heard is never answered."""
+    saved = node.sdo.RESPONSE_TIMEOUT
+    node.sdo.RESPONSE_TIMEOUT = SDO_TRY
+    try:
+        while True:
+            value = _device_type(node)
+            if value or time.monotonic() > deadline:
+                return value
+    finally:
+        node.sdo.RESPONSE_TIMEOUT = saved
+
+
+def run(c, net, nodes, reasons, boots, t_start):
+    with c.section("set-up: boot-up, PDOs, operational, SYNC from python-canopen"):
+        deadline = t_start + BOOT_TIMEOUT
+        for n in NODES:
+            c.check(f"node {n}: boot-up (0x{0x700 + n:03X}, 0x00) within {BOOT_TIMEOUT:.0f} s",
+                    boots.heard[n].wait(max(0.0, deadline - time.monotonic())), "none heard")
+            value = first_answer(nodes[n], deadline)
+            c.check(f"node {n}: answers SDO (0x1000 names CiA 402)", value & 0xFFFF == 402,
+                    f"0x1000 = 0x{value:08X}" if value else f"no answer within {BOOT_TIMEOUT:.0f} s")
             setup_node(nodes[n])
         net.nmt.state = "OPERATIONAL"
         net.sync.start(0.01)
@@ -234,12 +282,14 @@ def main():
             setattr(node, attr, TIMEOUT)
         nodes[n] = node
 
+    boots = BootUps(net)
     log = tempfile.NamedTemporaryFile(prefix="simdrives-", suffix=".out", delete=False)
+    t_start = time.monotonic()
     proc = subprocess.Popen([args.simdrives, "--config", config, "--interface", args.interface,
                              "--faults", os.path.join(HERE, "homing_faults.yaml")],
                             stdout=log, stderr=subprocess.STDOUT)
     try:
-        run(c, net, nodes, reasons)
+        run(c, net, nodes, reasons, boots, t_start)
     finally:
         try:
             net.sync.stop()
