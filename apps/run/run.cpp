@@ -311,6 +311,7 @@ RunResult Runner::run() {
     const long closing = std::lround(choice_.cfg.lifecycle.settle_time / period_) + 2;
     for (long k = 0; k < closing; ++k) loop_->cycle(false);
   }
+  await_boot_up();
   return finish();
 }
 

@@ -4,6 +4,8 @@
 // incremental axis that is not referenced refuses any motion.
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "lindelta/canopen/homing_config.hpp"
 #include "runner.hpp"
 
@@ -26,6 +28,25 @@ bool Runner::referenced() {
   return abort(Cause::Refused, node,
                fmt::format("node {} not homed (incremental encoder): run `lindelta_ctrl home` or `run --home`{}", node,
                            note[0] == 'l' ? fmt::format(" (reference {})", note) : std::string()));
+}
+
+// A run stopped because a referenced incremental drive fell silent: a drive
+// that reboots is silent until its boot-up (a second or more on many drives),
+// and only that frame says its count, so its reference, is gone. The stopped
+// run watches the bus for it, bus.boot_timeout at most, so the operator reads
+// "node 2 reference lost: the drive rebooted (boot-up)" rather than a lost TPDO.
+void Runner::await_boot_up() {
+  const controller::Outcome& o = ctl_->lifecycle().outcome();
+  const auto silent = [&] { return o.cause == Cause::PdoTimeout || o.cause == Cause::HeartbeatLost; };
+  if (!loop_ || !silent()) return;
+  bool referenced_incremental = false;
+  for (std::size_t i = 0; i < ctl_->master().size(); ++i) {
+    const canopen::DriveProxy& d = ctl_->master().drive(i);
+    if (d.node() == o.node) referenced_incremental = d.encoder() == canopen::EncoderKind::Incremental && d.referenced();
+  }
+  if (!referenced_incremental) return;
+  const long cycles = std::lround(choice_.cfg.bus.boot_timeout / period_);
+  for (long k = 0; k < cycles && silent() && !signal(); ++k) loop_->cycle(false);
 }
 
 bool Runner::home_drives() {

@@ -55,6 +55,7 @@ class Runner {
   bool referenced();   // every incremental axis referenced, else the run is refused
   bool home_drives();  // --home / home: CiA 402 homing, the positions checked after it
   void report_homing();
+  void await_boot_up();  // a silent incremental drive: did it reboot (and lose its reference)?
   bool plan(const Vec3& P0);
   bool await_plan(detail::BackgroundPlan& job);
   void announce_motion();

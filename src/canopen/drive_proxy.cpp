@@ -23,6 +23,7 @@ void DriveProxy::clear_events() noexcept {
   health_.position_jump = health_.reference_lost = false;  // the reference itself stays lost until homed
   health_.reset_failed = false;
   reason_[0] = '\0';  // live conditions set it again on the next read()
+  silence_reason_ = false;
 }
 
 bool DriveProxy::set_position(double d, double torque_offset_nm) noexcept {
@@ -44,7 +45,10 @@ void DriveProxy::lose_reference(const char* why) noexcept {
   const auto r = fmt::format_to_n(ref_note_, sizeof ref_note_ - 1, "lost: {}", why);
   *r.out = '\0';
   health_.reference_lost = true;
-  detail::set_first(reason_, "node {}: reference lost ({}): home again", node_, why);
+  // A drive that fell silent and now says why (it rebooted): the lost reference is the cause.
+  if (silence_reason_) reason_[0] = '\0';
+  silence_reason_ = false;
+  detail::set_first(reason_, "node {} reference lost: {}: home again", node_, why);
 }
 
 void DriveProxy::on_tpdo1(const can::Frame& f, double period) noexcept {
@@ -120,11 +124,16 @@ void DriveProxy::check(can::Nanos now, bool running) noexcept {
   }
   health_.fault = fault;
   const bool lost = running && hb_timeout_.count() > 0 && now - last_hb_ > hb_timeout_;
-  if (lost && !health_.heartbeat_lost)
+  if (lost && !health_.heartbeat_lost) {
+    silence_reason_ = silence_reason_ || !reason_[0];
     detail::set_first(reason_, "node {}: heartbeat lost (none for more than {:.0f} ms)", node_, hb_timeout_.count() * 1e-6);
+  }
   health_.heartbeat_lost = lost;
   const bool pdo_late = running && syncs_since_tpdo_ >= pdo_timeout_limit_;
-  if (pdo_late && !health_.pdo_timeout) detail::set_first(reason_, "node {}: no TPDO for {} SYNC cycles", node_, syncs_since_tpdo_);
+  if (pdo_late && !health_.pdo_timeout) {
+    silence_reason_ = silence_reason_ || !reason_[0];
+    detail::set_first(reason_, "node {}: no TPDO for {} SYNC cycles", node_, syncs_since_tpdo_);
+  }
   health_.pdo_timeout = pdo_late;
   // In homing mode bits 12 and 13 mean homing attained / homing error (the master's homing watches them).
   const bool on = enabled() && running && mode_shown_ != mode_homing;
@@ -138,6 +147,7 @@ void DriveProxy::check(can::Nanos now, bool running) noexcept {
                not_following_cycles_);
   health_.not_following = nf;
   if (health_.ok()) reason_[0] = '\0';
+  if (!reason_[0]) silence_reason_ = false;
 }
 
 can::Frame DriveProxy::make_rpdo(double, can::Nanos now) noexcept {
@@ -168,6 +178,7 @@ can::Frame DriveProxy::make_rpdo(double, can::Nanos now) noexcept {
         reset_phase_ = 0;
         health_.reset_failed = true;
         reason_[0] = '\0';
+        silence_reason_ = false;
         detail::set_first(reason_, "node {}: fault reset failed, still in {} (error code 0x{:04X} {})", node_, to_string(st),
                    emcy_.code, describe_emcy(emcy_.code));
         cw = cw::disable_voltage;

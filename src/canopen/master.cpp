@@ -106,7 +106,7 @@ void Master::dispatch(const can::Frame& f, can::Nanos now) noexcept {
       if (st == NmtState::BootUp) {
         d->booted_ = true;
         ++d->boots_;
-        if (!configuring_) d->lose_reference("boot-up message: the drive rebooted");
+        if (!configuring_) d->lose_reference("the drive rebooted (boot-up)");
       }
       if (running_ && st != NmtState::Operational) {
         if (st == NmtState::BootUp) {

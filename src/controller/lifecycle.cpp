@@ -109,6 +109,16 @@ void Lifecycle::note(const Event& e, const Observation& o) noexcept {
   std::snprintf(outcome_.text, sizeof outcome_.text, "%s", e.text ? e.text : "");
 }
 
+// A drive that fell silent (no TPDO, no heartbeat) and then lost its
+// reference by a boot-up: the reboot silenced it, and the lost reference is
+// what the operator must act on. It replaces the cause, not where it was seen.
+void Lifecycle::explain(const Event& e) noexcept {
+  const bool silence = outcome_.cause == Cause::PdoTimeout || outcome_.cause == Cause::HeartbeatLost;
+  if (!silence || e.cause != Cause::ReferenceLost || e.node != outcome_.node) return;
+  outcome_.cause = e.cause;
+  std::snprintf(outcome_.text, sizeof outcome_.text, "%s", e.text ? e.text : "");
+}
+
 bool Lifecycle::configured(can::Nanos at) noexcept {
   if (state_ != LifecycleState::Unconfigured) return false;
   go(LifecycleState::Configured, 0, at);
@@ -326,6 +336,7 @@ const Decision& Lifecycle::update(const Observation& o) noexcept {
     const int first = outcome_.cause == Cause::Operator ? 1 : 0;
     outcome_.later_signals = std::max(outcome_.later_signals, o.signals - first);
   }
+  explain(o.fault);
   decision_.follow = false;
   decision_.goal.fill(DriveGoal::DisableVoltage);
 

@@ -328,7 +328,7 @@ TEST(Homing, TheReferenceIsLostAndSaidSo) {
     switch (what) {
       case 0:
         r.drive(2).reboot(r.hub.now());
-        expect = "boot-up message";
+        expect = "the drive rebooted (boot-up)";
         break;
       case 1:
         r.drive(2).set_power_stage(false);
@@ -349,6 +349,9 @@ TEST(Homing, TheReferenceIsLostAndSaidSo) {
         << "case " << what << ": " << r.proxy(2).reference_note();
     EXPECT_TRUE(r.proxy(2).health().reference_lost) << "case " << what;
     EXPECT_NE(std::string(r.proxy(2).reason()).find("node 3"), std::string::npos) << r.proxy(2).reason();
+    if (what == 0) {  // silent first (no TPDO within 3 cycles), then the boot-up says why: the lost reference is the reason
+      EXPECT_STREQ(r.proxy(2).reason(), "node 3 reference lost: the drive rebooted (boot-up): home again");
+    }
     EXPECT_TRUE(r.proxy(0).referenced()) << "the others keep theirs";
   }
 }

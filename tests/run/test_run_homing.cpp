@@ -14,6 +14,7 @@
 #include "lindelta/canopen/units.hpp"
 #include "lindelta/run/report.hpp"
 #include "lindelta/run/stop_request.hpp"
+#include "lindelta/sim/fault_script.hpp"
 #include "lindelta/sim/rig.hpp"
 #include "run_fixture.hpp"
 
@@ -102,26 +103,42 @@ TEST(RunHoming, HomedRunReadsTheTruePositionOnEveryCycle) {
   }
 }
 
+// A drive rebooted after homing (the fault script's `reboot`): it falls
+// silent at once (no TPDO within 3 SYNC cycles: the run stops), and its
+// boot-up comes 20 ms later (lenient) or 1 s later (a slow drive's boot): the
+// run names the lost reference, not the silence, and the motion is refused.
 TEST(RunHoming, ADriveRebootedAfterHomingRefusesTheMotionNamingIt) {
-  const lindelta::Setup s = incremental_setup(5);
-  run::RunOptions o = test::fast_options("load-x", DriveMode::Csp, "homing-reboot");
-  o.home = true;
-  bool seen_homing = false, rebooted = false;
-  o.hooks.on_cycle = [&](const run::CycleView& v) {
-    if (!v.rig) return;
-    if (v.state == controller::LifecycleState::Homing) seen_homing = true;
-    if (seen_homing && !rebooted && v.state == controller::LifecycleState::Configured) {
-      v.rig->drive(1).reboot(v.rig->now());
-      rebooted = true;
-    }
-  };
-  const run::RunResult r = run::run(s, o);
-  std::printf("after a reboot of node 2: %s (exit %d)\n", r.error.c_str(), run::code(r.status));
-  EXPECT_TRUE(rebooted);
-  EXPECT_FALSE(r.completed);
-  EXPECT_EQ(r.status, run::ExitStatus::Refused) << r.error;
-  EXPECT_NE(r.error.find("node 2"), std::string::npos) << r.error;
-  std::filesystem::remove_all(o.out_dir);
+  for (const double boot_time : {0.02, 1.0}) {
+    lindelta::Setup s = incremental_setup(5);
+    s.config.sim.drives[1].boot_time = boot_time;
+    run::RunOptions o = test::fast_options("load-x", DriveMode::Csp, "homing-reboot");
+    o.home = true;
+    bool seen_homing = false, rebooted = false;
+    o.hooks.on_cycle = [&](const run::CycleView& v) {
+      if (!v.rig) return;
+      if (v.state == controller::LifecycleState::Homing) seen_homing = true;
+      if (seen_homing && !rebooted && v.state == controller::LifecycleState::Configured) {
+        sim::SimDrive* drives[] = {&v.rig->drive(0), &v.rig->drive(1), &v.rig->drive(2)};
+        sim::FaultSchedule script({sim::ScriptedFault{.kind = sim::ScriptedFaultKind::Reboot, .node = 2, .at = 0}},
+                                  drives);
+        script.tick(0, v.rig->now(), [](const std::string&) {});
+        rebooted = true;
+      }
+    };
+    const run::RunResult r = run::run(s, o);
+    std::printf("after a reboot of node 2 (boot time %.2f s): %s (exit %d)\n", boot_time, r.error.c_str(),
+                run::code(r.status));
+    EXPECT_TRUE(rebooted);
+    EXPECT_FALSE(r.completed);
+    EXPECT_EQ(r.final_state, controller::LifecycleState::Aborted) << "nothing enabled after the homing";
+    EXPECT_TRUE(r.rows.empty()) << "no motion recorded";
+    EXPECT_EQ(r.status, run::ExitStatus::Refused) << r.error;
+    EXPECT_EQ(r.cause, controller::Cause::ReferenceLost) << r.error;
+    EXPECT_NE(r.error.find("refusing to move: node 2 reference lost: the drive rebooted (boot-up)"), std::string::npos)
+        << r.error;
+    EXPECT_EQ(r.error.find("TPDO"), std::string::npos) << r.error;
+    std::filesystem::remove_all(o.out_dir);
+  }
 }
 
 // A drive that never reports "homing attained" ends the homing with its

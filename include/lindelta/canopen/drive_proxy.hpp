@@ -75,7 +75,9 @@ class DriveProxy {
   EncoderKind encoder() const noexcept { return encoder_; }
   bool referenced() const noexcept { return referenced_; }
   // Why an incremental axis is not referenced ("never homed since bring-up",
-  // "lost: boot-up message (the drive rebooted)"), "" while it is.
+  // "lost: the drive rebooted (boot-up)"), "" while it is. Its loss is the
+  // reason() ("node 2 reference lost: ..."), also after the drive's silence
+  // was the reason first (a reboot: no TPDO, then the boot-up).
   const char* reference_note() const noexcept { return ref_note_; }
   const HomingStatus& homing() const noexcept { return homing_; }
   // The mode 0x6061 last confirmed (the run's, or 6 while homing).
@@ -146,6 +148,7 @@ class DriveProxy {
   std::int32_t target_counts_ = 0;
   std::int16_t torque_cmd_ = 0;
   char reason_[160] = {};
+  bool silence_reason_ = false;  // reason_ is a lost heartbeat or TPDO (a later reference loss replaces it)
   // Reference and homing.
   EncoderKind encoder_ = EncoderKind::Absolute;
   bool referenced_ = true;

@@ -230,6 +230,7 @@ class Lifecycle {
  private:
   void go(LifecycleState to, std::uint64_t cycle, can::Nanos at, bool timed_out = false) noexcept;
   void note(const Event& e, const Observation& o) noexcept;  // the first cause wins
+  void explain(const Event& e) noexcept;  // ... unless a drive's silence turns out to be a reboot
   void begin_stop(const Observation& o, bool holding, bool timed_out = false) noexcept;
   // An operator signal or a fault: noted as the cause, and the quick stop begins.
   bool quick_stop_on_signal_or_fault(const Observation& o) noexcept;
