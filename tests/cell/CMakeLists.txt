@@ -22,7 +22,7 @@ if(NOT _py)
   set(_py /usr/bin/python3)
 endif()
 execute_process(COMMAND ${_py} -c "import websockets" RESULT_VARIABLE _ws_missing OUTPUT_QUIET ERROR_QUIET)
-set(_cases program must_show hostile contention faults signal soak)
+set(_cases program must_show hostile contention faults signal homing soak)
 if(TARGET lindelta_count_allocations)
   list(APPEND _cases allocations)  # the counting allocator cannot run under the sanitizers
 endif()

@@ -17,13 +17,19 @@ import websockets
 
 
 class CellServer:
-    """cell_test_server (or lindelta_ctrl serve) on a copy of config/ with `extra` YAML appended."""
+    """cell_test_server (or lindelta_ctrl serve) on a copy of config/ with `extra` YAML appended
+    (and `edit`, if given, applied to the copy's text first)."""
 
-    def __init__(self, binary, source, *args, extra="", listen="127.0.0.1:0"):
+    def __init__(self, binary, source, *args, extra="", listen="127.0.0.1:0", edit=None):
         self.dir = tempfile.mkdtemp(prefix="cell-test-")
         for f in ("lindelta.yaml", "lindelta.urdf"):
             shutil.copy(os.path.join(source, "config", f), self.dir)
         self.config = os.path.join(self.dir, "lindelta.yaml")
+        if edit:
+            with open(self.config) as f:
+                text = edit(f.read())
+            with open(self.config, "w") as f:
+                f.write(text)
         with open(self.config, "a") as f:
             f.write("\n" + extra)
         self.out = os.path.join(self.dir, "out")

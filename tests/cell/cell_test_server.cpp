@@ -2,7 +2,8 @@
 // process counted (tests/support/count_allocations): the cycle thread's
 // count is read after every cycle. A line "mark" on stdin takes the count
 // as the baseline; at exit it prints "cycle allocations since mark: N
-// (cycles C)". Same options as the subcommand (--config, --listen, --out,
+// (cycles C)". "fault AXIS CODE" and "reboot AXIS" make a simulated drive
+// fault with that EMCY or reset. Same options as the subcommand (--config, --listen, --out,
 // --token-file, --no-pace).
 #include <atomic>
 #include <csignal>
@@ -23,6 +24,8 @@ namespace {
 std::atomic<int> g_signal{0}, g_count{0};
 // "fault AXIS CODE" on stdin: that simulated drive faults with that EMCY code (in the next cycle).
 std::atomic<int> g_fault_axis{-1};
+// "reboot AXIS" on stdin: that simulated drive resets as after a watchdog (silent, then its boot-up).
+std::atomic<int> g_reboot_axis{-1};
 std::atomic<unsigned> g_fault_code{0};
 // "allocate" on stdin: the cycle thread allocates once (the allocation test's
 // check that its counter sees that thread).
@@ -35,6 +38,8 @@ void sim_hook(lindelta::sim::Rig& rig) noexcept {
   }
   const int axis = g_fault_axis.exchange(-1);
   if (axis >= 0) rig.drive(axis).inject_fault(static_cast<std::uint16_t>(g_fault_code.load()));
+  const int reboot = g_reboot_axis.exchange(-1);
+  if (reboot >= 0) rig.drive(reboot).reboot(rig.now());
 }
 extern "C" void on_signal(int s) {
   int none = 0;
@@ -82,6 +87,8 @@ int main(int argc, char** argv) {
             g_fault_code = code;
             g_fault_axis = static_cast<int>(axis);
           }
+        } else if (unsigned axis = 0; std::sscanf(line.c_str(), "reboot %u", &axis) == 1 && axis < 3) {
+          g_reboot_axis = static_cast<int>(axis);
         } else if (line == "allocate") {
           g_allocate = true;
         } else if (line == "mark") {

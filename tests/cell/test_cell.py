@@ -12,6 +12,12 @@ independent client (Python websockets), one case per ctest test:
   faults       a simulated drive fault: error_stop, the fault notification and
                status, queued jobs faulted, reset back to disabled, enable again.
   signal       SIGTERM while moving: stop on the path, power off, exit 0, record.
+  homing       incremental encoders, the sliders at power-up elsewhere than
+               count 0 says: enable refused not_homed, move not_enabled; home
+               (homing, then disabled, every drive homed); enable and a move
+               reached; an encoder EMCY loses node 2's reference (homed false,
+               enable refused naming it), a reboot node 3's; absolute
+               encoders: homed null, home not_available.
   allocations  the cycle thread allocates nothing while clients flood status,
                send malformed frames, subscribe at 1 kHz, queue jobs and jog.
   soak         unpaced cycles with jobs queued all along: memory flat, the
@@ -48,8 +54,8 @@ def off_line(p, a, b):
     return math.sqrt(sum((x - k * y) ** 2 for x, y in zip(d, u)))
 
 
-def server(*args, extra=""):
-    return CellServer(ARGS.server, ARGS.source, *args, extra=extra)
+def server(*args, extra="", edit=None):
+    return CellServer(ARGS.server, ARGS.source, *args, extra=extra, edit=edit)
 
 
 async def enabled_client(srv, topics=("state", "motion", "done", "fault"), rate=250):
@@ -367,6 +373,93 @@ async def faults():
         assert srv.wait() == 0
 
 
+def incremental(text):
+    """config/lindelta.yaml with every axis on an incremental encoder and the
+    simulated sliders at power-up where IK of (0.03, -0.04, -0.90) m puts
+    them (count 0, d = home_offset = 0.30 m, is elsewhere on every rail)."""
+    out = []
+    for line in text.splitlines(keepends=True):
+        out.append(line)
+        if line.startswith("    home_offset:"):
+            out.append("    encoder: incremental\n")
+        if line.rstrip() == "sim:":
+            out.append("  start_position: [0.4812, 0.5128, 0.4855]\n")
+    assert sum(1 for x in out if "encoder: incremental" in x) == 3 and any("start_position" in x for x in out)
+    return "".join(out)
+
+
+def homed(st):
+    return [d["homed"] for d in st["drives"]]
+
+
+async def homing():
+    # Searches at 0.1 m/s: the sliders start 160-190 mm below their home switches.
+    with server(extra="homing: {search_speed: 0.1, zero_speed: 0.01}\n", edit=incremental) as srv:
+        c = await Client.connect(srv.url)
+        await c.result("subscribe", {"topics": ["state", "done", "fault"]})
+        st = await c.result("status")
+        assert st["state"] == "disabled" and homed(st) == [False] * 3, st
+        t0 = time.monotonic()
+        e = await expect(c, "enable", None, 2, ["enable refused in state disabled: node 1 not homed (incremental encoder): "
+                                                "call home first"])
+        assert time.monotonic() - t0 < 1.0, "not_homed is the reply at once, not a timeout"
+        await expect(c, "move", {"to": [0.0, 0.0, -0.9]}, 1, ["state disabled"])
+        n = len(c.notes.get("state", []))
+        t0 = time.monotonic()
+        r = await c.result("home", timeout=60)
+        took = time.monotonic() - t0
+        assert r == {"state": "disabled", "homed": True}, r
+        states = [s["state"] for s in c.notes["state"][n:]]
+        assert states == ["homing", "disabled"], states
+        st = await c.result("status")
+        assert homed(st) == [True] * 3, st
+        for d in st["drives"]:
+            assert abs(d["position"] - 0.32) < 1e-3, f"node {d['node']} homed at {d['position']} m, its switch at 0.32 m"
+        print(f"home: {took:.2f} s, states {states}, sliders at {[round(d['position'], 5) for d in st['drives']]} m")
+        assert (await c.result("enable"))["state"] == "standby"
+        target = [0.02, 0.01, -0.89]
+        j = await c.result("move", {"to": target})
+        d = (await wait_done(c, [j["id"]]))[j["id"]]
+        assert d["outcome"] == "reached" and d["error"] < 1e-4, d
+        print(f"after homing: move to {target} reached, {d['error'] * 1e3:.4f} mm off")
+        await lose_a_reference(c, srv)
+        await c.result("shutdown")
+        assert srv.wait() == 0
+    with server() as srv:  # absolute encoders: nothing to home
+        c = await Client.connect(srv.url)
+        st = await c.result("status")
+        assert homed(st) == [None] * 3, st
+        await expect(c, "home", {}, 10, ["nothing to home: every axis has an absolute encoder"])
+        await c.result("shutdown")
+        assert srv.wait() == 0
+
+
+async def lose_a_reference(c, srv):
+    """An encoder EMCY (0x7305, incremental sensor 1 faulty) on node 2: error_stop;
+    after the reset node 2 is not homed (the others are) and enable says so.
+    Then node 3 reboots: error_stop, and it is not homed either."""
+    srv.proc.stdin.write("fault 1 7305\n")
+    srv.proc.stdin.flush()
+    await c.wait_note("state", lambda s: s["state"] == "error_stop", timeout=5)
+    st = await c.result("status")
+    assert homed(st) == [True, False, True], st
+    await asyncio.sleep(1.0)
+    assert (await c.result("reset"))["state"] == "disabled"
+    e = await expect(c, "enable", None, 2, ["node 2 not homed (incremental encoder; its reference was lost): call home first"])
+    st = await c.result("status")
+    assert st["state"] == "disabled" and homed(st) == [True, False, True], st
+    # Node 3 reboots (silent, then its boot-up 20 ms later): error_stop, and its reference is gone too.
+    srv.proc.stdin.write("reboot 2\n")
+    srv.proc.stdin.flush()
+    await c.wait_note("state", lambda s: s["state"] == "error_stop", timeout=5)
+    deadline = time.monotonic() + 2
+    while homed(st) != [True, False, False] and time.monotonic() < deadline:
+        await asyncio.sleep(0.02)
+        st = await c.result("status")
+    assert homed(st) == [True, False, False], st
+    print(f"node 3 rebooted: homed {homed(st)}, last_fault {st['last_fault']['text']!r}")
+
+
 async def sigterm():
     with server() as srv:
         c = await enabled_client(srv)
@@ -514,6 +607,7 @@ async def program():
 
 
 CASES = {"program": program, "must_show": must_show, "hostile": hostile, "contention": contention, "faults": faults, "signal": sigterm,
+         "homing": homing,
          "allocations": allocations, "soak": soak}
 
 if __name__ == "__main__":

@@ -84,6 +84,7 @@ struct Cell::Impl {
   GroupState state() const;
   serve::AppError refused(const char* method, int code, const std::string& why) const;
   void check_motion_allowed(const char* method) const;
+  const DriveSnapshot* unhomed() const;  // the first incremental axis not referenced (last snapshot), or none
   void accept_job(JobRequest job, serve::Responder r);
   void planned(const JobRequest& job, std::vector<Part> parts, double duration, serve::Responder r);
   void begin_shutdown(std::optional<serve::Responder> r);

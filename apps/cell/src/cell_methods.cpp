@@ -57,7 +57,8 @@ void Cell::Impl::add_methods() {
       wait_for([this, r, seen](GroupState st) {
         if (st == GroupState::Homing) *seen = true;
         if (st == GroupState::ErrorStop) return r.fail(err::faulted, "homing failed: the group is in error_stop", R"({"state":"error_stop","last_fault":)" + last_fault + "}"), true;
-        if (*seen && st == GroupState::Disabled) return r.reply(R"({"state":"disabled","homed":true})"), true;
+        if (*seen && st == GroupState::Disabled)
+          return r.reply(fmt::format(R"({{"state":"disabled","homed":{}}})", unhomed() ? "false" : "true")), true;
         return false;
       }, timeout, [r] { r.fail(err::timeout, "home: the homing did not start or did not end", R"({"state":"disabled"})"); });
     });

@@ -20,6 +20,13 @@ Command cmd(CommandKind k, std::uint64_t epoch = 0) {
 }
 }  // namespace
 
+const DriveSnapshot* Cell::Impl::unhomed() const {
+  if (!have_snap) return nullptr;
+  for (const DriveSnapshot& d : snap.drives)
+    if (d.incremental && !d.homed) return &d;
+  return nullptr;
+}
+
 void Cell::Impl::begin_shutdown(std::optional<Responder> r) {
   const bool first = !shutting_down;
   shutting_down = true;
@@ -50,6 +57,10 @@ void Cell::Impl::add_power_methods() {
       if (s == GroupState::Standby) return static_cast<void>(r.reply(state_reply(s)));
       if (s == GroupState::ErrorStop) throw refused("enable", err::faulted, "reset first");
       if (s != GroupState::Disabled) throw refused("enable", err::wrong_state, "enable is for a disabled group");
+      // The controller would refuse too (no motion on a position that means nothing): say so at once.
+      if (const DriveSnapshot* d = unhomed())
+        throw refused("enable", err::not_homed, fmt::format("node {} not homed (incremental encoder{}): call home first",
+                                                            d->node, d->reference_lost ? "; its reference was lost" : ""));
       send(cmd(CommandKind::Enable));
       const double timeout = setup.config.lifecycle.enable_timeout + 3.0;
       wait_for([this, r](GroupState st) {

@@ -93,9 +93,10 @@ std::string Cell::Impl::status_json() const {
   for (std::size_t i = 0; i < 3; ++i) {
     const DriveSnapshot& d = s.drives[i];
     fmt::format_to(std::back_inserter(out),
-                   R"({}{{"node":{},"cia402":"{}","statusword":{},"position":{},"velocity":{},"torque":{},"homed":null,"fault":{}}})",
+                   R"({}{{"node":{},"cia402":"{}","statusword":{},"position":{},"velocity":{},"torque":{},"homed":{},"fault":{}}})",
                    i ? "," : "", d.node, canopen::to_string(static_cast<canopen::Cia402State>(d.cia402)), d.statusword,
-                   num(d.position), num(d.velocity), num(d.torque), d.fault ? "true" : "false");
+                   num(d.position), num(d.velocity), num(d.torque), !d.incremental ? "null" : d.homed ? "true" : "false",
+                   d.fault ? "true" : "false");
   }
   fmt::format_to(std::back_inserter(out),
                  R"(],"last_fault":{},"cycle":{},"t":{},"latency_us":{{"p50":{},"p99":{},"max":{},"count":{}}},"holder":{}}})",

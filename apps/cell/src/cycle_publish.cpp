@@ -125,6 +125,9 @@ void Cycle::publish(std::int64_t latency_ns) noexcept {
     o.torque_model = r.tau_model[k];
     o.position_ref = r.d_ref[k];
     o.fault = (o.statusword & 0x0008) != 0;
+    o.incremental = d.encoder() == canopen::EncoderKind::Incremental;
+    o.homed = o.incremental && d.referenced();
+    o.reference_lost = o.incremental && !o.homed && d.reference_note()[0] == 'l';  // "lost: ..."
   }
   static_cast<void>(snapshots_.try_push(s));
   const LifecycleState lc = ctl_.state();

@@ -67,6 +67,9 @@ struct DriveSnapshot {
   double position = 0, velocity = 0, torque = 0;
   double torque_model = 0, position_ref = 0;  // NaN when nothing is commanded
   bool fault = false;
+  bool incremental = false;     // an incremental encoder: homed says whether its position means anything
+  bool homed = false;           // incremental: referenced (homed, and not lost since)
+  bool reference_lost = false;  // incremental, not homed: it was, and lost it (a reboot, an encoder EMCY, ...)
 };
 
 // After every cycle.
