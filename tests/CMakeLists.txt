@@ -1,12 +1,23 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# lindelta_add_test(NAME SOURCES... [LIBS ...] [LABELS ...] [TIMEOUT S]): one gtest binary, registered with ctest.
+# lindelta_add_test(NAME SOURCES... [LIBS ...] [LABELS ...] [TIMEOUT S] [ONE_PROCESS]): one gtest binary,
+# registered with ctest: each of its tests on its own, or with ONE_PROCESS the
+# whole binary as one ctest test, for tests that share a costly fixture (a
+# long simulation built once per process).
 function(lindelta_add_test name)
-  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "ONE_PROCESS" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main lindelta_warnings)
   target_compile_definitions(${name} PRIVATE LINDELTA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(T_ONE_PROCESS)
+    if(NOT T_TIMEOUT)
+      set(T_TIMEOUT 600)
+    endif()
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT})
+    return()
+  endif()
   # gtest_discover_tests (CMake 3.25) writes PROPERTIES unquoted into the test
   # file, so of several labels only the first survived ("LABELS soak nosan"
   # made nosan a property name, and the soak test ran under the sanitizers).

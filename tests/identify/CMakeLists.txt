@@ -17,12 +17,13 @@ lindelta_add_test(test_identify_oracle
 lindelta_add_test(test_identify
   SOURCES test_identify.cpp
   LIBS lindelta::identify)
-lindelta_add_test(test_identify_sim
+# Both binaries' tests share one 150-s simulated excitation run: one process each.
+lindelta_add_test(test_identify_sim ONE_PROCESS
   SOURCES test_identify_sim.cpp
   LIBS lindelta::identify lindelta_run)
 # The same against the Pinocchio machine (sim.engine: pinocchio).
 if(TARGET lindelta_sim_pinocchio)
-  lindelta_add_test(test_identify_sim_pinocchio
+  lindelta_add_test(test_identify_sim_pinocchio ONE_PROCESS
     SOURCES test_identify_sim.cpp
     LIBS lindelta::identify lindelta_run lindelta::sim_pinocchio
     LABELS oracle nosan)
