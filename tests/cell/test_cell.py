@@ -527,8 +527,9 @@ async def soak():
         c = await enabled_client(srv, ("state", "done", "fault"))
         rss, t0 = [], time.monotonic()
         jobs, k = [], 0
-        cycles0 = (await c.result("status"))["cycle"]
-        while time.monotonic() - t0 < ARGS.soak_seconds:
+        cycles0 = now = (await c.result("status"))["cycle"]
+        # --soak-cycles N: until the controller has run N cycles (28.8e6 = 8 h at 1 kHz); else --soak-seconds of wall time.
+        while (now - cycles0 < ARGS.soak_cycles) if ARGS.soak_cycles else (time.monotonic() - t0 < ARGS.soak_seconds):
             while len(jobs) - len(c.notes.get("done", [])) < 6:
                 t = TARGETS[k % len(TARGETS)]
                 jobs.append((await c.result("move" if k % 5 else "pick_place",
@@ -537,6 +538,8 @@ async def soak():
                 k += 1
             rss.append(srv.rss_kb())
             await asyncio.sleep(0.2)
+            if ARGS.soak_cycles:
+                now = (await c.result("status"))["cycle"]
         await wait_done(c, jobs)
         st = await c.result("status")
         await c.result("shutdown")
@@ -550,7 +553,9 @@ async def soak():
         exitev = events[-1]
         q = len(rss) // 4
         early, late = max(rss[q:2 * q]), max(rss[-q:])
-        print(f"soak: {cycles} cycles = {cycles / 1000 / 60:.1f} min at 1 kHz in {ARGS.soak_seconds:.0f} s; {len(done)} jobs "
+        e = max(1, len(rss) // 8)
+        print("soak: RSS max per eighth of the run [kB]:", [max(rss[k * e:(k + 1) * e] or rss[-1:]) for k in range(8)])
+        print(f"soak: {cycles} cycles = {cycles / 1000 / 60:.1f} min at 1 kHz in {time.monotonic() - t0:.0f} s; {len(done)} jobs "
               f"reached; RSS {rss[0]} -> {early} (2nd quarter max) -> {late} kB (last quarter max); record {files} "
               f"{sizes} bytes, {exitev['rotations']} rotations, {exitev['rows']} rows, {exitev['rows_dropped']} dropped")
         assert files == ["run.1.csv", "run.2.csv", "run.csv"], files
@@ -617,6 +622,7 @@ if __name__ == "__main__":
     p.add_argument("--source", required=True)
     p.add_argument("--case", required=True, choices=sorted(CASES))
     p.add_argument("--soak-seconds", type=float, default=10)
+    p.add_argument("--soak-cycles", type=int, default=0)
     ARGS = p.parse_args()
     asyncio.run(CASES[ARGS.case]())
     print(f"cell_client.{ARGS.case}: 1 passed, 0 failed")
