@@ -10,16 +10,9 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-"$root/tools/setup.sh"
-jobs=$(nproc)
-status=0
-export LINDELTA_VCAN_REQUIRE=1  # no vcan bus and no guest: a failure, not a skip
-export LINDELTA_NO_SKIP=1       # tests that could skip (e.g. the tmpfs mount) fail instead
-strict=(-DLINDELTA_WERROR=ON)
-
 # Each stage's wall time, printed as it ends and summed up at the end (the
 # suite's budget is 15 minutes: these say where it goes).
-t_suite=$SECONDS t_stage=$SECONDS name_stage="set-up" times=()
+t_suite=$SECONDS t_stage=$SECONDS name_stage="set-up (Debian packages, the PyPI wheels)" times=()
 stage_done() {
   times+=("$(printf '%5d s  %s' $((SECONDS - t_stage)) "$name_stage")")
   echo "tools/test.sh: ${times[-1]}"
@@ -29,6 +22,13 @@ stage() {
   t_stage=$SECONDS name_stage="$*"
   echo; echo "=== $* ==="
 }
+"$root/tools/setup.sh"
+jobs=$(nproc)
+status=0
+export LINDELTA_VCAN_REQUIRE=1  # no vcan bus and no guest: a failure, not a skip
+export LINDELTA_NO_SKIP=1       # tests that could skip (e.g. the tmpfs mount) fail instead
+strict=(-DLINDELTA_WERROR=ON)
+
 
 # Runs a test command, showing its output; fails if it fails or if any test
 # in it was skipped (ctest lists those as "(Skipped)").
@@ -45,7 +45,6 @@ no_skips() {
   return "$rc"
 }
 
-stage "build (Release)"
 # Pinocchio (pip, cached in build/pinocchio-venv) for the oracle test and the peer
 # benchmark: required.
 pin_prefix=$(tools/pinocchio/setup.sh build) || { echo "tools/test.sh: Pinocchio could not be installed: the oracle test is required"; exit 1; }
@@ -58,6 +57,7 @@ motion_libs=(-DLINDELTA_RUCKIG_PREFIX="$ruckig_prefix" -DLINDELTA_TOPPRA_PREFIX=
 # interop tests (vcan stage) check the master and the simulated drive against: required.
 canopen_python=$(tools/canopen/setup.sh build) || { echo "tools/test.sh: python-canopen could not be installed: the interop tests are required"; exit 1; }
 motion_libs+=(-DLINDELTA_CANOPEN_PYTHON="$canopen_python")
+stage "build (Release)"
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DLINDELTA_PINOCCHIO_PREFIX="$pin_prefix" "${motion_libs[@]}" "${strict[@]}" >/dev/null
 cmake --build build -j"$jobs"
 
