@@ -34,4 +34,10 @@ endif()
 if(TARGET lindelta_ctrl)
   add_test(NAME calibrate.cli_campaign COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_campaign.sh $<TARGET_FILE:lindelta_ctrl> ${PROJECT_SOURCE_DIR})
   set_tests_properties(calibrate.cli_campaign PROPERTIES LABELS "cli" TIMEOUT 300)
+  # The same campaign on the machine integrated by Pinocchio (sim.engine: pinocchio).
+  if(TARGET lindelta_sim_pinocchio)
+    add_test(NAME calibrate.cli_campaign_pinocchio
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_campaign.sh $<TARGET_FILE:lindelta_ctrl> ${PROJECT_SOURCE_DIR} pinocchio)
+    set_tests_properties(calibrate.cli_campaign_pinocchio PROPERTIES LABELS "cli;oracle;nosan" TIMEOUT 300)
+  endif()
 endif()

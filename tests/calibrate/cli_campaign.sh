@@ -5,11 +5,20 @@
 # --trajectory calibration (the tracker writes meas.csv), calibrate with
 # --validate on held-out uniform poses, run load-x again with CAL.yaml. Then
 # what the command refuses: one line on stderr, its exit status, no CAL.yaml.
+# usage: cli_campaign.sh LINDELTA_CTRL SOURCE_DIR [ENGINE]; ENGINE pinocchio:
+# the machine as built integrated by Pinocchio (sim.engine), not by lindelta.
 set -u
-ctrl=$1 src=$2
+ctrl=$1 src=$2 engine=${3:-lindelta}
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 M=$src/config/calib/model.yaml
+if [ "$engine" != lindelta ]; then
+  cp -r "$src/config" "$tmp/cfg"  # the whole folder: calib/ names ../lindelta.urdf
+  sed -i "s/^sim:$/sim:\n  engine: $engine/" "$tmp/cfg/calib/model.yaml"
+  grep -q "^  engine: $engine" "$tmp/cfg/calib/model.yaml" || fail "could not set sim.engine: $engine"
+  M=$tmp/cfg/calib/model.yaml
+fi
+echo "engine: $engine"
 sim=(--no-pace --no-plot --no-realtime)
 
 out=$("$ctrl" calibrate --config "$M" --poses 24 --out "$tmp/poses.csv" 2>"$tmp/err") || fail "calibrate --poses: $(cat "$tmp/err")"
