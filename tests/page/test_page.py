@@ -182,10 +182,13 @@ def case_page(a):
         t, _ = until("the shown x to rise by 1 mm while held", lambda: shown_xyz(d)[0] > x0 + 1.0)
         step("jog +X pressed -> shown x up 1 mm", t, 2.0)
         time.sleep(0.6)
+        # The controller's x read between two readings of the page's: within them, but for the
+        # page's own lag (a 250 Hz sample shown at the next frame: 2 mm at 50 mm/s covers 40 ms).
+        before = shown_xyz(d)[0]
         held = ctl(url, "status")
-        page_x = shown_xyz(d)[0]
+        after = shown_xyz(d)[0]
         assert held["state"] == "moving" and held["mode"] == "jog", held["state"]
-        assert abs(held["platform"]["x"] * 1e3 - page_x) < 5.0, (held["platform"]["x"], page_x)  # 50 mm/s, ≤0.1 s apart
+        assert before - 2.0 <= held["platform"]["x"] * 1e3 <= after + 2.0, (before, held["platform"]["x"], after)
         ActionChains(d).release().perform()
         t_rel = time.monotonic()
         until("the platform at rest after release", lambda: at_rest(url)[0], timeout=3)
@@ -269,6 +272,23 @@ def case_page(a):
         t, _ = until("the move done at 100 %", lambda: js(d, "window.lindelta.done.length") > 0 and
                      js(d, "window.lindelta.done[0].outcome") == "reached", timeout=5)
         step("override 0 -> 100 % -> move reached", t, 5.0)
+
+        # Esc is STOP: a slow move ends `stopped` on its path, the group in standby.
+        slider.send_keys(Keys.HOME)
+        for _ in range(5):
+            slider.send_keys(Keys.ARROW_RIGHT)
+        until("override 5 %", lambda: abs(ctl(url, "status")["override"] - 0.05) < 1e-9, timeout=3)
+        set_field(d, "move-x", "60")
+        set_field(d, "move-y", "-30")
+        click(d, d.find_element(By.ID, "btn-move"))
+        until("moving shown", lambda: state_of(d) == "moving", timeout=3)
+        time.sleep(0.3)
+        d.find_element(By.TAG_NAME, "body").send_keys(Keys.ESCAPE)
+        t, _ = until("the move stopped by Esc", lambda: js(d, "window.lindelta.done[0].outcome") == "stopped", timeout=3)
+        step("Esc -> the move stopped on its path", t, 1.0)
+        until("standby after the stop", lambda: state_of(d) == "standby", timeout=3)
+        slider.send_keys(Keys.END)
+        until("override 100 %", lambda: ctl(url, "status")["override"] == 1, timeout=3)
 
         # The scope while pick-and-places run: frame rate, pause, zoom, export.
         set_field(d, "pick-count", "12")

@@ -7,6 +7,11 @@ import { Scope, Capture, csv } from "./scope.js";
 import { drawWorkspace, drawLatency, statusWords } from "./views.js";
 
 const $ = (id) => document.getElementById(id);
+// Text written only when it changed: each write costs a layout, at 20–60 Hz.
+function setText(el, text) {
+  const t = String(text);
+  if (el.textContent !== t) el.textContent = t;
+}
 const token = new URLSearchParams(location.search).get("token");
 const url = `${location.protocol === "https:" ? "wss" : "ws"}://${location.host}/rpc${token ? `?token=${encodeURIComponent(token)}` : ""}`;
 
@@ -150,21 +155,25 @@ function renderDrives() {
   const m = page.motion;
   const cells = (row) => document.querySelectorAll(`#drives tr[data-row="${row}"] td`);
   s.drives.forEach((d, i) => {
-    cells("node")[i].textContent = d.node;
-    cells("cia402")[i].textContent = d.cia402;
-    cells("bits")[i].innerHTML = "";
-    for (const w of statusWords(d.statusword, page.state === "homing")) {
-      const b = document.createElement("span");
-      b.className = /^[A-Z]/.test(w) ? "bit bad" : "bit";
-      b.textContent = w;
-      cells("bits")[i].append(b);
+    setText(cells("node")[i], d.node);
+    setText(cells("cia402")[i], d.cia402);
+    const bits = cells("bits")[i], key = `${d.statusword}/${page.state === "homing"}`;
+    if (bits.dataset.key !== key) {
+      bits.dataset.key = key;
+      bits.innerHTML = "";
+      for (const w of statusWords(d.statusword, page.state === "homing")) {
+        const b = document.createElement("span");
+        b.className = /^[A-Z]/.test(w) ? "bit bad" : "bit";
+        b.textContent = w;
+        bits.append(b);
+      }
+      bits.title = `0x${d.statusword.toString(16).padStart(4, "0")}`;
     }
-    cells("bits")[i].title = `0x${d.statusword.toString(16).padStart(4, "0")}`;
-    cells("homed")[i].textContent = d.homed === null ? "absolute encoder" : d.homed ? "yes" : "NO";
-    cells("position")[i].textContent = fmt(d.position, 1e3, 3);
-    cells("velocity")[i].textContent = fmt(d.velocity, 1e3, 1);
-    cells("torque")[i].textContent = fmt(d.torque, 1, 3);
-    cells("ferr")[i].textContent = m ? fmt(m.drives[i].following_error, 1e6, 1) : "–";
+    setText(cells("homed")[i], d.homed === null ? "absolute encoder" : d.homed ? "yes" : "NO");
+    setText(cells("position")[i], fmt(d.position, 1e3, 3));
+    setText(cells("velocity")[i], fmt(d.velocity, 1e3, 1));
+    setText(cells("torque")[i], fmt(d.torque, 1, 3));
+    setText(cells("ferr")[i], m ? fmt(m.drives[i].following_error, 1e6, 1) : "–");
   });
   $("payload").textContent = fmt(s.payload, 1, 3);
 }
@@ -262,6 +271,10 @@ async function command(method, params = {}, label = method) {
 const quietly = (p) => p.catch(() => {});
 
 $("btn-stop").onclick = () => quietly(command("stop").then((r) => say(`stopped at (${r.at ? r.at.map((v) => (v * 1e3).toFixed(1)).join(", ") : "–"}) mm`)));
+// Escape anywhere is STOP, as the button (a keyboard at the panel reaches it without aiming).
+document.addEventListener("keydown", (ev) => {
+  if (ev.key === "Escape") $("btn-stop").click();
+});
 $("btn-enable").onclick = () => quietly(command("enable").then(() => say("enabled: standby")));
 $("btn-disable").onclick = () => quietly(command("disable").then(() => say("disabled: power off")));
 $("btn-home").onclick = () => quietly(command("home").then(() => say("homed")));
@@ -385,12 +398,14 @@ $("btn-export").onclick = () => download(scope.csvShown(), `lindelta-scope-${Dat
 
 let second = performance.now(), samples0 = 0, frames0 = 0;
 function frame(now) {
+  const t0 = performance.now();
   scope.draw();
+  page.drawMs = 0.9 * (page.drawMs || 0) + 0.1 * (performance.now() - t0);  // the scope's cost per frame, smoothed
   const m = page.motion;
-  if (m && m.platform) {
-    $("pos-x").textContent = fmt(m.platform[0], 1e3, 2);
-    $("pos-y").textContent = fmt(m.platform[1], 1e3, 2);
-    $("pos-z").textContent = fmt(m.platform[2], 1e3, 2);
+  if (m && m.platform && scope.frames % 3 === 0) {  // digits at 20 Hz: nobody reads them faster, and each costs a layout
+    setText($("pos-x"), fmt(m.platform[0], 1e3, 2));
+    setText($("pos-y"), fmt(m.platform[1], 1e3, 2));
+    setText($("pos-z"), fmt(m.platform[2], 1e3, 2));
   }
   if (scope.frames % 4 === 0) {
     const j = page.status && page.status.job;
@@ -402,7 +417,7 @@ function frame(now) {
   if (now - second >= 1000) {
     page.rates = { samples: ((page.samples - samples0) * 1000) / (now - second), frames: ((scope.frames - frames0) * 1000) / (now - second) };
     (second = now), (samples0 = page.samples), (frames0 = scope.frames);
-    $("scope-rate").textContent = `${page.rates.samples.toFixed(0)} samples/s, ${page.rates.frames.toFixed(0)} frames/s`;
+    setText($("scope-rate"), `${page.rates.samples.toFixed(0)} samples/s, ${page.rates.frames.toFixed(0)} frames/s`);
   }
   requestAnimationFrame(frame);
 }
