@@ -44,7 +44,8 @@ struct RunArgs {
   CalibrationRunArgs calibration;
 };
 
-int run_cmd(const Globals& g, RunArgs a) {
+// The flags that need no config: one usage error naming the first wrong one.
+void check_run_args(RunArgs& a) {
   check_job_flags(a.job);
   if (!wants_job(a.job) && a.opt.trajectory != "excitation" && a.opt.trajectory != "calibration" &&
       !paper_trajectory(a.opt.trajectory))
@@ -62,15 +63,20 @@ int run_cmd(const Globals& g, RunArgs a) {
   opt.pace = !a.no_pace;
   opt.realtime = !a.no_rt;
   opt.sim.sdo_delay = a.sim_sdo_delay;
-  std::unique_ptr<run::FaultInjector> injector;
-  if (!a.sim_fault.empty()) {
-    try {
-      injector = std::make_unique<run::FaultInjector>(run::parse_sim_fault(a.sim_fault), 0.0, 0.0, canopen::AxisConfig{});
-    } catch (const std::invalid_argument& e) {
-      throw run::StatusError(run::ExitStatus::Usage, e.what());
-    }
+}
+
+// --sim-fault, parsed before the config is read (a usage error), placed on its axis once it is.
+std::unique_ptr<run::FaultInjector> parse_injector(const std::string& spec) {
+  if (spec.empty()) return nullptr;
+  try {
+    return std::make_unique<run::FaultInjector>(run::parse_sim_fault(spec), 0.0, 0.0, canopen::AxisConfig{});
+  } catch (const std::invalid_argument& e) {
+    throw run::StatusError(run::ExitStatus::Usage, e.what());
   }
-  const Setup setup = load_setup(g.config_path);
+}
+
+// What the run follows: a job (moves, pick-and-place), the excitation, the calibration poses, or a paper path.
+void choose_motion(run::RunOptions& opt, const RunArgs& a, const Setup& setup) {
   if (wants_job(a.job)) {
     JobSpec spec = make_job(a.job, setup);
     // A law with feedback on top of the planned torque (CST) needs room for it.
@@ -91,27 +97,39 @@ int run_cmd(const Globals& g, RunArgs a) {
   } else if (opt.trajectory == "calibration") {
     opt.path = calibration_trajectory(setup, a.calibration);
   }
+}
+
+// The simulated tracker and the fault injector, run after every cycle.
+void hook_cycle(run::RunOptions& opt, std::unique_ptr<run::FaultInjector>& injector,
+                const std::unique_ptr<sim::Tracker>& tracker, const Setup& setup) {
+  if (injector) {
+    const auto k = static_cast<std::size_t>(injector->fault().axis);
+    *injector = run::FaultInjector(injector->fault(), 1.0 / setup.config.cycle_rate, setup.robot.chain[k].d_max,
+                                   setup.config.axis[k]);
+  }
+  if (!injector && !tracker) return;
+  opt.hooks.on_cycle = [&injector, &tracker](const run::CycleView& v) {
+    if (tracker) observe(*tracker, v);
+    if (injector && v.rig && injector->tick(*v.rig, v.cycle, v.state, v.segment)) {
+      print_line(fmt::format("sim-fault: {} on axis {} in cycle {}", run::to_string(injector->fault().what),
+                             injector->fault().axis + 1, v.cycle));
+      // An operator stop is a real signal, through the kernel, to this process.
+      if (injector->fault().what == run::FaultClass::Signal) std::raise(SIGINT);
+    }
+  };
+}
+
+int run_cmd(const Globals& g, RunArgs a) {
+  check_run_args(a);
+  run::RunOptions& opt = a.opt;
+  std::unique_ptr<run::FaultInjector> injector = parse_injector(a.sim_fault);
+  const Setup setup = load_setup(g.config_path);
+  choose_motion(opt, a, setup);
   const std::unique_ptr<sim::Tracker> tracker = simulated_tracker(setup, opt, opt.path.get());
   check_run_files(opt.out_dir, opt.bus_log, setup, a.job.moves);
   const io::DirLock out_lock = run::prepare_output_dir(opt.out_dir, a.force);  // one run per folder, for the run's life
   if (!out_lock.warning().empty()) print_line("warning: --out " + out_lock.warning());
-  if (injector) {
-    const int axis = injector->fault().axis;
-    const auto k = static_cast<std::size_t>(axis);
-    *injector = run::FaultInjector(injector->fault(), 1.0 / setup.config.cycle_rate, setup.robot.chain[k].d_max,
-                                   setup.config.axis[k]);
-  }
-  if (injector || tracker) {
-    opt.hooks.on_cycle = [&injector, &tracker](const run::CycleView& v) {
-      if (tracker) observe(*tracker, v);
-      if (injector && v.rig && injector->tick(*v.rig, v.cycle, v.state, v.segment)) {
-        print_line(fmt::format("sim-fault: {} on axis {} in cycle {}", run::to_string(injector->fault().what),
-                               injector->fault().axis + 1, v.cycle));
-        // An operator stop is a real signal, through the kernel, to this process.
-        if (injector->fault().what == run::FaultClass::Signal) std::raise(SIGINT);
-      }
-    };
-  }
+  hook_cycle(opt, injector, tracker, setup);
   opt.stop = &stop_request();
   opt.info = print_line;
   opt.hooks.on_step = [](const std::string& p) { print_line("state: " + p); };

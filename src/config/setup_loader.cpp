@@ -245,17 +245,13 @@ void read_serve(const Map& top, ServeConfig& c) {
   c.record_files = static_cast<int>(s.integer_or("record_files", 2, 1000, c.record_files));
 }
 
-Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
-  Setup setup;
-  Robot& robot = setup.robot;
-  ControllerConfig& cfg = setup.config;
-  cfg.config_path = file;
-  if (root.IsNull() || !root.IsDefined())
-    fail_at(file, root.Mark(), "", "empty: expected the keys robot, controller, limits, axes, bus");
-  const Map top(file, root, "", {"robot", "controller", "limits", "axes", "bus", "drives", "lifecycle", "sim",
-                                 "manual", "serve", "homing"});
+// robot: the URDF and what URDF has no place for; the payload and the singularity margins.
+struct RobotKeys {
+  double payload = 0;
+  SingularityLimits singular;
+};
 
-  // robot: the URDF and what URDF has no place for.
+RobotKeys read_robot(const Map& top, const std::string& file, ControllerConfig& cfg) {
   const Map r = top.map("robot", {"urdf", "payload", "singularity"});
   const std::string urdf = r.string("urdf");
   if (urdf.empty()) r.fail("urdf", "must name the URDF file (relative to this file's folder)");
@@ -265,12 +261,15 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
   cfg.urdf_path = urdf_path.lexically_normal().string();
   if (const std::string why = input_problem(cfg.urdf_path); !why.empty())
     r.fail("urdf", why + " (the path is relative to the folder of " + file + ")");
-  const double payload = r.number("payload", non_negative(1e3));
+  RobotKeys k;
+  k.payload = r.number("payload", non_negative(1e3));
   const Map sing = r.map("singularity", {"min_transmission", "min_det_jx"});
-  SingularityLimits singular;
-  singular.min_transmission = sing.number("min_transmission", Range{0, 1, true, true});
-  singular.min_det_Jx = sing.number("min_det_jx", Range{0, 1, true, true});
+  k.singular.min_transmission = sing.number("min_transmission", Range{0, 1, true, true});
+  k.singular.min_det_Jx = sing.number("min_det_jx", Range{0, 1, true, true});
+  return k;
+}
 
+void read_controller(const Map& top, ControllerConfig& cfg) {
   const Map c = top.map("controller", {"cycle_rate", "mode", "gains", "following_error", "overspeed"});
   cfg.cycle_rate = c.number("cycle_rate", positive(1e5));
   if (!canopen::interpolation_period(1.0 / cfg.cycle_rate))
@@ -292,14 +291,11 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
     if (const int i = gains_too_fast_for(cfg.gains, cfg.cycle_rate); i >= 0)
       g.fail("kd", gains_rate_problem(cfg.gains, i, cfg.cycle_rate));
   }
+}
 
-  const Map l = top.map("limits", {"position", "velocity", "acceleration", "torque", "approach_speed"});
-  cfg.limits.max_velocity = l.number("velocity", positive(100));
-  cfg.limits.max_acceleration = l.number("acceleration", positive(1e4));
-  cfg.limits.max_torque = Vec3::Constant(l.number("torque", positive(1e4)));
-  cfg.limits.approach_speed = l.number("approach_speed", positive(100));
-
-  const std::vector<Map> axes =
+// axes: one entry per rail; node ids distinct, the torque limit within each motor's peak.
+std::vector<Map> read_axes(const Map& top, const Map& limits, Robot& robot, ControllerConfig& cfg) {
+  std::vector<Map> axes =
       top.maps("axes", 3, {"node_id", "pulley_radius", "inertia", "friction", "counts_per_rev",
                            "polarity", "home_offset", "rated_torque", "max_torque", "encoder"});
   for (std::size_t i = 0; i < 3; ++i) {
@@ -310,86 +306,73 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
         axes[i].fail("node_id", "node id " + std::to_string(cfg.axis[i].node_id) +
                                     " is already used by axes[" + std::to_string(j) + "]");
     if (cfg.limits.max_torque[i] > cfg.axis[i].max_torque)
-      l.fail("torque", "exceeds axes[" + std::to_string(i) + "].max_torque " +
-                           num(cfg.axis[i].max_torque) + " (got " + num(cfg.limits.max_torque[i]) + ")");
+      limits.fail("torque", "exceeds axes[" + std::to_string(i) + "].max_torque " +
+                                num(cfg.axis[i].max_torque) + " (got " + num(cfg.limits.max_torque[i]) + ")");
   }
+  return axes;
+}
 
+void read_bus(const Map& top, canopen::BusConfig& bus) {
   const Map b = top.map("bus", {"interface", "bitrate", "sdo_timeout", "boot_timeout",
                                 "heartbeat_period", "heartbeat_timeout", "pdo_timeout_cycles", "nmt_reset"});
-  config_detail::read_nmt_reset(b, cfg.bus);
-  cfg.bus.interface = b.string("interface");
-  if (cfg.bus.interface.empty() || cfg.bus.interface.size() > 15 ||
-      cfg.bus.interface.find_first_of("/ \t:") != std::string::npos)
+  config_detail::read_nmt_reset(b, bus);
+  bus.interface = b.string("interface");
+  if (bus.interface.empty() || bus.interface.size() > 15 || bus.interface.find_first_of("/ \t:") != std::string::npos)
     b.fail("interface", "must be a network interface name of 1 to 15 characters without '/', ':' "
-                        "or spaces (got '" + cfg.bus.interface + "')");
-  cfg.bus.bitrate = static_cast<int>(b.integer("bitrate", 1, 1000000));
+                        "or spaces (got '" + bus.interface + "')");
+  bus.bitrate = static_cast<int>(b.integer("bitrate", 1, 1000000));
   constexpr std::array<int, 8> rates{10000, 20000, 50000, 125000, 250000, 500000, 800000, 1000000};
-  if (std::find(rates.begin(), rates.end(), cfg.bus.bitrate) == rates.end())
+  if (std::find(rates.begin(), rates.end(), bus.bitrate) == rates.end())
     b.fail("bitrate", "must be a CiA 301 bit rate (10000, 20000, 50000, 125000, 250000, 500000, "
-                      "800000 or 1000000), got " + std::to_string(cfg.bus.bitrate));
-  cfg.bus.sdo_timeout = b.number("sdo_timeout", positive(60));
-  cfg.bus.boot_timeout = b.number("boot_timeout", positive(600));
+                      "800000 or 1000000), got " + std::to_string(bus.bitrate));
+  bus.sdo_timeout = b.number("sdo_timeout", positive(60));
+  bus.boot_timeout = b.number("boot_timeout", positive(600));
   // 0x1017 and 0x1016 hold whole milliseconds in 16 bits.
   const Range ms16{0.001, 65.535};
-  cfg.bus.heartbeat_period = b.number("heartbeat_period", ms16);
-  cfg.bus.heartbeat_timeout = b.number("heartbeat_timeout", ms16);
+  bus.heartbeat_period = b.number("heartbeat_period", ms16);
+  bus.heartbeat_timeout = b.number("heartbeat_timeout", ms16);
   for (const char* k : {"heartbeat_period", "heartbeat_timeout"}) {
     const double v = b.number(k, ms16) * 1000.0;
     if (std::abs(v - std::round(v)) > 1e-6)
       b.fail(k, "must be a whole number of milliseconds (got " + num(v / 1000.0) + " s)");
   }
-  cfg.bus.pdo_timeout_cycles =
-      static_cast<int>(b.integer_or("pdo_timeout_cycles", 1, 1000, cfg.bus.pdo_timeout_cycles));
-  if (!(cfg.bus.heartbeat_timeout > cfg.bus.heartbeat_period))
-    b.fail("heartbeat_timeout", "must exceed heartbeat_period " + num(cfg.bus.heartbeat_period) +
-                                    " s, or every drive times out (got " +
-                                    num(cfg.bus.heartbeat_timeout) + " s)");
+  bus.pdo_timeout_cycles = static_cast<int>(b.integer_or("pdo_timeout_cycles", 1, 1000, bus.pdo_timeout_cycles));
+  if (!(bus.heartbeat_timeout > bus.heartbeat_period))
+    b.fail("heartbeat_timeout", "must exceed heartbeat_period " + num(bus.heartbeat_period) +
+                                    " s, or every drive times out (got " + num(bus.heartbeat_timeout) + " s)");
+}
 
-  if (top.has("drives")) read_drives(top, cfg);
-  if (top.has("lifecycle")) read_lifecycle(top, cfg.lifecycle);
-  if (top.has("manual")) read_manual(top, cfg.manual);
-  if (top.has("serve")) read_serve(top, cfg.serve);
-  config_detail::HomingKeys homing;
-  if (top.has("homing")) config_detail::read_homing(top, cfg, homing);
-
-  if (top.has("sim")) {
-    const Map s = top.map("sim", {"mass_mismatch", "friction", "friction_coulomb", "friction_viscous",
-                                  "torque_noise", "substeps", "seed", "plant", "drive", "engine", "start_position",
-                                  "rails", "tracker"});
-    sim::PlantConfig& sim = cfg.sim;
-    if (s.has("engine")) {
-      const std::string e = s.string("engine");
-      if (e == "lindelta") sim.engine = sim::Engine::Lindelta;
-      else if (e == "pinocchio") sim.engine = sim::Engine::Pinocchio;
-      else s.fail("engine", "must be lindelta (the model's own forward dynamics) or pinocchio (Pinocchio's "
-                            "constrained dynamics of the URDF's tree), got '" + e + "'");
-    }
-    sim.mass_mismatch = s.number_or("mass_mismatch", Range{-1, 1, true, false}, sim.mass_mismatch);
-    sim.friction = s.boolean_or("friction", sim.friction);
-    sim.friction_coulomb = s.number_or("friction_coulomb", non_negative(100), sim.friction_coulomb);
-    sim.friction_viscous = s.number_or("friction_viscous", non_negative(100), sim.friction_viscous);
-    sim.torque_noise = s.number_or("torque_noise", non_negative(100), sim.torque_noise);
-    sim.substeps = static_cast<int>(s.integer_or("substeps", 1, 1000, sim.substeps));
-    sim.seed = static_cast<unsigned>(s.integer_or("seed", 0, 4294967295LL, sim.seed));
-    if (s.has("plant")) {
-      if (is_plant) s.fail("plant", "a plant's setup may not name a plant of its own");
-      read_plant(s, file, sim);
-    }
-    if (s.has("drive")) config_detail::read_drive_profiles(s, sim.drives);
-    config_detail::read_sim_start_and_rails(s, sim);
-    if (s.has("tracker")) read_tracker(s, sim);
+// sim: what the simulated machine differs by, and who integrates it.
+void read_sim(const Map& top, const std::string& file, bool is_plant, sim::PlantConfig& sim) {
+  const Map s = top.map("sim", {"mass_mismatch", "friction", "friction_coulomb", "friction_viscous",
+                                "torque_noise", "substeps", "seed", "plant", "drive", "engine", "start_position",
+                                "rails", "tracker"});
+  if (s.has("engine")) {
+    const std::string e = s.string("engine");
+    if (e == "lindelta") sim.engine = sim::Engine::Lindelta;
+    else if (e == "pinocchio") sim.engine = sim::Engine::Pinocchio;
+    else s.fail("engine", "must be lindelta (the model's own forward dynamics) or pinocchio (Pinocchio's "
+                          "constrained dynamics of the URDF's tree), got '" + e + "'");
   }
-  if (cfg.sim.machine_urdf.empty()) cfg.sim.machine_urdf = cfg.urdf_path;  // the plant is the model
+  sim.mass_mismatch = s.number_or("mass_mismatch", Range{-1, 1, true, false}, sim.mass_mismatch);
+  sim.friction = s.boolean_or("friction", sim.friction);
+  sim.friction_coulomb = s.number_or("friction_coulomb", non_negative(100), sim.friction_coulomb);
+  sim.friction_viscous = s.number_or("friction_viscous", non_negative(100), sim.friction_viscous);
+  sim.torque_noise = s.number_or("torque_noise", non_negative(100), sim.torque_noise);
+  sim.substeps = static_cast<int>(s.integer_or("substeps", 1, 1000, sim.substeps));
+  sim.seed = static_cast<unsigned>(s.integer_or("seed", 0, 4294967295LL, sim.seed));
+  if (s.has("plant")) {
+    if (is_plant) s.fail("plant", "a plant's setup may not name a plant of its own");
+    read_plant(s, file, sim);
+  }
+  if (s.has("drive")) config_detail::read_drive_profiles(s, sim.drives);
+  config_detail::read_sim_start_and_rails(s, sim);
+  if (s.has("tracker")) read_tracker(s, sim);
+}
 
-  // The geometry, then the checks that need both files.
-  const config_detail::UrdfModel model = config_detail::read_urdf_file(cfg.urdf_path);
-  const std::array<Drive, 3> drives = robot.drive;
-  robot = model.robot;
-  robot.drive = drives;
-  robot.m_load = payload;
-  robot.singular = singular;
-  // Every position on a rail must be a count the drives can hold: 0x607A and
-  // 0x6064 are INTEGER32 (beyond it the position saturates and FK reads a wrong pose).
+// Every position on a rail must be a count the drives can hold: 0x607A and
+// 0x6064 are INTEGER32 (beyond it the position saturates and FK reads a wrong pose).
+void check_counts_fit(const std::vector<Map>& axes, const Robot& robot, const ControllerConfig& cfg) {
   for (std::size_t i = 0; i < 3; ++i) {
     const canopen::AxisConfig& ax = cfg.axis[i];
     const double per_m = ax.counts_per_rev / (2 * std::numbers::pi * ax.pulley_radius);
@@ -404,24 +387,65 @@ Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
                        num(std::floor(2147483647.0 / far * 2 * std::numbers::pi * ax.pulley_radius)) +
                        " counts per revolution fit (got " + num(ax.counts_per_rev) + ")");
   }
+}
+
+// limits against the URDF: the speed within each rail's <limit velocity>, limits.position within its travel.
+void apply_limits(const Map& l, const config_detail::UrdfModel& model, Robot& robot, const ControllerConfig& cfg) {
   for (std::size_t i = 0; i < 3; ++i)
     if (cfg.limits.max_velocity > model.rail_velocity[i])
       l.fail("velocity", "exceeds the <limit velocity> " + num(model.rail_velocity[i]) + " of rail_" +
                              std::to_string(i + 1) + " in " + cfg.urdf_path + " (got " +
                              num(cfg.limits.max_velocity) + ")");
-  if (l.has("position")) {
-    const std::vector<double> p = l.numbers("position", 2, config_detail::any_finite());
-    if (!(p[0] < p[1])) l.fail("position", "needs [lower, upper] with lower < upper");
-    for (std::size_t i = 0; i < 3; ++i) {
-      Chain& ch = robot.chain[i];
-      if (p[0] < ch.d_min || p[1] > ch.d_max)
-        l.fail("position", "[" + num(p[0]) + ", " + num(p[1]) + "] leaves the travel [" +
-                               num(ch.d_min) + ", " + num(ch.d_max) + "] of rail_" +
-                               std::to_string(i + 1) + " in " + cfg.urdf_path);
-      ch.d_min = p[0];
-      ch.d_max = p[1];
-    }
+  if (!l.has("position")) return;
+  const std::vector<double> p = l.numbers("position", 2, config_detail::any_finite());
+  if (!(p[0] < p[1])) l.fail("position", "needs [lower, upper] with lower < upper");
+  for (std::size_t i = 0; i < 3; ++i) {
+    Chain& ch = robot.chain[i];
+    if (p[0] < ch.d_min || p[1] > ch.d_max)
+      l.fail("position", "[" + num(p[0]) + ", " + num(p[1]) + "] leaves the travel [" +
+                             num(ch.d_min) + ", " + num(ch.d_max) + "] of rail_" +
+                             std::to_string(i + 1) + " in " + cfg.urdf_path);
+    ch.d_min = p[0];
+    ch.d_max = p[1];
   }
+}
+
+Setup parse(const YAML::Node& root, const std::string& file, bool is_plant) {
+  Setup setup;
+  Robot& robot = setup.robot;
+  ControllerConfig& cfg = setup.config;
+  cfg.config_path = file;
+  if (root.IsNull() || !root.IsDefined())
+    fail_at(file, root.Mark(), "", "empty: expected the keys robot, controller, limits, axes, bus");
+  const Map top(file, root, "", {"robot", "controller", "limits", "axes", "bus", "drives", "lifecycle", "sim",
+                                 "manual", "serve", "homing"});
+  const RobotKeys rk = read_robot(top, file, cfg);
+  read_controller(top, cfg);
+  const Map l = top.map("limits", {"position", "velocity", "acceleration", "torque", "approach_speed"});
+  cfg.limits.max_velocity = l.number("velocity", positive(100));
+  cfg.limits.max_acceleration = l.number("acceleration", positive(1e4));
+  cfg.limits.max_torque = Vec3::Constant(l.number("torque", positive(1e4)));
+  cfg.limits.approach_speed = l.number("approach_speed", positive(100));
+  const std::vector<Map> axes = read_axes(top, l, robot, cfg);
+  read_bus(top, cfg.bus);
+  if (top.has("drives")) read_drives(top, cfg);
+  if (top.has("lifecycle")) read_lifecycle(top, cfg.lifecycle);
+  if (top.has("manual")) read_manual(top, cfg.manual);
+  if (top.has("serve")) read_serve(top, cfg.serve);
+  config_detail::HomingKeys homing;
+  if (top.has("homing")) config_detail::read_homing(top, cfg, homing);
+  if (top.has("sim")) read_sim(top, file, is_plant, cfg.sim);
+  if (cfg.sim.machine_urdf.empty()) cfg.sim.machine_urdf = cfg.urdf_path;  // the plant is the model
+
+  // The geometry, then the checks that need both files.
+  const config_detail::UrdfModel model = config_detail::read_urdf_file(cfg.urdf_path);
+  const std::array<Drive, 3> drives = robot.drive;
+  robot = model.robot;
+  robot.drive = drives;
+  robot.m_load = rk.payload;
+  robot.singular = rk.singular;
+  check_counts_fit(axes, robot, cfg);
+  apply_limits(l, model, robot, cfg);
   config_detail::finish_homing(robot, homing, cfg);
   if (!is_plant) config_detail::check_setup_rules(top, cfg, robot);
   return setup;

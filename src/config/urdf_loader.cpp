@@ -194,7 +194,18 @@ class UrdfReader {
     return l->inertial->mass;
   }
 
+  // Chain i: its rail (prismatic, from the root), the slider's universal
+  // joint, the link and its loop-closure frame.
   void read_chain(int i, Chain& ch) {
+    const std::string n = std::to_string(i + 1);
+    const Frame rail_frame = read_rail(i, ch);
+    const std::string slider = model_->getJoint("rail_" + n)->child_link_name;
+    read_universal_joint(n, slider, rail_frame, ch);
+    read_link(n, ch);
+  }
+
+  // The rail: direction, travel, speed limit, the slider's mass; its frame.
+  Frame read_rail(int i, Chain& ch) {
     const std::string n = std::to_string(i + 1);
     const std::string rail_name = "rail_" + n;
     const auto rail = model_->getJoint(rail_name);
@@ -229,10 +240,13 @@ class UrdfReader {
     const std::string slider = rail->child_link_name;
     ch.m_s = mass_of(slider, "slider of " + rail_name);
     bodies_.push_back(slider);
+    return fr;
+  }
 
-    // link_i hangs from the slider by a universal joint: two revolute joints,
-    // the second at the first's origin (their axes intersect at F_i).
-    const std::string link_name = "link_" + n;
+  // link_i hangs from the slider by a universal joint: two revolute joints,
+  // the second at the first's origin (their axes intersect at F_i).
+  void read_universal_joint(const std::string& n, const std::string& slider, const Frame& fr, Chain& ch) {
+    const std::string rail_name = "rail_" + n, link_name = "link_" + n;
     const auto lk = link(link_name);
     if (!lk) fail(robot_line_, "link '" + link_name + "'", "missing: the link (parallelogram) of chain " + n);
     const auto j2 = lk->parent_joint;
@@ -258,8 +272,13 @@ class UrdfReader {
       fail_joint(j2->name, "its axis is parallel to that of '" + j1->name + "': not a universal joint");
     ch.f0 = fr.p + fr.R * f1.p;
     if (!ch.f0.allFinite()) fail_joint(rail_name, "slider joint centre is not finite");
+  }
 
-    // Loop-closure frame at the link's platform end: its distance is l_i.
+  // The link: its mass at mid-length, and the loop-closure frame at its
+  // platform end, whose distance is l_i.
+  void read_link(const std::string& n, Chain& ch) {
+    const std::string link_name = "link_" + n;
+    const auto lk = link(link_name);
     const std::string tip_name = link_name + "_tip";
     const auto tip = link(tip_name);
     if (!tip)

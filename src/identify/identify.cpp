@@ -132,6 +132,54 @@ BaseParameters excitation_of(const Robot& model, const std::vector<Observation>&
   return base_parameters(stretch_regressor(model, samples, "trajectory"), prior_scale(model), tolerance);
 }
 
+namespace {
+
+// The unknowns: all 16 (θ_0 = m_p, each run's payload known), or the payload alone;
+// the columns of the regressor they multiply, the torque left to explain, their scales and lower bounds.
+struct Unknowns {
+  Eigen::MatrixXd A;
+  Eigen::VectorXd y, scale, lower;
+  std::vector<int> index;
+};
+
+Unknowns unknowns(const Robot& model, const Stack& s, const IdentifyOptions& opt, const DynParams& theta_model) {
+  Unknowns u;
+  if (opt.payload_only) {
+    u.A = s.W.col(Idx::platform);
+    u.y = s.tau - s.W * theta_model;  // everything but the payload, from the model
+    u.scale = Eigen::VectorXd::Constant(1, std::max(model.m_load, 0.05));
+    u.lower = Eigen::VectorXd::Zero(1);
+    u.index = {Idx::platform};
+    return u;
+  }
+  u.A = s.W;
+  u.y = s.tau - s.W.col(Idx::platform).cwiseProduct(s.payload);
+  u.scale = prior_scale(model);
+  u.lower.resize(kNumDynParams);
+  for (int j = 0; j < kNumDynParams; ++j) u.lower[j] = j < Idx::coulomb ? 1e-6 * u.scale[j] : 0.0;
+  for (int j = 0; j < kNumDynParams; ++j) u.index.push_back(j);
+  return u;
+}
+
+// Variances of the parameters not at a bound: the diagonal of s² (A_fᵀ A_f)⁻¹,
+// s² the weighted residual variance; zero for those at a bound.
+Eigen::VectorXd free_variances(const Eigen::MatrixXd& Aw, const Eigen::VectorXd& yw, const BoundedLsq& fit) {
+  const Eigen::Index n = Aw.cols();
+  std::vector<Eigen::Index> free;
+  for (Eigen::Index j = 0; j < n; ++j)
+    if (!fit.at_bound[static_cast<std::size_t>(j)]) free.push_back(j);
+  Eigen::VectorXd var = Eigen::VectorXd::Zero(n);
+  if (free.empty()) return var;
+  Eigen::MatrixXd Af(Aw.rows(), static_cast<Eigen::Index>(free.size()));
+  for (std::size_t k = 0; k < free.size(); ++k) Af.col(static_cast<Eigen::Index>(k)) = Aw.col(free[k]);
+  const double s2 = (yw - Aw * fit.x).squaredNorm() / static_cast<double>(static_cast<std::size_t>(Aw.rows()) - free.size());
+  const Eigen::MatrixXd cov = s2 * (Af.transpose() * Af).inverse();
+  for (std::size_t k = 0; k < free.size(); ++k) var[free[k]] = cov(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k));
+  return var;
+}
+
+}  // namespace
+
 Identification fit(const Robot& model, const std::vector<RunLog>& logs, const IdentifyOptions& opt) {
   if (logs.empty()) throw IdentifyError("no run logs given");
   Identification id;
@@ -141,27 +189,12 @@ Identification fit(const Robot& model, const std::vector<RunLog>& logs, const Id
   id.samples = s.samples;
   const std::vector<std::string> names = estimate_names();
 
-  // The unknowns: all 16 (θ_0 = m_p, each run's payload known), or the payload alone.
   DynParams theta_model = dyn_params(model);
   theta_model[Idx::platform] = model.m_p;
-  const DynParams scale_all = prior_scale(model);
-  Eigen::MatrixXd A;
-  Eigen::VectorXd y, scale, lower;
-  std::vector<int> index;
-  if (opt.payload_only) {
-    A = s.W.col(Idx::platform);
-    y = s.tau - s.W * theta_model;  // everything but the payload, from the model
-    scale = Eigen::VectorXd::Constant(1, std::max(model.m_load, 0.05));
-    lower = Eigen::VectorXd::Zero(1);
-    index = {Idx::platform};
-  } else {
-    A = s.W;
-    y = s.tau - s.W.col(Idx::platform).cwiseProduct(s.payload);
-    scale = scale_all;
-    lower.resize(kNumDynParams);
-    for (int j = 0; j < kNumDynParams; ++j) lower[j] = j < Idx::coulomb ? 1e-6 * scale[j] : 0.0;
-    for (int j = 0; j < kNumDynParams; ++j) index.push_back(j);
-  }
+  const Unknowns u = unknowns(model, s, opt, theta_model);
+  const Eigen::MatrixXd& A = u.A;
+  const Eigen::VectorXd &y = u.y, &scale = u.scale, &lower = u.lower;
+  const std::vector<int>& index = u.index;
   const int n = static_cast<int>(A.cols());
   const std::size_t rows = static_cast<std::size_t>(A.rows());
   if (rows < static_cast<std::size_t>(5 * n))
@@ -198,18 +231,7 @@ Identification fit(const Robot& model, const std::vector<RunLog>& logs, const Id
   if (!fit.converged) throw IdentifyError("bounded least squares did not converge");
   const Eigen::VectorXd x = fit.x;
 
-  // Covariance of the free parameters: s² (A_fᵀ A_f)⁻¹, s² the weighted residual variance.
-  std::vector<Eigen::Index> free;
-  for (int j = 0; j < n; ++j)
-    if (!fit.at_bound[static_cast<std::size_t>(j)]) free.push_back(j);
-  Eigen::VectorXd var = Eigen::VectorXd::Zero(n);
-  if (!free.empty()) {
-    Eigen::MatrixXd Af(Aw.rows(), static_cast<Eigen::Index>(free.size()));
-    for (std::size_t k = 0; k < free.size(); ++k) Af.col(static_cast<Eigen::Index>(k)) = Aw.col(free[k]);
-    const double s2 = (yw - Aw * x).squaredNorm() / static_cast<double>(rows - free.size());
-    const Eigen::MatrixXd cov = s2 * (Af.transpose() * Af).inverse();
-    for (std::size_t k = 0; k < free.size(); ++k) var[free[k]] = cov(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k));
-  }
+  const Eigen::VectorXd var = free_variances(Aw, yw, fit);
 
   DynParams theta = theta_model;
   for (int k = 0; k < n; ++k) {

@@ -131,6 +131,10 @@ struct SimDrive::Impl final : detail::ObjectAccess, detail::PdoSink {
 
   // drive_objects.cpp
   void build_objects();
+  void add_communication_objects();
+  void add_pdo_objects();
+  void add_drive_objects();
+  void bind_objects();
   std::uint32_t read_object(std::uint16_t index, std::uint8_t sub, const detail::Entry*& out) noexcept override;
   std::uint32_t write_object(std::uint16_t index, std::uint8_t sub, const std::uint8_t* data,
                              std::size_t n) noexcept override;

@@ -16,8 +16,20 @@ using detail::Access;
 using detail::Entry;
 namespace ac = canopen::abort_code;
 
+namespace {
+constexpr Access Ro = Access::Ro, Rw = Access::Rw, Const = Access::Const;
+}  // namespace
+
 void SimDrive::Impl::build_objects() {
-  constexpr Access Ro = Access::Ro, Rw = Access::Rw, Const = Access::Const;
+  add_communication_objects();
+  add_pdo_objects();
+  add_drive_objects();
+  od.freeze();
+  bind_objects();
+}
+
+// CiA 301's communication area (0x1000 ..), the PDOs' apart.
+void SimDrive::Impl::add_communication_objects() {
   const std::uint8_t n = prm.node;
   od.add(od::device_type, 0, 4, Const, 0x00020000u | device_profile_402);
   od.add(od::error_register, 0, 1, Ro, 0);
@@ -37,6 +49,10 @@ void SimDrive::Impl::build_objects() {
   od.add(od::emcy_cob_id, 0, 4, Rw, cob::emcy + n);
   od.add(od::error_behaviour, 0, 1, Const, 1);
   od.add(od::error_behaviour, 1, 1, Rw, prof.error_behaviour);
+}
+
+void SimDrive::Impl::add_pdo_objects() {
+  const std::uint8_t n = prm.node;
   // PDO defaults like a typical drive: RPDO1 controlword, RPDO2 controlword + mode,
   // TPDO1 statusword, TPDO2 statusword + mode display; PDO 3 and 4 invalid and empty.
   for (std::uint16_t k = 0; k < 4; ++k) {
@@ -77,6 +93,10 @@ void SimDrive::Impl::build_objects() {
       for (std::uint8_t s = 1; s <= 8; ++s) od.add(idx, s, 4, Rw, s <= m.count ? m.entry[s - 1].encoded() : 0);
     }
   }
+}
+
+// The manufacturer's user data and CiA 402's device profile area (0x6000 ..).
+void SimDrive::Impl::add_drive_objects() {
   od.add_domain(0x2000, 0);  // "user data", for segmented transfers
   od.add(od::abort_connection, 0, 2, Rw, static_cast<std::uint16_t>(prof.abort_connection));
   od.add(od::error_code, 0, 2, Ro, 0, true);
@@ -113,7 +133,10 @@ void SimDrive::Impl::build_objects() {
   od.add(od::interpolation_period, 1, 1, Rw, 1);
   od.add(od::interpolation_period, 2, 1, Rw, static_cast<std::uint8_t>(-3));
   od.add(od::supported_modes, 0, 4, Ro, prm.supported_modes);
-  od.freeze();
+}
+
+// The objects the drive reads and writes every cycle, found once.
+void SimDrive::Impl::bind_objects() {
   auto at = [this](std::uint16_t i, std::uint8_t s) { return od.find(i, s); };
   o = {.cw = at(od::controlword, 0),
        .sw = at(od::statusword, 0),
