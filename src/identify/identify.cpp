@@ -178,6 +178,18 @@ Eigen::VectorXd free_variances(const Eigen::MatrixXd& Aw, const Eigen::VectorXd&
   return var;
 }
 
+// Every unknown excited on its own, or an error naming those that are not and what they are seen only as.
+void check_rank(const BaseParameters& base, int n, const std::vector<std::string>& fit_names, std::size_t runs) {
+  if (base.rank >= n) return;
+  std::string combos;
+  for (const BaseCombination& c : base.combinations) combos += "; " + format_combination(c, fit_names);
+  throw IdentifyError(fmt::format(
+      "regressor rank {} of {}: the run{} {} not excite {} separately{} (identifiable only as{}); record a run "
+      "of --trajectory excitation",
+      base.rank, n, runs > 1 ? "s" : "", runs > 1 ? "do" : "does", param_list(base.not_alone, fit_names),
+      base.rank == 0 ? " (no motion)" : "", combos.empty() ? " nothing" : combos.substr(1)));
+}
+
 }  // namespace
 
 Identification fit(const Robot& model, const std::vector<RunLog>& logs, const IdentifyOptions& opt) {
@@ -204,16 +216,7 @@ Identification fit(const Robot& model, const std::vector<RunLog>& logs, const Id
   std::vector<std::string> fit_names;
   for (int j : index) fit_names.push_back(opt.payload_only ? "payload" : names[static_cast<std::size_t>(j)]);
   id.base = base_parameters(A, scale, opt.tolerance);
-  if (id.base.rank < n) {
-    std::string combos;
-    for (const BaseCombination& c : id.base.combinations) combos += "; " + format_combination(c, fit_names);
-    throw IdentifyError(fmt::format(
-        "regressor rank {} of {}: the run{} {} not excite {} separately{} (identifiable only as{}); record a run "
-        "of --trajectory excitation",
-        id.base.rank, n, logs.size() > 1 ? "s" : "", logs.size() > 1 ? "do" : "does",
-        param_list(id.base.not_alone, fit_names), id.base.rank == 0 ? " (no motion)" : "",
-        combos.empty() ? " nothing" : combos.substr(1)));
-  }
+  check_rank(id.base, n, fit_names, logs.size());
 
   // Unweighted fit in scaled units, for the per-motor noise levels.
   const Eigen::MatrixXd As = A * scale.asDiagonal();
