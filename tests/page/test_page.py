@@ -318,8 +318,8 @@ def case_page(a):
         print(f"  export: {files[0]}, {len(lines) - 1} rows for the 1 s window")
         click(d, d.find_element(By.CSS_SELECTOR, '#scope-window option[value="10"]'))
         until("the pick-and-places done", lambda: sum(1 for j in js(d, "window.lindelta.done") if j["kind"] == "pick_place") >= 12, timeout=30)
-        ppm = int(d.find_element(By.ID, "ppm").text)
-        assert ppm >= 12, ppm
+        t, ppm = until("12 picks per minute shown", lambda: int(d.find_element(By.ID, "ppm").text) >= 12 and
+                       int(d.find_element(By.ID, "ppm").text), timeout=1)
 
         # A fault in a simulated drive: its text within 0.5 s, error stop, a capture that stays.
         click(d, d.find_element(By.ID, "btn-pick"))

@@ -83,6 +83,7 @@ function onNote(topic, p) {
     if (page.done.length > 50) page.done.pop();
     if (p.kind === "pick_place" && p.outcome === "reached") page.picks.push(p.t_end);
     renderDone();
+    renderPicks();
   } else if (topic === "fault") {
     addFault(p, true);
   }
@@ -190,9 +191,14 @@ function renderJobs() {
     $("job-now").textContent = "none under way";
     $("job-progress").value = 0;
   }
-  const now = s ? s.t : 0;
+  renderPicks();
+}
+
+// Pick-and-places reached in the last minute of the controller's clock (the latest it told).
+function renderPicks() {
+  const now = Math.max(page.status ? page.status.t : 0, page.motion ? page.motion.t : 0);
   page.picks = page.picks.filter((t) => now - t <= 60);
-  $("ppm").textContent = page.picks.length;
+  setText($("ppm"), page.picks.length);
 }
 
 function renderDone() {
