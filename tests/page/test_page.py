@@ -96,23 +96,6 @@ def state_of(d):
     return d.find_element(By.ID, "state").get_attribute("data-state")
 
 
-def press(d, el, seconds, touch=False):
-    """Press and hold `el` for `seconds` (a finger when touch), then release."""
-    if touch:
-        finger = PointerInput(interaction.POINTER_TOUCH, "finger")
-        ab = ActionBuilder(d, mouse=finger)
-        ab.pointer_action.move_to(el).pointer_down()
-        ab.perform()
-        time.sleep(seconds)
-        ab = ActionBuilder(d, mouse=finger)
-        ab.pointer_action.pointer_up()
-        ab.perform()
-    else:
-        ActionChains(d).click_and_hold(el).perform()
-        time.sleep(seconds)
-        ActionChains(d).release().perform()
-
-
 def click(d, el):
     """A click as a finger or mouse would give it: the element in the middle of the view, not under the sticky header."""
     d.execute_script("arguments[0].scrollIntoView({block: 'center'})", el)

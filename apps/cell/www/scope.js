@@ -2,7 +2,7 @@
 // last 10 s (at up to 1 kHz), drawn at the display's frame rate; pause, a
 // time window (zoom), a capture of ±2 s around each fault that stays until
 // dismissed, and CSV export of what is shown or captured.
-export const COLOURS = ["#e4572e", "#1f77b4", "#2ca02c"];  // axis 1, 2, 3
+import { COLOURS, fit } from "./canvas.js";
 
 const CAP = 12000;  // samples: 10 s at 1 kHz and a margin
 // Columns: t, then per axis position [mm], velocity [mm/s], torque, model torque [N·m], following error [µm].
@@ -85,15 +85,7 @@ function ticks(lo, hi) {
 
 // Draws rows (or the ring's window) into one plot's canvas.
 function drawPlot(canvas, plot, get, n, t0, t1) {
-  const dpr = window.devicePixelRatio || 1;
-  const w = canvas.clientWidth, h = canvas.clientHeight;
-  if (canvas.width !== Math.round(w * dpr) || canvas.height !== Math.round(h * dpr)) {
-    canvas.width = Math.round(w * dpr);
-    canvas.height = Math.round(h * dpr);
-  }
-  const g = canvas.getContext("2d");
-  g.setTransform(dpr, 0, 0, dpr, 0, 0);
-  g.clearRect(0, 0, w, h);
+  const [g, w, h] = fit(canvas);
   let lo = Infinity, hi = -Infinity;
   const stride = Math.max(1, Math.ceil(n / w));  // about one sample per pixel column
   for (let i = 0; i < n; i += stride)

@@ -2,18 +2,7 @@
 // view of the workspace (sections from the `robot` method), the wake-up
 // latency histogram, and a CiA 402 statusword in words.
 
-function fit(canvas) {
-  const dpr = window.devicePixelRatio || 1;
-  const w = canvas.clientWidth, h = canvas.clientHeight;
-  if (canvas.width !== Math.round(w * dpr) || canvas.height !== Math.round(h * dpr)) {
-    canvas.width = Math.round(w * dpr);
-    canvas.height = Math.round(h * dpr);
-  }
-  const g = canvas.getContext("2d");
-  g.setTransform(dpr, 0, 0, dpr, 0, 0);
-  g.clearRect(0, 0, w, h);
-  return [g, w, h];
-}
+import { COLOURS, fit } from "./canvas.js";
 
 // A section's extent: rows [v, [lo, hi], ...] of constant v.
 function extent(rows) {
@@ -41,7 +30,7 @@ function drawView(canvas, title, rows, step, rails, proj, pts) {
   g.lineWidth = 3;
   rails.forEach((r, i) => {
     const [a, b] = [proj(r.from), proj(r.to)];
-    g.strokeStyle = ["#e4572e", "#1f77b4", "#2ca02c"][i];
+    g.strokeStyle = COLOURS[i];
     g.beginPath(), g.moveTo(X(a[0]), Y(a[1])), g.lineTo(X(b[0]), Y(b[1])), g.stroke();
   });
   g.lineWidth = 1;
