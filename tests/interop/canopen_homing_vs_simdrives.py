@@ -22,18 +22,14 @@ import logging
 import math
 import os
 import re
-import signal
-import subprocess
 import sys
 import tempfile
 import threading
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import canopen  # noqa: E402
-from canopen.profiles.p402 import BaseNode402  # noqa: E402
 
-from interop_common import TIMEOUT, Bus, Checks, wait_for  # noqa: E402
+from interop_common import Checks, drive_network, simdrives_running, wait_for  # noqa: E402
 from simdrive_od import drive_od  # noqa: E402
 
 NODES = (1, 2, 3)
@@ -269,46 +265,16 @@ def main():
     logging.getLogger("canopen.profiles.p402").setLevel(logging.INFO)
 
     config = test_config(args.config)
-    bus = Bus(channel=args.interface)
-    net = canopen.Network(bus)
-    net.connect()
-    nodes = {}
-    for n in NODES:
-        node = BaseNode402(n, drive_od())
-        net.add_node(node)
-        node.sdo.RESPONSE_TIMEOUT = TIMEOUT
-        for attr in ("TIMEOUT_RESET_FAULT", "TIMEOUT_SWITCH_OP_MODE", "TIMEOUT_SWITCH_STATE_FINAL",
-                     "TIMEOUT_SWITCH_STATE_SINGLE", "TIMEOUT_CHECK_TPDO"):
-            setattr(node, attr, TIMEOUT)
-        nodes[n] = node
-
+    net, nodes = drive_network(args.interface, NODES, drive_od)
     boots = BootUps(net)
-    log = tempfile.NamedTemporaryFile(prefix="simdrives-", suffix=".out", delete=False)
-    t_start = time.monotonic()
-    proc = subprocess.Popen([args.simdrives, "--config", config, "--interface", args.interface,
-                             "--faults", os.path.join(HERE, "homing_faults.yaml")],
-                            stdout=log, stderr=subprocess.STDOUT)
+    command = [args.simdrives, "--config", config, "--interface", args.interface,
+               "--faults", os.path.join(HERE, "homing_faults.yaml")]
     try:
-        run(c, net, nodes, reasons, boots, t_start)
+        with simdrives_running(c, command, net) as t_start:
+            run(c, net, nodes, reasons, boots, t_start)
     finally:
-        try:
-            net.sync.stop()
-        except Exception:  # noqa: BLE001 - already stopped
-            pass
-        proc.send_signal(signal.SIGTERM)
-        try:
-            rc = proc.wait(timeout=TIMEOUT)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            rc = "killed"
-        c.equal("lindelta_simdrives exits 0 on SIGTERM", rc, 0)
         net.disconnect()
-        log.close()
-        with open(log.name, errors="replace") as f:
-            out = f.read()
-        os.unlink(log.name)
         if any(not ok for _, ok, _ in c.results):
-            print("lindelta_simdrives output:\n" + out)
             with open(config) as f:
                 print("its config (" + config + "):\n" + f.read())
         os.unlink(config)

@@ -11,20 +11,15 @@ the exit status is 1 if any failed.
 """
 import argparse
 import os
-import signal
-import subprocess
 import sys
-import tempfile
 import threading
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import can  # noqa: E402
-import canopen  # noqa: E402
-from canopen.profiles.p402 import BaseNode402  # noqa: E402
 from canopen.sdo.exceptions import SdoCommunicationError  # noqa: E402
 
-from interop_common import TIMEOUT, Bus, Checks, abort_code, hexcode, wait_for  # noqa: E402
+from interop_common import TIMEOUT, Bus, Checks, abort_code, drive_network, hexcode, simdrives_running, wait_for  # noqa: E402
 from simdrive_od import drive_od  # noqa: E402
 
 NODES = (1, 2, 3)          # config/lindelta.yaml's axes
@@ -88,50 +83,19 @@ def main():
     args = ap.parse_args()
     c = Checks("python-canopen master vs lindelta_simdrives")
 
-    bus = Bus(channel=args.interface)
-    net = canopen.Network(bus)
-    net.connect()
-    nodes = {}
-    for n in NODES:
-        node = BaseNode402(n, drive_od())
-        net.add_node(node)
-        node.sdo.RESPONSE_TIMEOUT = TIMEOUT
-        for attr in ("TIMEOUT_RESET_FAULT", "TIMEOUT_SWITCH_OP_MODE", "TIMEOUT_SWITCH_STATE_FINAL",
-                     "TIMEOUT_SWITCH_STATE_SINGLE", "TIMEOUT_CHECK_TPDO"):
-            setattr(node, attr, TIMEOUT)
-        nodes[n] = node
+    net, nodes = drive_network(args.interface, NODES, drive_od)
     hb = Frames(net, [0x700 + n for n in NODES])
     sdo_tx = Frames(net, [0x581])
     pdos = Frames(net, [0x181, 0x281, 0x381, 0x80], args.interface)
     d = nodes[1]
-
-    log = tempfile.NamedTemporaryFile(prefix="simdrives-", suffix=".out", delete=False)
-    t_start = time.monotonic()
-    proc = subprocess.Popen([args.simdrives, "--config", args.config, "--interface", args.interface,
-                             "--faults", os.path.join(os.path.dirname(os.path.abspath(__file__)), "faults.yaml")],
-                            stdout=log, stderr=subprocess.STDOUT)
+    command = [args.simdrives, "--config", args.config, "--interface", args.interface,
+               "--faults", os.path.join(os.path.dirname(os.path.abspath(__file__)), "faults.yaml")]
     try:
-        run(c, net, nodes, d, hb, sdo_tx, pdos, t_start)
+        with simdrives_running(c, command, net) as t_start:
+            run(c, net, nodes, d, hb, sdo_tx, pdos, t_start)
     finally:
-        try:
-            net.sync.stop()
-        except Exception:  # noqa: BLE001 - already stopped
-            pass
-        proc.send_signal(signal.SIGTERM)
-        try:
-            rc = proc.wait(timeout=TIMEOUT)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            rc = "killed"
-        c.equal("lindelta_simdrives exits 0 on SIGTERM", rc, 0)
         pdos.close()
         net.disconnect()
-        log.close()
-        with open(log.name, errors="replace") as f:
-            out = f.read()
-        os.unlink(log.name)
-        if any(not ok for _, ok, _ in c.results):
-            print("lindelta_simdrives output:\n" + out)
     return c.summary()
 
 

@@ -2,8 +2,13 @@
 python-canopen, a list of named checks that keeps going after a failure, and
 waiting on a condition with a lenient timeout (inside the qemu guest time is
 meaningless: these check protocol behaviour only)."""
+import contextlib
+import os
+import signal
 import socket
+import subprocess
 import sys
+import tempfile
 import time
 import traceback
 
@@ -46,6 +51,58 @@ def wait_for(condition, timeout=TIMEOUT, step=0.005):
         if time.monotonic() > end:
             return False
         time.sleep(step)
+
+
+def drive_network(interface, node_ids, od):
+    """python-canopen on `interface` with a CiA 402 node per id (object
+    dictionary from od()), every timeout of python-canopen's set to TIMEOUT.
+    Returns the connected network and the nodes by id."""
+    import canopen
+    from canopen.profiles.p402 import BaseNode402
+
+    net = canopen.Network(Bus(channel=interface))
+    net.connect()
+    nodes = {}
+    for n in node_ids:
+        node = BaseNode402(n, od())
+        net.add_node(node)
+        node.sdo.RESPONSE_TIMEOUT = TIMEOUT
+        for attr in ("TIMEOUT_RESET_FAULT", "TIMEOUT_SWITCH_OP_MODE", "TIMEOUT_SWITCH_STATE_FINAL",
+                     "TIMEOUT_SWITCH_STATE_SINGLE", "TIMEOUT_CHECK_TPDO"):
+            setattr(node, attr, TIMEOUT)
+        nodes[n] = node
+    return net, nodes
+
+
+@contextlib.contextmanager
+def simdrives_running(checks, command, net):
+    """lindelta_simdrives (`command`) running, its output kept in a file;
+    yields the time it was started. Afterwards: the network's SYNC stopped,
+    SIGTERM, the exit status 0 checked, and its output printed if any check
+    failed."""
+    log = tempfile.NamedTemporaryFile(prefix="simdrives-", suffix=".out", delete=False)
+    t_start = time.monotonic()
+    proc = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT)
+    try:
+        yield t_start
+    finally:
+        try:
+            net.sync.stop()
+        except Exception:  # noqa: BLE001 - already stopped
+            pass
+        proc.send_signal(signal.SIGTERM)
+        try:
+            rc = proc.wait(timeout=TIMEOUT)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            rc = "killed"
+        checks.equal("lindelta_simdrives exits 0 on SIGTERM", rc, 0)
+        log.close()
+        with open(log.name, errors="replace") as f:
+            out = f.read()
+        os.unlink(log.name)
+        if any(not ok for _, ok, _ in checks.results):
+            print("lindelta_simdrives output:\n" + out)
 
 
 class Checks:
