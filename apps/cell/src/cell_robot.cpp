@@ -1,13 +1,13 @@
 // The `robot` method: what the operator page needs to draw the robot and its
-// workspace. Sections of the workspace (every pose whose IK is inside rail
-// travel and clear of the singularity margins, as a jog requires) on a grid,
+// workspace. Sections of the workspace (every pose a jog may reach:
+// in_jog_workspace) on a grid,
 // computed once on the cell thread at the first call and kept.
 #include <fmt/format.h>
 
 #include "cell_impl.hpp"
+#include "jog.hpp"
 #include "lindelta/io/json_escape.hpp"
 #include "lindelta/model/data.hpp"
-#include "lindelta/model/kinematics.hpp"
 
 namespace lindelta::cell {
 
@@ -16,10 +16,6 @@ namespace {
 constexpr double kStep = 0.01;    // [m] grid of the sections
 constexpr double kReach = 0.6;    // [m] |x|, |y| searched
 constexpr int kTopLevels = 5;     // horizontal sections across the workspace's height
-
-bool reachable(const Robot& robot, Data& data, const Vec3& p) {
-  return inverse_kinematics(robot, data, p) == Status::Ok && jacobian(robot, data) == Status::Ok;
-}
 
 // One row of a section: the reachable intervals [lo, hi] of u along the row.
 std::string row_json(double v, const auto& inside) {
@@ -51,7 +47,7 @@ std::string Cell::Impl::robot_json() {
   // The side section (y = 0), rows of constant z: it also bounds the height searched by the top sections.
   double z_lo = 0, z_hi = -2;
   for (double z = -2.0; z <= 0.0; z += kStep) {
-    const std::string row = row_json(z, [&](double x) { return reachable(robot, data, Vec3(x, 0, z)); });
+    const std::string row = row_json(z, [&](double x) { return in_jog_workspace(robot, data, Vec3(x, 0, z)); });
     if (row.find('[', 1) == std::string::npos) continue;
     z_lo = std::min(z_lo, z), z_hi = std::max(z_hi, z);
     side += (side.empty() ? "" : ",") + row;
@@ -60,7 +56,7 @@ std::string Cell::Impl::robot_json() {
     const double z = z_lo + (z_hi - z_lo) * (k + 0.5) / kTopLevels;
     std::string rows;
     for (double y = -kReach; y <= kReach; y += kStep) {
-      const std::string row = row_json(y, [&](double x) { return reachable(robot, data, Vec3(x, y, z)); });
+      const std::string row = row_json(y, [&](double x) { return in_jog_workspace(robot, data, Vec3(x, y, z)); });
       if (row.find('[', 1) != std::string::npos) rows += (rows.empty() ? "" : ",") + row;
     }
     fmt::format_to(std::back_inserter(top), R"({}{{"z":{},"rows":[{}]}})", k ? "," : "", num(z), rows);

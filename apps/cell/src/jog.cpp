@@ -26,9 +26,11 @@ void CellTarget::Jog::start(double t, const Vec3& p) noexcept {
   hist_[n_++ % kHist] = State{t, p};
 }
 
-bool CellTarget::Jog::inside(const Vec3& p) noexcept {
-  return inverse_kinematics(robot_, data_, p) == Status::Ok && jacobian(robot_, data_) == Status::Ok;
+bool in_jog_workspace(const Robot& robot, Data& data, const Vec3& p) noexcept {
+  return inverse_kinematics(robot, data, p) == Status::Ok && jacobian(robot, data) == Status::Ok;
 }
+
+bool CellTarget::Jog::inside(const Vec3& p) noexcept { return in_jog_workspace(robot_, data_, p); }
 
 // How far the platform runs on at `speed` before it stands: the braking of a
 // jerk-limited axis, one more period, and 2 mm.

@@ -12,6 +12,9 @@
 
 namespace lindelta::cell {
 
+// Where a jog may go: P's IK inside rail travel and clear of the singularity margins.
+bool in_jog_workspace(const Robot& robot, Data& data, const Vec3& p) noexcept;
+
 struct CellTarget::Jog {
   Jog(const Robot& robot, const TargetConfig& config);
   void start(double t, const Vec3& p) noexcept;
